@@ -1,0 +1,271 @@
+//! The building's thermal storage and the heat pump: the one place where the temperature update, the
+//! COP, the modulation rule, start counting and the cost are defined (method.md §1–3).
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// The paper's three building clusters, named by specific annual space-heating demand.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum Cluster {
+    #[serde(rename = "25")]
+    C25,
+    #[serde(rename = "50")]
+    C50,
+    #[serde(rename = "80")]
+    C80,
+}
+
+#[derive(Debug, Error, PartialEq)]
+pub enum ParamError {
+    #[error("unknown cluster {0}: expected 25, 50 or 80 (kWh/(m²·a))")]
+    UnknownCluster(u32),
+    #[error("parameter `{name}` = {value} is out of range: {expected}")]
+    OutOfRange {
+        name: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+}
+
+impl Cluster {
+    pub const ALL: [Cluster; 3] = [Cluster::C25, Cluster::C50, Cluster::C80];
+
+    /// Specific annual space-heating demand in kWh/(m²·a).
+    pub fn kwh_per_m2a(self) -> u32 {
+        match self {
+            Cluster::C25 => 25,
+            Cluster::C50 => 50,
+            Cluster::C80 => 80,
+        }
+    }
+
+    pub fn from_kwh_per_m2a(value: u32) -> Result<Self, ParamError> {
+        match value {
+            25 => Ok(Cluster::C25),
+            50 => Ok(Cluster::C50),
+            80 => Ok(Cluster::C80),
+            other => Err(ParamError::UnknownCluster(other)),
+        }
+    }
+
+    /// Cascaded Bosch Compress 6800i AW units of 3 kW electrical each: 3, 4 or 6 of them.
+    pub fn heat_pump_w(self) -> f64 {
+        match self {
+            Cluster::C25 => 9_000.0,
+            Cluster::C50 => 12_000.0,
+            Cluster::C80 => 18_000.0,
+        }
+    }
+}
+
+impl std::fmt::Display for Cluster {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.kwh_per_m2a())
+    }
+}
+
+/// COP as a line in the outside temperature, bounded below.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CopLine {
+    pub intercept: f64,
+    pub slope_per_k: f64,
+    pub minimum: f64,
+}
+
+impl Default for CopLine {
+    /// Through (28 K, 4.8) and (33 K, 3.9) for a 30 °C supply: 4.44 + 0.18·T_out.
+    fn default() -> Self {
+        Self {
+            intercept: 4.44,
+            slope_per_k: 0.18,
+            minimum: 1.0,
+        }
+    }
+}
+
+/// Every parameter of the building's storage and its heat pump. Serde-serialisable so that the app
+/// can edit it and the CLI can read it from JSON.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BuildingParams {
+    /// Maximum electrical power of the heat pump in W.
+    pub p_hp_max_w: f64,
+    /// Smallest modulation degree at which the heat pump can run (0.2).
+    pub min_modulation: f64,
+    /// Heat capacity of the screed in J/K.
+    pub storage_capacity_j_per_k: f64,
+    /// Constant storage losses in W.
+    pub storage_loss_w: f64,
+    pub t_min_c: f64,
+    pub t_max_c: f64,
+    /// Storage temperature before the first slot of every week.
+    pub t_start_c: f64,
+    /// Compressor protection: starts per week the optimiser and PSC-ML respect.
+    pub max_starts: u32,
+    pub cop: CopLine,
+    pub slot_seconds: f64,
+}
+
+impl Default for BuildingParams {
+    fn default() -> Self {
+        Self::for_cluster(Cluster::C50)
+    }
+}
+
+impl BuildingParams {
+    /// The paper's defaults for a cluster: 900 m² of 7 cm screed, 45 W losses, 20.5–23.5 °C.
+    pub fn for_cluster(cluster: Cluster) -> Self {
+        Self {
+            p_hp_max_w: cluster.heat_pump_w(),
+            min_modulation: 0.2,
+            storage_capacity_j_per_k: 0.07 * 900.0 * 2400.0 * 1000.0,
+            storage_loss_w: 45.0,
+            t_min_c: 20.5,
+            t_max_c: 23.5,
+            t_start_c: 22.0,
+            max_starts: 28,
+            cop: CopLine::default(),
+            slot_seconds: 1800.0,
+        }
+    }
+
+    /// Rejects parameter sets the physics cannot work with (a user may edit every field).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let checks: [(&'static str, f64, bool, &'static str); 7] = [
+            (
+                "p_hp_max_w",
+                self.p_hp_max_w,
+                self.p_hp_max_w > 0.0,
+                "> 0 W",
+            ),
+            (
+                "min_modulation",
+                self.min_modulation,
+                self.min_modulation > 0.0 && self.min_modulation <= 1.0,
+                "in (0, 1]",
+            ),
+            (
+                "storage_capacity_j_per_k",
+                self.storage_capacity_j_per_k,
+                self.storage_capacity_j_per_k > 0.0,
+                "> 0 J/K",
+            ),
+            (
+                "storage_loss_w",
+                self.storage_loss_w,
+                self.storage_loss_w >= 0.0,
+                ">= 0 W",
+            ),
+            (
+                "t_max_c",
+                self.t_max_c,
+                self.t_max_c > self.t_min_c,
+                "above t_min_c",
+            ),
+            (
+                "t_start_c",
+                self.t_start_c,
+                self.t_start_c >= self.t_min_c && self.t_start_c <= self.t_max_c,
+                "within [t_min_c, t_max_c]",
+            ),
+            (
+                "slot_seconds",
+                self.slot_seconds,
+                self.slot_seconds > 0.0,
+                "> 0 s",
+            ),
+        ];
+        for (name, value, ok, expected) in checks {
+            if !value.is_finite() || !ok {
+                return Err(ParamError::OutOfRange {
+                    name,
+                    value,
+                    expected,
+                });
+            }
+        }
+        if !(self.cop.intercept.is_finite()
+            && self.cop.slope_per_k.is_finite()
+            && self.cop.minimum > 0.0)
+        {
+            return Err(ParamError::OutOfRange {
+                name: "cop.minimum",
+                value: self.cop.minimum,
+                expected: "> 0 with finite intercept and slope",
+            });
+        }
+        Ok(())
+    }
+
+    pub fn slot_hours(&self) -> f64 {
+        self.slot_seconds / 3600.0
+    }
+
+    /// Coefficient of performance at an outside temperature.
+    pub fn cop(&self, t_out_c: f64) -> f64 {
+        (self.cop.intercept + self.cop.slope_per_k * t_out_c).max(self.cop.minimum)
+    }
+
+    /// Heat delivered to the storage at modulation `x`, in W.
+    pub fn heat_w(&self, x: f64, t_out_c: f64) -> f64 {
+        x * self.p_hp_max_w * self.cop(t_out_c)
+    }
+
+    /// The temperature update of method.md §1, explicit in the slot:
+    /// `T_t = T_{t-1} + (x·P_max·COP − Q − L)·Δt / C`.
+    pub fn next_temperature(&self, t_prev_c: f64, x: f64, t_out_c: f64, q_heat_w: f64) -> f64 {
+        t_prev_c
+            + (self.heat_w(x, t_out_c) - q_heat_w - self.storage_loss_w) * self.slot_seconds
+                / self.storage_capacity_j_per_k
+    }
+
+    /// The modulation that makes the update land exactly on `target_c` (unclipped; may be negative or
+    /// above 1). The inverse of [`Self::next_temperature`], used by every rule that aims at a temperature.
+    pub fn modulation_to_reach(
+        &self,
+        t_prev_c: f64,
+        target_c: f64,
+        t_out_c: f64,
+        q_heat_w: f64,
+    ) -> f64 {
+        let needed_heat_w = q_heat_w
+            + self.storage_loss_w
+            + (target_c - t_prev_c) * self.storage_capacity_j_per_k / self.slot_seconds;
+        needed_heat_w / (self.p_hp_max_w * self.cop(t_out_c))
+    }
+
+    /// The heat pump's admissible operating points: off, or between the minimum modulation and 1.
+    /// Any request is mapped to the nearest admissible point above it, so "a little heat" still runs
+    /// at the minimum; values within 1e-9 of zero are off.
+    pub fn admissible_modulation(&self, x: f64) -> f64 {
+        if !(x > 1e-9) {
+            0.0
+        } else if x < self.min_modulation {
+            self.min_modulation
+        } else {
+            x.min(1.0)
+        }
+    }
+
+    /// Electricity of the heat pump at modulation `x`, in W.
+    pub fn hp_power_w(&self, x: f64) -> f64 {
+        x * self.p_hp_max_w
+    }
+
+    /// Cost of one slot in €: heat pump plus household electricity at the slot's price.
+    pub fn slot_cost_eur(&self, x: f64, p_el_w: f64, price_ct_kwh: f64) -> f64 {
+        (self.hp_power_w(x) + p_el_w) / 1000.0 * self.slot_hours() * price_ct_kwh / 100.0
+    }
+
+    /// Degree-hours outside the comfort band for one slot's temperature.
+    pub fn comfort_violation_kh(&self, t_c: f64) -> f64 {
+        let below = (self.t_min_c - t_c).max(0.0);
+        let above = (t_c - self.t_max_c).max(0.0);
+        (below + above) * self.slot_hours()
+    }
+}
+
+/// A start is an off→on change; the heat pump is off before the first slot.
+pub fn is_start(running_prev: bool, x: f64) -> bool {
+    !running_prev && x > 0.0
+}

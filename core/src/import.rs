@@ -1,0 +1,1 @@
+//! Import of user data (filled in by the import work).

@@ -1,0 +1,114 @@
+//! One week of input data: what every controller sees and the simulator consumes.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Slots of 30 minutes in a week.
+pub const SLOTS_PER_WEEK: usize = 336;
+/// Slots in the 24-h price window of PSC.
+pub const SLOTS_PER_DAY: usize = 48;
+
+/// The exogenous series of one simulated period (normally a week of 336 slots).
+///
+/// `price_ct_kwh` may be longer than the other series: the extra values are the day-ahead prices
+/// after the period, which PSC's 24-h window reads (at most 47 of them are used).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Week {
+    /// Electricity price per slot in ct/kWh, followed by optional look-ahead prices.
+    pub price_ct_kwh: Vec<f64>,
+    /// Outside temperature per slot in °C.
+    pub t_out_c: Vec<f64>,
+    /// Space-heating demand per slot in W.
+    pub q_heat_w: Vec<f64>,
+    /// Inflexible household electricity per slot in W.
+    pub p_el_w: Vec<f64>,
+}
+
+#[derive(Debug, Error, PartialEq)]
+pub enum WeekError {
+    #[error("a week needs at least one slot")]
+    Empty,
+    #[error("series `{series}` has {found} values, expected {expected}")]
+    Length {
+        series: &'static str,
+        found: usize,
+        expected: usize,
+    },
+    #[error("series `{series}` has a non-finite value at slot {slot}")]
+    NotFinite { series: &'static str, slot: usize },
+    #[error("space-heating demand at slot {slot} is negative ({value} W)")]
+    NegativeDemand { slot: usize, value: f64 },
+}
+
+impl Week {
+    /// Builds a week and checks that the series fit together and hold finite numbers.
+    pub fn new(
+        price_ct_kwh: Vec<f64>,
+        t_out_c: Vec<f64>,
+        q_heat_w: Vec<f64>,
+        p_el_w: Vec<f64>,
+    ) -> Result<Self, WeekError> {
+        let week = Self {
+            price_ct_kwh,
+            t_out_c,
+            q_heat_w,
+            p_el_w,
+        };
+        week.validate()?;
+        Ok(week)
+    }
+
+    pub fn validate(&self) -> Result<(), WeekError> {
+        let n = self.t_out_c.len();
+        if n == 0 {
+            return Err(WeekError::Empty);
+        }
+        for (series, len) in [
+            ("q_heat_w", self.q_heat_w.len()),
+            ("p_el_w", self.p_el_w.len()),
+        ] {
+            if len != n {
+                return Err(WeekError::Length {
+                    series,
+                    found: len,
+                    expected: n,
+                });
+            }
+        }
+        if self.price_ct_kwh.len() < n {
+            return Err(WeekError::Length {
+                series: "price_ct_kwh",
+                found: self.price_ct_kwh.len(),
+                expected: n,
+            });
+        }
+        for (series, values) in [
+            ("price_ct_kwh", &self.price_ct_kwh),
+            ("t_out_c", &self.t_out_c),
+            ("q_heat_w", &self.q_heat_w),
+            ("p_el_w", &self.p_el_w),
+        ] {
+            if let Some(slot) = values.iter().position(|v| !v.is_finite()) {
+                return Err(WeekError::NotFinite { series, slot });
+            }
+        }
+        if let Some(slot) = self.q_heat_w.iter().position(|&q| q < 0.0) {
+            return Err(WeekError::NegativeDemand {
+                slot,
+                value: self.q_heat_w[slot],
+            });
+        }
+        Ok(())
+    }
+
+    /// Number of controlled slots.
+    pub fn slots(&self) -> usize {
+        self.t_out_c.len()
+    }
+
+    /// The prices PSC sees at `slot`: the next 24 h from `slot` on, cut at the end of the data.
+    pub fn price_window(&self, slot: usize) -> &[f64] {
+        let end = (slot + SLOTS_PER_DAY).min(self.price_ct_kwh.len());
+        &self.price_ct_kwh[slot..end]
+    }
+}

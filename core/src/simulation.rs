@@ -4,6 +4,7 @@ use crate::building::{BuildingParams, ParamError, is_start};
 use crate::controller::{ControlError, Controller, Observation};
 use crate::week::{Week, WeekError};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use thiserror::Error;
 
 #[derive(Debug, Error, PartialEq)]
@@ -40,6 +41,8 @@ pub struct Trajectory {
     pub starts: u32,
     /// Degree-hours outside the comfort band.
     pub comfort_kh: f64,
+    /// What the controller reported about the week (see [`Controller::diagnostics`]).
+    pub diagnostics: BTreeMap<String, f64>,
 }
 
 impl Trajectory {
@@ -76,6 +79,7 @@ pub fn simulate(
         hp_cost_eur: 0.0,
         starts: 0,
         comfort_kh: 0.0,
+        diagnostics: BTreeMap::new(),
     };
     let mut t_prev = params.t_start_c;
     let mut running_prev = false;
@@ -106,5 +110,6 @@ pub fn simulate(
         t_prev = t;
         running_prev = x > 0.0;
     }
+    traj.diagnostics = controller.diagnostics();
     Ok(traj)
 }

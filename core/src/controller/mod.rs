@@ -7,6 +7,7 @@ pub mod psc;
 
 use crate::building::BuildingParams;
 use crate::week::Week;
+use std::collections::BTreeMap;
 use thiserror::Error;
 
 pub use conventional::ConventionalControl;
@@ -47,6 +48,12 @@ pub trait Controller {
 
     /// The requested modulation for this slot; the simulator maps it to an admissible one.
     fn decide(&mut self, obs: &Observation<'_>) -> f64;
+
+    /// Named numbers about the last week (solver bound and gap, overrule counts, …), copied into
+    /// [`crate::simulation::Trajectory::diagnostics`].
+    fn diagnostics(&self) -> BTreeMap<String, f64> {
+        BTreeMap::new()
+    }
 }
 
 /// The methods the CLI and the app can run by name.

@@ -269,3 +269,94 @@ impl BuildingParams {
 pub fn is_start(running_prev: bool, x: f64) -> bool {
     !running_prev && x > 0.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cluster_defaults_follow_the_paper() {
+        assert_eq!(
+            BuildingParams::for_cluster(Cluster::C25).p_hp_max_w,
+            9_000.0
+        );
+        assert_eq!(
+            BuildingParams::for_cluster(Cluster::C50).p_hp_max_w,
+            12_000.0
+        );
+        assert_eq!(
+            BuildingParams::for_cluster(Cluster::C80).p_hp_max_w,
+            18_000.0
+        );
+        let p = BuildingParams::default();
+        assert!((p.storage_capacity_j_per_k - 1.512e8).abs() < 1.0);
+        assert_eq!(Cluster::from_kwh_per_m2a(80), Ok(Cluster::C80));
+        assert_eq!(
+            Cluster::from_kwh_per_m2a(60),
+            Err(ParamError::UnknownCluster(60))
+        );
+    }
+
+    #[test]
+    fn cop_is_linear_through_the_datasheet_points_and_bounded() {
+        let p = BuildingParams::default();
+        // 30 °C supply: ΔT 28 K ↔ T_out 2 °C, ΔT 33 K ↔ T_out −3 °C.
+        assert!((p.cop(2.0) - 4.8).abs() < 1e-12);
+        assert!((p.cop(-3.0) - 3.9).abs() < 1e-12);
+        assert_eq!(p.cop(-40.0), 1.0);
+    }
+
+    #[test]
+    fn modulation_to_reach_inverts_the_update() {
+        let p = BuildingParams::default();
+        let x = p.modulation_to_reach(21.0, 21.7, -2.0, 15_000.0);
+        assert!((p.next_temperature(21.0, x, -2.0, 15_000.0) - 21.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn admissible_modulation_maps_to_off_or_the_band() {
+        let p = BuildingParams::default();
+        assert_eq!(p.admissible_modulation(-0.3), 0.0);
+        assert_eq!(p.admissible_modulation(f64::NAN), 0.0);
+        assert_eq!(p.admissible_modulation(0.05), 0.2);
+        assert_eq!(p.admissible_modulation(0.55), 0.55);
+        assert_eq!(p.admissible_modulation(1.7), 1.0);
+    }
+
+    #[test]
+    fn slot_cost_is_energy_times_price() {
+        let p = BuildingParams::default();
+        // 12 kW + 2 kW for half an hour at 30 ct/kWh = 7 kWh · 0.30 € = 2.10 €.
+        assert!((p.slot_cost_eur(1.0, 2_000.0, 30.0) - 2.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn comfort_violation_counts_degree_hours_on_both_sides() {
+        let p = BuildingParams::default();
+        assert_eq!(p.comfort_violation_kh(22.0), 0.0);
+        assert!((p.comfort_violation_kh(20.0) - 0.25).abs() < 1e-12);
+        assert!((p.comfort_violation_kh(24.5) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn invalid_parameters_are_rejected_by_name() {
+        let mut p = BuildingParams::default();
+        p.t_max_c = 20.0;
+        assert!(matches!(
+            p.validate(),
+            Err(ParamError::OutOfRange {
+                name: "t_max_c",
+                ..
+            })
+        ));
+        let mut p = BuildingParams::default();
+        p.p_hp_max_w = f64::NAN;
+        assert!(matches!(
+            p.validate(),
+            Err(ParamError::OutOfRange {
+                name: "p_hp_max_w",
+                ..
+            })
+        ));
+    }
+}

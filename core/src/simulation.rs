@@ -113,3 +113,154 @@ pub fn simulate(
     traj.diagnostics = controller.diagnostics();
     Ok(traj)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::{ConventionalControl, Psc, Schedule};
+    use crate::week::SLOTS_PER_WEEK;
+    use proptest::prelude::*;
+
+    /// A cold, varied synthetic week: prices with a daily cycle, demand following the temperature.
+    fn synthetic_week() -> Week {
+        let n = SLOTS_PER_WEEK;
+        let t_out: Vec<f64> = (0..n)
+            .map(|t| 2.0 + 4.0 * (t as f64 * std::f64::consts::TAU / 48.0).sin())
+            .collect();
+        let q: Vec<f64> = t_out.iter().map(|t| 600.0 * (20.0 - t)).collect();
+        let price: Vec<f64> = (0..n + 47)
+            .map(|t| 30.0 + 8.0 * (t as f64 * std::f64::consts::TAU / 48.0 + 1.0).cos())
+            .collect();
+        Week::new(price, t_out, q, vec![2_000.0; n]).unwrap()
+    }
+
+    #[test]
+    fn energy_balance_closes_over_a_week() {
+        let week = synthetic_week();
+        let p = BuildingParams::default();
+        for controller in [
+            &mut ConventionalControl::default() as &mut dyn Controller,
+            &mut Psc,
+        ] {
+            let traj = simulate(&week, &p, controller).unwrap();
+            let dt = p.slot_seconds;
+            let heat_in: f64 = traj.heat_w.iter().sum::<f64>() * dt;
+            let demand: f64 = week.q_heat_w.iter().sum::<f64>() * dt;
+            let losses = p.storage_loss_w * dt * week.slots() as f64;
+            let stored =
+                p.storage_capacity_j_per_k * (traj.temperature_c[week.slots() - 1] - p.t_start_c);
+            assert!(
+                (heat_in - demand - losses - stored).abs() < 1e-6 * demand,
+                "{}: heat in − demand − losses − C·ΔT = {} J",
+                traj.method,
+                heat_in - demand - losses - stored
+            );
+        }
+    }
+
+    #[test]
+    fn starts_count_off_to_on_changes_with_the_pump_off_before_slot_0() {
+        let week = synthetic_week();
+        let p = BuildingParams::default();
+        let mut pattern = vec![0.0; week.slots()];
+        pattern[0] = 0.5; // start 1
+        pattern[1] = 0.5;
+        pattern[5] = 0.3; // start 2
+        pattern[7] = 1.0; // start 3
+        let traj = simulate(&week, &p, &mut Schedule::new("pattern", pattern)).unwrap();
+        assert_eq!(traj.starts, 3);
+    }
+
+    #[test]
+    fn cost_and_comfort_are_summed_per_slot() {
+        let week = synthetic_week();
+        let p = BuildingParams::default();
+        let traj = simulate(&week, &p, &mut Schedule::new("off", vec![])).unwrap();
+        // Off all week: the storage cools below the band, the cost is the household's alone.
+        let household: f64 = (0..week.slots())
+            .map(|t| p.slot_cost_eur(0.0, week.p_el_w[t], week.price_ct_kwh[t]))
+            .sum();
+        assert!((traj.total_cost_eur - household).abs() < 1e-9);
+        assert_eq!(traj.hp_cost_eur, 0.0);
+        let expected_kh: f64 = traj
+            .temperature_c
+            .iter()
+            .map(|&t| p.comfort_violation_kh(t))
+            .sum();
+        assert!(traj.comfort_kh > 10.0);
+        assert!((traj.comfort_kh - expected_kh).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_inputs_are_typed_errors() {
+        let mut week = synthetic_week();
+        week.t_out_c[3] = f64::NAN;
+        let p = BuildingParams::default();
+        assert!(matches!(
+            simulate(&week, &p, &mut Psc),
+            Err(SimError::Week(WeekError::NotFinite {
+                series: "t_out_c",
+                slot: 3
+            }))
+        ));
+        let week = synthetic_week();
+        let mut p = BuildingParams::default();
+        p.storage_capacity_j_per_k = 0.0;
+        assert!(matches!(
+            simulate(&week, &p, &mut Psc),
+            Err(SimError::Params(_))
+        ));
+    }
+
+    #[test]
+    fn cc_and_psc_keep_a_feasible_week_comfortable() {
+        let week = synthetic_week();
+        let p = BuildingParams::default();
+        let cc = simulate(&week, &p, &mut ConventionalControl::default()).unwrap();
+        let psc = simulate(&week, &p, &mut Psc).unwrap();
+        assert!(cc.comfort_kh < 1e-9, "CC comfort {}", cc.comfort_kh);
+        assert!(psc.comfort_kh < 0.5, "PSC comfort {}", psc.comfort_kh);
+        assert!(cc.temperature_c.iter().all(|&t| (21.0..=22.9).contains(&t)));
+    }
+
+    fn arbitrary_week() -> impl Strategy<Value = Week> {
+        (1usize..120).prop_flat_map(|n| {
+            (
+                proptest::collection::vec(-20.0f64..80.0, n..n + 48),
+                proptest::collection::vec(-15.0f64..15.0, n),
+                proptest::collection::vec(0.0f64..60_000.0, n),
+                proptest::collection::vec(0.0f64..5_000.0, n),
+            )
+                .prop_map(|(price, t, q, e)| Week::new(price, t, q, e).unwrap())
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn every_controller_produces_admissible_consistent_trajectories(week in arbitrary_week(), t_start in 20.5f64..23.5) {
+            let p = BuildingParams { t_start_c: t_start, ..BuildingParams::default() };
+            for controller in [&mut ConventionalControl::default() as &mut dyn Controller, &mut Psc] {
+                let traj = simulate(&week, &p, controller).unwrap();
+                let n = week.slots();
+                prop_assert_eq!(traj.modulation.len(), n);
+                prop_assert_eq!(traj.temperature_c.len(), n);
+                let mut t_prev = p.t_start_c;
+                let mut running = false;
+                let mut starts = 0;
+                for t in 0..n {
+                    let x = traj.modulation[t];
+                    prop_assert!(x == 0.0 || (p.min_modulation..=1.0).contains(&x));
+                    let expected = p.next_temperature(t_prev, x, week.t_out_c[t], week.q_heat_w[t]);
+                    prop_assert!((traj.temperature_c[t] - expected).abs() < 1e-12);
+                    if !running && x > 0.0 { starts += 1; }
+                    running = x > 0.0;
+                    t_prev = traj.temperature_c[t];
+                }
+                prop_assert_eq!(traj.starts, starts);
+                let total: f64 = traj.cost_eur.iter().sum();
+                prop_assert!((traj.total_cost_eur - total).abs() < 1e-9 * (1.0 + total.abs()));
+                prop_assert!(traj.comfort_kh >= 0.0);
+            }
+        }
+    }
+}

@@ -79,3 +79,75 @@ impl Controller for ConventionalControl {
         x
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::Observation;
+
+    fn obs<'a>(week: &'a Week, params: &'a BuildingParams, t_prev_c: f64) -> Observation<'a> {
+        Observation {
+            slot: 0,
+            t_prev_c,
+            running_prev: true,
+            starts_so_far: 0,
+            week,
+            params,
+        }
+    }
+
+    fn one_slot(q_heat_w: f64) -> Week {
+        Week::new(vec![30.0], vec![0.0], vec![q_heat_w], vec![0.0]).unwrap()
+    }
+
+    #[test]
+    fn proportional_term_brings_the_storage_back_to_22() {
+        let p = BuildingParams::default();
+        let week = one_slot(20_000.0);
+        let mut cc = ConventionalControl::default();
+        let x = cc.decide(&obs(&week, &p, 21.8));
+        assert!(x > 0.2 && x < 1.0);
+        assert!((p.next_temperature(21.8, x, 0.0, 20_000.0) - 22.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn below_the_lower_threshold_it_heats_at_full_power() {
+        let p = BuildingParams::default();
+        let week = one_slot(0.0);
+        let mut cc = ConventionalControl::default();
+        assert_eq!(cc.decide(&obs(&week, &p, 21.1)), 1.0);
+    }
+
+    #[test]
+    fn modulation_is_clipped_to_the_minimum_when_little_heat_is_needed() {
+        let p = BuildingParams::default();
+        let week = one_slot(1_000.0);
+        let mut cc = ConventionalControl::default();
+        assert_eq!(cc.decide(&obs(&week, &p, 22.0)), 0.2);
+    }
+
+    #[test]
+    fn hysteresis_switches_off_above_22_8_and_waits_for_21_2() {
+        let p = BuildingParams::default();
+        let week = one_slot(0.0);
+        let mut cc = ConventionalControl::default();
+        // 20 % at 0 °C with no demand adds ≈ 0.11 K: from 22.75 it would pass 22.8 → off.
+        assert_eq!(cc.decide(&obs(&week, &p, 22.75)), 0.0);
+        // Latched: stays off while cooling through 22 °C.
+        assert_eq!(cc.decide(&obs(&week, &p, 22.0)), 0.0);
+        assert_eq!(cc.decide(&obs(&week, &p, 21.3)), 0.0);
+        // At 21.2 °C the latch releases, below it heating is at 100 %.
+        assert_eq!(cc.decide(&obs(&week, &p, 21.19)), 1.0);
+        assert_eq!(cc.decide(&obs(&week, &p, 22.0)), 0.2);
+    }
+
+    #[test]
+    fn begin_week_resets_the_latch() {
+        let p = BuildingParams::default();
+        let week = one_slot(0.0);
+        let mut cc = ConventionalControl::default();
+        assert_eq!(cc.decide(&obs(&week, &p, 22.75)), 0.0);
+        cc.begin_week(&week, &p).unwrap();
+        assert_eq!(cc.decide(&obs(&week, &p, 22.0)), 0.2);
+    }
+}

@@ -4,6 +4,7 @@
 
 pub mod conventional;
 pub mod psc;
+pub mod schedule;
 
 use crate::building::BuildingParams;
 use crate::week::Week;
@@ -12,6 +13,7 @@ use thiserror::Error;
 
 pub use conventional::ConventionalControl;
 pub use psc::{Psc, price_factor, storage_factor};
+pub use schedule::Schedule;
 
 /// What a controller may observe before deciding slot `slot`.
 #[derive(Clone, Copy, Debug)]

@@ -56,3 +56,66 @@ impl Controller for Psc {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn week_with_prices(prices: Vec<f64>, slots: usize) -> Week {
+        Week::new(prices, vec![0.0; slots], vec![0.0; slots], vec![0.0; slots]).unwrap()
+    }
+
+    #[test]
+    fn price_factor_is_the_share_of_the_next_day_at_least_as_expensive() {
+        // 48-slot window: the current price is the cheapest → 1; the dearest → 1/48.
+        let mut prices: Vec<f64> = (0..96).map(|i| i as f64).collect();
+        let week = week_with_prices(prices.clone(), 96);
+        assert_eq!(price_factor(&week, 0), 1.0);
+        prices[10] = 1000.0;
+        let week = week_with_prices(prices, 96);
+        assert!((price_factor(&week, 10) - 1.0 / 48.0).abs() < 1e-12);
+        // Ties count as "at least": a flat price gives 1.
+        let flat = week_with_prices(vec![5.0; 60], 60);
+        assert_eq!(price_factor(&flat, 30), 1.0);
+    }
+
+    #[test]
+    fn price_window_is_cut_at_the_end_of_the_data() {
+        let week = week_with_prices(vec![3.0, 1.0, 2.0, 4.0], 4);
+        // At slot 2 the window is [2, 4]: both ≥ 2.
+        assert_eq!(price_factor(&week, 2), 1.0);
+        // At slot 3 the window is [4].
+        assert_eq!(price_factor(&week, 3), 1.0);
+        // At slot 0 the window is [3, 1, 2, 4]: 3 and 4 are ≥ 3.
+        assert_eq!(price_factor(&week, 0), 0.5);
+    }
+
+    #[test]
+    fn storage_factor_is_linear_and_unclipped() {
+        let p = BuildingParams::default();
+        assert_eq!(storage_factor(&p, 20.5), 1.0);
+        assert_eq!(storage_factor(&p, 23.5), 0.0);
+        assert!((storage_factor(&p, 22.0) - 0.5).abs() < 1e-12);
+        assert!(storage_factor(&p, 20.0) > 1.0);
+        assert!(storage_factor(&p, 24.0) < 0.0);
+    }
+
+    #[test]
+    fn modulation_rules_switch_off_and_lift_to_the_minimum() {
+        assert_eq!(psc_modulation(0.5, 0.19), 0.0); // m = 0.095 < 0.1 → off
+        assert_eq!(psc_modulation(0.5, 0.3), 0.2); // m = 0.15 → 20 %
+        assert!((psc_modulation(0.5, 0.8) - 0.4).abs() < 1e-12); // m = 0.4 unchanged
+    }
+
+    #[test]
+    fn guards_near_the_limits_overrule_the_product() {
+        assert_eq!(psc_modulation(0.96, 0.0), 0.2);
+        assert_eq!(psc_modulation(0.97, 0.5), 0.97 * 0.5);
+        assert_eq!(psc_modulation(0.98, 0.0), 0.4);
+        assert_eq!(psc_modulation(0.99, 0.9), 0.99 * 0.9);
+        assert_eq!(psc_modulation(1.0, 0.0), 1.0);
+        assert_eq!(psc_modulation(1.3, 0.0), 1.0);
+        assert_eq!(psc_modulation(0.039, 1.0), 0.0);
+        assert_eq!(psc_modulation(-0.2, 1.0), 0.0);
+    }
+}

@@ -1,1 +1,322 @@
-fn main() {}
+//! `psclab`: the PSC-ML Lab core on the command line, for batch work and benchmarks.
+
+mod output;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Parser, Subcommand};
+use psc_core::controller::Method;
+use psc_core::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig, ScenarioSet};
+use psc_core::{BuildingParams, Cluster, Week, simulate};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "psclab",
+    version,
+    about = "PSC-ML Lab: heat-pump demand response, natively"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Write one week of a scenario as the project's week CSV.
+    Scenario {
+        #[command(flatten)]
+        pick: WeekPick,
+        /// Output file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        data: DataArgs,
+    },
+    /// Run controllers on one week and print the results.
+    Run {
+        /// Comma-separated methods: conventional, psc, ….
+        #[arg(long = "method", alias = "methods", default_value = "conventional,psc", value_delimiter = ',', value_parser = parse_method)]
+        methods: Vec<Method>,
+        #[command(flatten)]
+        source: WeekSource,
+        /// Print a JSON object keyed by method, with the per-slot trajectory.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        data: DataArgs,
+    },
+    /// Every evaluation building × heating week of a cluster: one CSV row per (building, week, method).
+    Sweep {
+        /// Cluster(s): 25, 50, 80, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "50")]
+        cluster: Vec<u32>,
+        #[arg(long, default_value = "conventional,psc", value_delimiter = ',', value_parser = parse_method)]
+        methods: Vec<Method>,
+        /// CSV output file (default: standard output; the summary then goes to standard error).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        data: DataArgs,
+    },
+}
+
+#[derive(Args, Clone)]
+struct WeekPick {
+    /// Cluster by specific demand: 25, 50 or 80 kWh/(m²·a).
+    #[arg(long)]
+    cluster: u32,
+    /// 0 = training building, 1–20 = evaluation buildings.
+    #[arg(long, default_value_t = 0)]
+    building: usize,
+    /// Heating week in the paper's numbering: 1–12, 39–52.
+    #[arg(long)]
+    week: u32,
+}
+
+#[derive(Args)]
+struct WeekSource {
+    /// Cluster 25, 50 or 80 (with --building and --week).
+    #[arg(long, requires = "week")]
+    cluster: Option<u32>,
+    #[arg(long, default_value_t = 0)]
+    building: usize,
+    #[arg(long)]
+    week: Option<u32>,
+    /// A week CSV (the project's format, or the fixtures' `slot` variant).
+    #[arg(long, conflicts_with_all = ["cluster", "week"], required_unless_present = "cluster")]
+    csv: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct DataArgs {
+    /// Scenario configuration as JSON (prices, tariff, weather, seed, …); defaults otherwise.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Building and heat-pump parameters as JSON (fields not given keep the cluster's defaults).
+    #[arg(long)]
+    params: Option<PathBuf>,
+}
+
+fn parse_method(name: &str) -> Result<Method, String> {
+    Method::parse(name).ok_or_else(|| {
+        let known: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
+        format!(
+            "unknown method `{}`; known: {}",
+            name.trim(),
+            known.join(", ")
+        )
+    })
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Scenario { pick, out, data } => {
+            let set = scenarios(&data)?;
+            let cluster = Cluster::from_kwh_per_m2a(pick.cluster)?;
+            let week = set.week(cluster, pick.building, pick.week)?;
+            let start = week_start_iso(set.config().price_year.year(), pick.week);
+            output::write_text(
+                out.as_deref(),
+                &psc_core::import::week_to_csv(&week, Some(&start)),
+            )
+        }
+        Command::Run {
+            methods,
+            source,
+            json,
+            data,
+        } => {
+            let (week, cluster, label) = load_week(&source, &data)?;
+            let params = building_params(&data, cluster)?;
+            let mut results = Vec::new();
+            for method in methods {
+                results.push(run_method(method, &week, &params)?);
+            }
+            if json {
+                println!("{}", output::run_json(&results)?);
+            } else {
+                println!("{label}");
+                print!("{}", output::run_table(&results));
+            }
+            Ok(())
+        }
+        Command::Sweep {
+            cluster,
+            methods,
+            out,
+            data,
+        } => sweep(&cluster, &methods, out, &data),
+    }
+}
+
+/// One method's trajectory on a week, with the wall time it took (the core reads no clock).
+pub struct MethodRun {
+    pub trajectory: psc_core::Trajectory,
+    pub seconds: f64,
+}
+
+fn run_method(method: Method, week: &Week, params: &BuildingParams) -> Result<MethodRun> {
+    let mut controller = method.controller();
+    let started = Instant::now();
+    let trajectory = simulate(week, params, controller.as_mut())
+        .with_context(|| format!("method {}", method.name()))?;
+    Ok(MethodRun {
+        trajectory,
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn scenarios(data: &DataArgs) -> Result<ScenarioSet> {
+    let config: ScenarioConfig = match &data.scenario {
+        Some(path) => read_json(path)?,
+        None => ScenarioConfig::default(),
+    };
+    Ok(ScenarioSet::new(&config)?)
+}
+
+fn building_params(data: &DataArgs, cluster: Option<Cluster>) -> Result<BuildingParams> {
+    let defaults = BuildingParams::for_cluster(cluster.unwrap_or(Cluster::C50));
+    let params = match &data.params {
+        Some(path) => {
+            // Fields not in the file keep the cluster's defaults.
+            let mut value = serde_json::to_value(&defaults)?;
+            let given: serde_json::Value = read_json(path)?;
+            let (Some(base), Some(over)) = (value.as_object_mut(), given.as_object()) else {
+                bail!("{}: expected a JSON object of parameters", path.display());
+            };
+            for (key, v) in over {
+                if !base.contains_key(key) {
+                    bail!("{}: unknown parameter `{key}`", path.display());
+                }
+                base.insert(key.clone(), v.clone());
+            }
+            serde_json::from_value(value).with_context(|| format!("{}", path.display()))?
+        }
+        None => defaults,
+    };
+    params.validate()?;
+    Ok(params)
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Result<T> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: invalid JSON", path.display()))
+}
+
+fn load_week(source: &WeekSource, data: &DataArgs) -> Result<(Week, Option<Cluster>, String)> {
+    if let Some(path) = &source.csv {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let name = path.display().to_string();
+        let imported = psc_core::import::parse_week_csv(&text, &name, &Default::default())?;
+        return Ok((imported.week, None, format!("week from {name}")));
+    }
+    let (Some(c), Some(w)) = (source.cluster, source.week) else {
+        bail!("give --cluster, --building and --week, or --csv FILE");
+    };
+    let cluster = Cluster::from_kwh_per_m2a(c)?;
+    let week = scenarios(data)?.week(cluster, source.building, w)?;
+    let label = format!(
+        "cluster {c} kWh/(m²·a), building {}, week {w}",
+        source.building
+    );
+    Ok((week, Some(cluster), label))
+}
+
+/// Local start of a week of the scenario year (week 1 starts on 1 January).
+fn week_start_iso(year: i32, week: u32) -> String {
+    let (month, day) = psc_core::scenario::calendar::month_day(year, (week - 1) * 7);
+    format!("{year}-{month:02}-{day:02}T00:00")
+}
+
+fn sweep(
+    clusters: &[u32],
+    methods: &[Method],
+    out: Option<PathBuf>,
+    data: &DataArgs,
+) -> Result<()> {
+    let set = scenarios(data)?;
+    let mut rows = output::SweepRows::default();
+    for &c in clusters {
+        let cluster = Cluster::from_kwh_per_m2a(c)?;
+        let params = building_params(data, Some(cluster))?;
+        for building in 1..=EVALUATION_BUILDINGS {
+            for &week_number in &HEATING_WEEKS {
+                let week = set.week(cluster, building, week_number)?;
+                for &method in methods {
+                    let run = run_method(method, &week, &params)?;
+                    rows.push(cluster, building, week_number, method, &run);
+                }
+            }
+        }
+    }
+    let csv = rows.to_csv()?;
+    let summary = rows.summary_table();
+    match out {
+        Some(path) => {
+            output::write_text(Some(&path), &csv)?;
+            print!("{summary}");
+        }
+        None => {
+            print!("{csv}");
+            eprint!("{summary}");
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn week_starts_follow_the_calendar() {
+        assert_eq!(week_start_iso(2018, 1), "2018-01-01T00:00");
+        assert_eq!(week_start_iso(2018, 2), "2018-01-08T00:00");
+        assert_eq!(week_start_iso(2018, 9), "2018-02-26T00:00");
+        assert_eq!(week_start_iso(2018, 52), "2018-12-24T00:00");
+    }
+
+    #[test]
+    fn methods_parse_with_a_helpful_error() {
+        assert_eq!(parse_method(" psc").unwrap(), Method::Psc);
+        assert!(
+            parse_method("cc")
+                .unwrap_err()
+                .contains("known: conventional")
+        );
+        let args = [
+            "psclab",
+            "run",
+            "--method",
+            "conventional,psc",
+            "--cluster",
+            "50",
+            "--week",
+            "2",
+        ];
+        let Command::Run { methods, .. } = Cli::try_parse_from(args).unwrap().command else {
+            panic!("expected the run command");
+        };
+        assert_eq!(methods, vec![Method::Conventional, Method::Psc]);
+    }
+
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}

@@ -8,7 +8,10 @@
 
 pub mod building;
 pub mod controller;
+pub mod experiment;
 pub mod import;
+pub mod learning;
+pub mod milp;
 pub mod scenario;
 pub mod simulation;
 pub mod week;

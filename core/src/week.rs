@@ -24,7 +24,7 @@ pub struct Week {
     pub p_el_w: Vec<f64>,
 }
 
-#[derive(Debug, Error, PartialEq)]
+#[derive(Clone, Debug, Error, PartialEq)]
 pub enum WeekError {
     #[error("a week needs at least one slot")]
     Empty,

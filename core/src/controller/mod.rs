@@ -3,7 +3,9 @@
 //! ([`crate::simulation::simulate`]).
 
 pub mod conventional;
+pub mod optimal;
 pub mod psc;
+pub mod psc_ml;
 pub mod schedule;
 
 use crate::building::BuildingParams;
@@ -12,6 +14,7 @@ use std::collections::BTreeMap;
 use thiserror::Error;
 
 pub use conventional::ConventionalControl;
+pub use optimal::OptimalControl;
 pub use psc::{Psc, price_factor, storage_factor};
 pub use schedule::Schedule;
 
@@ -64,15 +67,17 @@ pub trait Controller {
 pub enum Method {
     Conventional,
     Psc,
+    Optimal,
 }
 
 impl Method {
-    pub const ALL: [Method; 2] = [Method::Conventional, Method::Psc];
+    pub const ALL: [Method; 3] = [Method::Conventional, Method::Psc, Method::Optimal];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Conventional => "conventional",
             Method::Psc => "psc",
+            Method::Optimal => "optimal",
         }
     }
 
@@ -85,6 +90,7 @@ impl Method {
         match self {
             Method::Conventional => Box::new(ConventionalControl::default()),
             Method::Psc => Box::new(Psc),
+            Method::Optimal => Box::new(OptimalControl::default()),
         }
     }
 }

@@ -1,1 +1,572 @@
-//! Scenario data from real sources, embedded in the build (filled in by the scenario work).
+//! Scenario data from real sources, embedded in the build so the app works offline.
+//!
+//! - Prices: SMARD day-ahead 2018 (default) or 2015, German bidding zone, as a residential tariff
+//!   ([`TariffKind`]); hourly prices hold for both half-hours.
+//! - Weather: DWD TRY 2015 region 3 (Hamburg), average or extreme-winter year, at 30 min.
+//! - Space heating: a 5R1C model ([`demand`]) of a TABULA multi-family variant at the scenario's
+//!   floor area, with solar gains through the windows and internal gains from an occupancy
+//!   schedule, calibrated per cluster to 25, 50 or 80 kWh/(m²·a).
+//! - Household electricity: BDEW H25 for the flats.
+//! - Buildings: per cluster building 0 (training) and 1–20 (evaluation), which differ by a temporal
+//!   shift of the demand series and a constant factor ([`BuildingVariant`]).
+//!
+//! Time: slot 0 starts on 1 January 00:00 CET of the price year; see [`calendar`] for DST and
+//! [`weather`] for the TRY hour convention. Week w (paper numbering) is slots (w−1)·336 .. w·336,
+//! so week 1 starts on 1 January whatever its weekday (a Monday in 2018, a Thursday in 2015).
+
+pub mod assets;
+pub mod calendar;
+pub mod demand;
+pub mod household;
+pub mod prices;
+pub mod weather;
+
+pub use assets::{AssetError, TabulaVariant, tabula_variants};
+pub use demand::FiveR1C;
+pub use prices::TariffKind;
+
+use crate::building::Cluster;
+use crate::week::{SLOTS_PER_DAY, SLOTS_PER_WEEK, Week, WeekError};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// The heating period of the paper: weeks 1–12 and 39–52.
+pub const HEATING_WEEKS: [u32; 26] = [
+    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52,
+];
+/// Evaluation buildings per cluster; building 0 is the training building.
+pub const EVALUATION_BUILDINGS: usize = 20;
+/// Slots of 30 min in the (non-leap) scenario year.
+pub const SLOTS_PER_YEAR: usize = 2 * assets::HOURS_PER_YEAR;
+/// Look-ahead prices after a week (PSC's 24-h window reads at most 47 past the last slot).
+pub const LOOK_AHEAD_SLOTS: usize = SLOTS_PER_DAY - 1;
+/// The default TABULA variant: DE.N.MFH.09 (built 1995–2001) has 12 flats on 835 m², the closest
+/// to the paper's 12 flats on 900 m², and its TABULA demand (81 kWh/(m²·a)) lies in the range of
+/// the clusters, so the calibration factors stay near 1 (about 0.3–1).
+pub const DEFAULT_TABULA_VARIANT: &str = "DE.N.MFH.09.Gen.ReEx.001.001";
+
+/// Year of the day-ahead prices; also the calendar (weekdays, holidays) of the scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "u32", into = "u32")]
+pub enum PriceYear {
+    Y2015,
+    Y2018,
+}
+
+impl PriceYear {
+    pub fn year(self) -> i32 {
+        match self {
+            PriceYear::Y2015 => 2015,
+            PriceYear::Y2018 => 2018,
+        }
+    }
+}
+
+impl TryFrom<u32> for PriceYear {
+    type Error = ScenarioError;
+    fn try_from(value: u32) -> Result<Self, Self::Error> {
+        match value {
+            2015 => Ok(PriceYear::Y2015),
+            2018 => Ok(PriceYear::Y2018),
+            other => Err(ScenarioError::BadConfig {
+                name: "price_year",
+                value: f64::from(other),
+                expected: "2015 or 2018",
+            }),
+        }
+    }
+}
+
+impl From<PriceYear> for u32 {
+    fn from(value: PriceYear) -> Self {
+        value.year() as u32
+    }
+}
+
+/// Which DWD test reference year.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WeatherYear {
+    /// TRY "Jahr": the average year.
+    Average,
+    /// TRY "Wint": a year with an extreme winter.
+    ExtremeWinter,
+}
+
+/// Every choice that makes a scenario. Serde-serialisable with defaults for missing fields.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ScenarioConfig {
+    pub price_year: PriceYear,
+    pub tariff: TariffKind,
+    /// Target annual mean of [`TariffKind::ScaledDayAhead`] in ct/kWh.
+    pub mean_price_ct_kwh: f64,
+    /// Fixed net surcharges of [`TariffKind::DayAheadPlusSurcharges`] in ct/kWh (grid fees,
+    /// levies, electricity tax, margin). The default 22.44 ct/kWh with 19 % VAT gives a 2018 mean
+    /// of 32.0 ct/kWh, comparable with the scaled tariff (2015: 30.5 ct/kWh).
+    pub surcharges_ct_kwh: f64,
+    /// Value-added tax as a fraction.
+    pub vat: f64,
+    pub weather: WeatherYear,
+    /// Seed of the evaluation buildings' shifts and factors.
+    pub seed: u64,
+    pub floor_area_m2: f64,
+    pub flats: u32,
+    pub household_kwh_per_flat: f64,
+    pub persons_per_flat: f64,
+    /// Sensible heat of a resident at home, W.
+    pub gain_per_person_w: f64,
+    /// Share of the household electricity that becomes internal heat.
+    pub appliance_gain_fraction: f64,
+    /// Heating set point of the 5R1C air node, °C (constant, no night setback).
+    pub heating_set_point_c: f64,
+    /// TABULA code of the building variant (one of [`tabula_variants`]).
+    pub tabula_variant: String,
+    /// Evaluation buildings shift the demand series by up to this many slots either way.
+    pub max_shift_slots: u32,
+    /// Evaluation buildings' annual demand lies within ± this of the cluster value, kWh/(m²·a).
+    pub building_spread_kwh_m2a: f64,
+}
+
+impl Default for ScenarioConfig {
+    fn default() -> Self {
+        Self {
+            price_year: PriceYear::Y2018,
+            tariff: TariffKind::ScaledDayAhead,
+            mean_price_ct_kwh: 32.0,
+            surcharges_ct_kwh: 22.44,
+            vat: 0.19,
+            weather: WeatherYear::Average,
+            seed: 2021,
+            floor_area_m2: 900.0,
+            flats: 12,
+            household_kwh_per_flat: 2500.0,
+            persons_per_flat: 2.0,
+            gain_per_person_w: 70.0,
+            appliance_gain_fraction: 0.7,
+            heating_set_point_c: 20.0,
+            tabula_variant: DEFAULT_TABULA_VARIANT.to_owned(),
+            max_shift_slots: 48,
+            building_spread_kwh_m2a: 5.0,
+        }
+    }
+}
+
+impl ScenarioConfig {
+    fn validate(&self) -> Result<(), ScenarioError> {
+        let checks: [(&'static str, f64, bool, &'static str); 10] = [
+            (
+                "mean_price_ct_kwh",
+                self.mean_price_ct_kwh,
+                self.mean_price_ct_kwh > 0.0,
+                "> 0 ct/kWh",
+            ),
+            (
+                "surcharges_ct_kwh",
+                self.surcharges_ct_kwh,
+                true,
+                "a finite number",
+            ),
+            ("vat", self.vat, (0.0..1.0).contains(&self.vat), "in [0, 1)"),
+            (
+                "floor_area_m2",
+                self.floor_area_m2,
+                self.floor_area_m2 > 0.0,
+                "> 0 m²",
+            ),
+            (
+                "household_kwh_per_flat",
+                self.household_kwh_per_flat,
+                self.household_kwh_per_flat >= 0.0,
+                ">= 0 kWh/a",
+            ),
+            (
+                "persons_per_flat",
+                self.persons_per_flat,
+                self.persons_per_flat >= 0.0,
+                ">= 0",
+            ),
+            (
+                "gain_per_person_w",
+                self.gain_per_person_w,
+                self.gain_per_person_w >= 0.0,
+                ">= 0 W",
+            ),
+            (
+                "appliance_gain_fraction",
+                self.appliance_gain_fraction,
+                (0.0..=1.0).contains(&self.appliance_gain_fraction),
+                "in [0, 1]",
+            ),
+            (
+                "heating_set_point_c",
+                self.heating_set_point_c,
+                (10.0..=30.0).contains(&self.heating_set_point_c),
+                "in [10, 30] °C",
+            ),
+            (
+                "building_spread_kwh_m2a",
+                self.building_spread_kwh_m2a,
+                (0.0..25.0).contains(&self.building_spread_kwh_m2a),
+                "in [0, 25) kWh/(m²·a)",
+            ),
+        ];
+        for (name, value, ok, expected) in checks {
+            if !value.is_finite() || !ok {
+                return Err(ScenarioError::BadConfig {
+                    name,
+                    value,
+                    expected,
+                });
+            }
+        }
+        if self.max_shift_slots as usize > SLOTS_PER_WEEK {
+            return Err(ScenarioError::BadConfig {
+                name: "max_shift_slots",
+                value: f64::from(self.max_shift_slots),
+                expected: "at most 336 (one week)",
+            });
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Error, PartialEq)]
+pub enum ScenarioError {
+    #[error("unknown week {0}: the heating weeks are 1–12 and 39–52")]
+    UnknownWeek(u32),
+    #[error(
+        "building {0} is out of range: 0 is the training building, 1–20 the evaluation buildings"
+    )]
+    BuildingOutOfRange(usize),
+    #[error("scenario parameter `{name}` = {value} is out of range: expected {expected}")]
+    BadConfig {
+        name: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+    #[error(
+        "unknown TABULA variant {0:?} (expected a DE multi-family code such as {DEFAULT_TABULA_VARIANT})"
+    )]
+    UnknownTabulaVariant(String),
+    #[error(transparent)]
+    Asset(#[from] AssetError),
+    #[error("price data: {0}")]
+    Prices(&'static str),
+    #[error("calibration to {target} kWh/(m²·a) failed: no heat-transfer factor reaches it")]
+    Calibration { target: u32 },
+    #[error(transparent)]
+    Week(#[from] WeekError),
+}
+
+/// How an evaluation building differs from the cluster's base demand series: shifted in time by
+/// `shift_slots` (positive = later, cyclic over the year) and multiplied by `factor`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BuildingVariant {
+    pub shift_slots: i32,
+    pub factor: f64,
+}
+
+/// Whole-year series at 30 min (17,520 slots from 1 January 00:00 CET) for the data view.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct YearSeries {
+    pub year: i32,
+    pub price_ct_kwh: Vec<f64>,
+    pub t_out_c: Vec<f64>,
+    pub q_heat_w: Vec<f64>,
+    pub p_el_w: Vec<f64>,
+}
+
+/// Per cluster: the calibrated base demand and the buildings made from it.
+#[derive(Clone, Debug)]
+struct ClusterData {
+    h_factor: f64,
+    q_base_w: Vec<f64>,
+    buildings: Vec<BuildingVariant>,
+}
+
+/// Every building and week of the three clusters for one [`ScenarioConfig`]. Holds the year series;
+/// weeks are cut from them on request.
+#[derive(Clone, Debug)]
+pub struct ScenarioSet {
+    config: ScenarioConfig,
+    model: FiveR1C,
+    price_ct_kwh: Vec<f64>,
+    t_out_c: Vec<f64>,
+    p_el_w: Vec<f64>,
+    clusters: [ClusterData; 3],
+}
+
+fn cluster_index(cluster: Cluster) -> usize {
+    match cluster {
+        Cluster::C25 => 0,
+        Cluster::C50 => 1,
+        Cluster::C80 => 2,
+    }
+}
+
+impl ScenarioSet {
+    /// Parses the embedded assets, builds the year series and calibrates the three clusters.
+    pub fn new(config: &ScenarioConfig) -> Result<Self, ScenarioError> {
+        config.validate()?;
+        let year = config.price_year.year();
+
+        let raw = assets::parse_prices(match config.price_year {
+            PriceYear::Y2015 => assets::SMARD_2015,
+            PriceYear::Y2018 => assets::SMARD_2018,
+        })?;
+        let day_ahead = prices::fill_missing(&raw).ok_or(ScenarioError::Prices("no values"))?;
+        let hourly_price = prices::tariff_ct_kwh(
+            &day_ahead,
+            config.tariff,
+            config.mean_price_ct_kwh,
+            config.surcharges_ct_kwh,
+            config.vat,
+        )
+        .ok_or(ScenarioError::Prices(
+            "the day-ahead mean is not positive, it cannot be scaled",
+        ))?;
+        let price_ct_kwh = weather::repeat_half_hourly(&hourly_price);
+
+        let w = assets::parse_weather(match config.weather {
+            WeatherYear::Average => assets::TRY_AVERAGE,
+            WeatherYear::ExtremeWinter => assets::TRY_EXTREME_WINTER,
+        })?;
+        let t_out_c = weather::interpolate_half_hourly(&w.t_air_c);
+
+        let table = assets::parse_h25(assets::H25)?;
+        let flats = f64::from(config.flats);
+        let p_el_w =
+            household::household_power_w(&table, year, flats * config.household_kwh_per_flat);
+
+        let variants = tabula_variants()?;
+        let variant = variants
+            .iter()
+            .find(|v| v.code == config.tabula_variant)
+            .ok_or_else(|| ScenarioError::UnknownTabulaVariant(config.tabula_variant.clone()))?;
+        let model = FiveR1C::from_tabula(variant, config.floor_area_m2, config.heating_set_point_c);
+
+        let irradiance = weather::window_irradiance(&w.direct_w_m2, &w.diffuse_w_m2);
+        let solar_hourly: Vec<f64> = (0..assets::HOURS_PER_YEAR)
+            .map(|k| model.solar_gain_w(std::array::from_fn(|o| irradiance[o][k])))
+            .collect();
+        let solar_w = weather::repeat_half_hourly(&solar_hourly);
+        let internal_w = household::internal_gains_w(
+            year,
+            flats * config.persons_per_flat,
+            config.gain_per_person_w,
+            config.appliance_gain_fraction,
+            &p_el_w,
+        );
+
+        let mut clusters = Vec::with_capacity(3);
+        for cluster in Cluster::ALL {
+            let target = cluster.kwh_per_m2a();
+            let (h_factor, q_base_w) =
+                demand::calibrate(&model, f64::from(target), &t_out_c, &solar_w, &internal_w)
+                    .ok_or(ScenarioError::Calibration { target })?;
+            let buildings = Self::draw_buildings(config, cluster);
+            clusters.push(ClusterData {
+                h_factor,
+                q_base_w,
+                buildings,
+            });
+        }
+        let clusters: [ClusterData; 3] = clusters
+            .try_into()
+            .map_err(|_| ScenarioError::Prices("internal: cluster count"))?;
+
+        Ok(Self {
+            config: config.clone(),
+            model,
+            price_ct_kwh,
+            t_out_c,
+            p_el_w,
+            clusters,
+        })
+    }
+
+    /// Building 0 is the base series; buildings 1–20 get a uniform shift in
+    /// [−max_shift_slots, +max_shift_slots] and an annual demand uniform in cluster value ±
+    /// spread, from ChaCha8 seeded with the config's seed on the cluster's own stream.
+    fn draw_buildings(config: &ScenarioConfig, cluster: Cluster) -> Vec<BuildingVariant> {
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        rng.set_stream(u64::from(cluster.kwh_per_m2a()));
+        let target = f64::from(cluster.kwh_per_m2a());
+        let max_shift = config.max_shift_slots as i32;
+        let spread = config.building_spread_kwh_m2a;
+        let mut out = vec![BuildingVariant {
+            shift_slots: 0,
+            factor: 1.0,
+        }];
+        for _ in 0..EVALUATION_BUILDINGS {
+            let shift_slots = rng.random_range(-max_shift..=max_shift);
+            let delta = if spread > 0.0 {
+                rng.random_range(-spread..spread)
+            } else {
+                0.0
+            };
+            out.push(BuildingVariant {
+                shift_slots,
+                factor: (target + delta) / target,
+            });
+        }
+        out
+    }
+
+    pub fn config(&self) -> &ScenarioConfig {
+        &self.config
+    }
+
+    /// The 5R1C parameters before calibration (at the scenario's floor area).
+    pub fn thermal_model(&self) -> &FiveR1C {
+        &self.model
+    }
+
+    /// The factor on the heat-transfer coefficients (H_tr_w, H_tr_op, H_ve) of the TABULA variant
+    /// that makes the cluster's annual demand.
+    pub fn calibration_factor(&self, cluster: Cluster) -> f64 {
+        self.clusters[cluster_index(cluster)].h_factor
+    }
+
+    pub fn building_variant(
+        &self,
+        cluster: Cluster,
+        building: usize,
+    ) -> Result<BuildingVariant, ScenarioError> {
+        self.clusters[cluster_index(cluster)]
+            .buildings
+            .get(building)
+            .copied()
+            .ok_or(ScenarioError::BuildingOutOfRange(building))
+    }
+
+    /// Demand of a building at slot `slot` of the year.
+    fn q_at(&self, data: &ClusterData, variant: BuildingVariant, slot: usize) -> f64 {
+        let n = data.q_base_w.len() as i64;
+        let src = (slot as i64 - i64::from(variant.shift_slots)).rem_euclid(n) as usize;
+        data.q_base_w[src] * variant.factor
+    }
+
+    /// A heating week (paper numbering) of a building of a cluster: 336 slots, prices followed by up to
+    /// 47 look-ahead prices (the next 24 h after the week, cut at the end of the year).
+    pub fn week(
+        &self,
+        cluster: Cluster,
+        building: usize,
+        week: u32,
+    ) -> Result<Week, ScenarioError> {
+        if !HEATING_WEEKS.contains(&week) {
+            return Err(ScenarioError::UnknownWeek(week));
+        }
+        self.week_of_year(cluster, building, week)
+    }
+
+    /// Like [`Self::week`] but for any week 1–52 of the year (outside the heating period too).
+    pub fn week_of_year(
+        &self,
+        cluster: Cluster,
+        building: usize,
+        week: u32,
+    ) -> Result<Week, ScenarioError> {
+        if !(1..=52).contains(&week) {
+            return Err(ScenarioError::UnknownWeek(week));
+        }
+        let variant = self.building_variant(cluster, building)?;
+        let data = &self.clusters[cluster_index(cluster)];
+        let start = (week as usize - 1) * SLOTS_PER_WEEK;
+        let end = start + SLOTS_PER_WEEK;
+        let price_end = (end + LOOK_AHEAD_SLOTS).min(self.price_ct_kwh.len());
+        let week = Week::new(
+            self.price_ct_kwh[start..price_end].to_vec(),
+            self.t_out_c[start..end].to_vec(),
+            (start..end).map(|s| self.q_at(data, variant, s)).collect(),
+            self.p_el_w[start..end].to_vec(),
+        )?;
+        Ok(week)
+    }
+
+    /// Whole-year series at 30 min for the Data page (prices, t_out, q_heat, p_el) of a building.
+    pub fn year(&self, cluster: Cluster, building: usize) -> Result<YearSeries, ScenarioError> {
+        let variant = self.building_variant(cluster, building)?;
+        let data = &self.clusters[cluster_index(cluster)];
+        Ok(YearSeries {
+            year: self.config.price_year.year(),
+            price_ct_kwh: self.price_ct_kwh.clone(),
+            t_out_c: self.t_out_c.clone(),
+            q_heat_w: (0..SLOTS_PER_YEAR)
+                .map(|s| self.q_at(data, variant, s))
+                .collect(),
+            p_el_w: self.p_el_w.clone(),
+        })
+    }
+
+    /// Annual space-heating demand of a building in kWh/(m²·a).
+    pub fn annual_heat_kwh_per_m2(
+        &self,
+        cluster: Cluster,
+        building: usize,
+    ) -> Result<f64, ScenarioError> {
+        let variant = self.building_variant(cluster, building)?;
+        let data = &self.clusters[cluster_index(cluster)];
+        // A cyclic shift keeps the sum, so the factor alone sets the building's annual demand.
+        Ok(variant.factor
+            * demand::annual_kwh_per_m2(
+                &data.q_base_w,
+                self.config.floor_area_m2,
+                self.model.slot_seconds,
+            ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn config_round_trips_through_json() {
+        let c = ScenarioConfig::default();
+        let json = serde_json::to_string(&c).unwrap();
+        assert!(json.contains("\"price_year\":2018"));
+        let back: ScenarioConfig = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, c);
+        let partial: ScenarioConfig =
+            serde_json::from_str(r#"{"price_year": 2015, "weather": "extreme_winter"}"#).unwrap();
+        assert_eq!(partial.price_year, PriceYear::Y2015);
+        assert_eq!(partial.floor_area_m2, 900.0);
+        assert!(serde_json::from_str::<ScenarioConfig>(r#"{"price_year": 2016}"#).is_err());
+    }
+
+    #[test]
+    fn bad_config_values_are_rejected() {
+        for c in [
+            ScenarioConfig {
+                floor_area_m2: 0.0,
+                ..Default::default()
+            },
+            ScenarioConfig {
+                vat: f64::NAN,
+                ..Default::default()
+            },
+            ScenarioConfig {
+                max_shift_slots: 1000,
+                ..Default::default()
+            },
+        ] {
+            assert!(matches!(
+                ScenarioSet::new(&c),
+                Err(ScenarioError::BadConfig { .. })
+            ));
+        }
+        let c = ScenarioConfig {
+            tabula_variant: "DE.N.SFH.99".into(),
+            ..Default::default()
+        };
+        assert!(matches!(
+            ScenarioSet::new(&c),
+            Err(ScenarioError::UnknownTabulaVariant(_))
+        ));
+    }
+}

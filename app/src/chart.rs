@@ -1,0 +1,321 @@
+//! The week's figure: price, outside temperature, storage temperature with the comfort band and the
+//! modulation of each method, one canvas per panel, drawn with plotters-canvas.
+
+use leptos::html;
+use leptos::prelude::*;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+
+use crate::data::{WeekRun, method_label};
+
+/// Line colours of the methods, in the order of `Method::ALL` (colour-blind-safe Okabe–Ito set).
+pub const METHOD_COLORS: [RGBColor; 6] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+];
+const INPUT_COLOR: RGBColor = RGBColor(60, 60, 60);
+const BAND_COLOR: RGBColor = RGBColor(0, 128, 0);
+
+/// The colour of the `index`-th method.
+pub fn method_color(index: usize) -> RGBColor {
+    METHOD_COLORS[index % METHOD_COLORS.len()]
+}
+
+/// `#rrggbb` of a colour, for the legend swatches in HTML.
+pub fn css_color(c: RGBColor) -> String {
+    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+}
+
+/// One line of a panel, one value per slot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    pub name: String,
+    pub color: RGBColor,
+    pub values: Vec<f64>,
+    /// Values hold for the whole slot (prices, modulation): drawn as steps.
+    pub steps: bool,
+}
+
+/// One canvas of the figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    pub id: &'static str,
+    pub title: String,
+    pub unit: &'static str,
+    pub series: Vec<Series>,
+    /// A shaded horizontal band (the comfort band).
+    pub band: Option<(f64, f64)>,
+    /// Fixed y range; otherwise from the data with a margin.
+    pub y_range: Option<(f64, f64)>,
+}
+
+impl Panel {
+    /// The y range to draw: fixed, or the data (and band) padded by 5 %.
+    pub fn y_bounds(&self) -> (f64, f64) {
+        if let Some(r) = self.y_range {
+            return r;
+        }
+        let values = self.series.iter().flat_map(|s| s.values.iter().copied());
+        let band = self.band.into_iter().flat_map(|(a, b)| [a, b]);
+        let (lo, hi) = values
+            .chain(band)
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        if !lo.is_finite() {
+            return (0.0, 1.0);
+        }
+        let pad = ((hi - lo) * 0.05).max(0.1);
+        (lo - pad, hi + pad)
+    }
+}
+
+/// The four panels of a run. Inputs are drawn for the simulated slots only (not PSC's look-ahead).
+pub fn panels(run: &WeekRun) -> Vec<Panel> {
+    let n = run.week.slots();
+    let input = |name: &str, values: &[f64], steps: bool| Series {
+        name: name.to_string(),
+        color: INPUT_COLOR,
+        values: values[..n].to_vec(),
+        steps,
+    };
+    let per_method = |f: &dyn Fn(&psc_core::Trajectory) -> Vec<f64>, steps: bool| {
+        run.trajectories
+            .iter()
+            .enumerate()
+            .map(|(i, t)| Series {
+                name: method_label(&t.method),
+                color: method_color(i),
+                values: f(t),
+                steps,
+            })
+            .collect::<Vec<_>>()
+    };
+    vec![
+        Panel {
+            id: "chart-price",
+            title: "Electricity price".into(),
+            unit: "ct/kWh",
+            series: vec![input("price", &run.week.price_ct_kwh, true)],
+            band: None,
+            y_range: None,
+        },
+        Panel {
+            id: "chart-outside",
+            title: "Outside temperature".into(),
+            unit: "°C",
+            series: vec![input("outside", &run.week.t_out_c, false)],
+            band: None,
+            y_range: None,
+        },
+        Panel {
+            id: "chart-storage",
+            title: format!(
+                "Storage temperature (comfort band {}–{} °C)",
+                run.params.t_min_c, run.params.t_max_c
+            ),
+            unit: "°C",
+            series: per_method(&|t| t.temperature_c.clone(), false),
+            band: Some((run.params.t_min_c, run.params.t_max_c)),
+            y_range: None,
+        },
+        Panel {
+            id: "chart-modulation",
+            title: "Modulation of the heat pump".into(),
+            unit: "%",
+            series: per_method(&|t| t.modulation.iter().map(|x| 100.0 * x).collect(), true),
+            band: None,
+            y_range: Some((0.0, 105.0)),
+        },
+    ]
+}
+
+/// Points of a series on an x axis in days; steps hold each value for its whole slot.
+fn points(values: &[f64], steps: bool) -> Vec<(f64, f64)> {
+    let x = |t: usize| t as f64 / 48.0;
+    if steps {
+        values
+            .iter()
+            .enumerate()
+            .flat_map(|(t, &v)| [(x(t), v), (x(t + 1), v)])
+            .collect()
+    } else {
+        // Temperatures are end-of-slot values.
+        values
+            .iter()
+            .enumerate()
+            .map(|(t, &v)| (x(t + 1), v))
+            .collect()
+    }
+}
+
+/// Draws `panel` onto the canvas, replacing what was there.
+pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", panel.id);
+    let backend = CanvasBackend::with_canvas_object(canvas)
+        .ok_or_else(|| format!("{}: no 2D context", panel.id))?;
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let days = panel
+        .series
+        .iter()
+        .map(|s| s.values.len())
+        .max()
+        .unwrap_or(0) as f64
+        / 48.0;
+    let (y0, y1) = panel.y_bounds();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&panel.title, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(52)
+        .build_cartesian_2d(0.0..days.max(1.0), y0..y1)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("day of the week")
+        .y_desc(panel.unit)
+        .x_labels(8)
+        .x_label_formatter(&|d| format!("{d:.0}"))
+        .y_labels(6)
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| err(&e))?;
+    if let Some((lo, hi)) = panel.band {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(0.0, lo), (days, hi)],
+                BAND_COLOR.mix(0.12).filled(),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    let labelled = panel.series.len() > 1;
+    for s in &panel.series {
+        let color = s.color;
+        let drawn = chart
+            .draw_series(LineSeries::new(
+                points(&s.values, s.steps),
+                color.stroke_width(2),
+            ))
+            .map_err(|e| err(&e))?;
+        if labelled {
+            drawn.label(s.name.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+        }
+    }
+    if labelled {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// One panel's canvas; redraws whenever the panel changes.
+#[component]
+pub fn PanelCanvas(panel: Signal<Option<Panel>>, id: &'static str, label: String) -> impl IntoView {
+    let canvas_ref = NodeRef::<html::Canvas>::new();
+    let (error, set_error) = signal(None::<String>);
+    Effect::new(move |_| {
+        let (Some(canvas), Some(p)) = (canvas_ref.get(), panel.get()) else {
+            return;
+        };
+        set_error.set(draw(canvas, &p).err());
+    });
+    view! {
+        <figure class="panel">
+            <canvas id=id node_ref=canvas_ref width="960" height="220" role="img" aria-label=label.clone()>
+                {label.clone()}
+            </canvas>
+            <Show when=move || error.get().is_some()>
+                <p class="error" role="alert">{move || error.get()}</p>
+            </Show>
+        </figure>
+    }
+}
+
+/// The whole figure of a run.
+#[component]
+pub fn WeekChart(run: Signal<Option<std::sync::Arc<WeekRun>>>) -> impl IntoView {
+    let all = Memo::new(move |_| run.get().map(|r| panels(&r)));
+    let descriptions = [
+        (
+            "chart-price",
+            "Electricity price of the week in ct/kWh".to_string(),
+        ),
+        (
+            "chart-outside",
+            "Outside temperature of the week in °C".to_string(),
+        ),
+        (
+            "chart-storage",
+            "Storage temperature of each method with the comfort band".to_string(),
+        ),
+        (
+            "chart-modulation",
+            "Modulation of the heat pump of each method in percent".to_string(),
+        ),
+    ];
+    descriptions
+        .into_iter()
+        .enumerate()
+        .map(|(i, (id, label))| {
+            let panel = Signal::derive(move || all.get().and_then(|p| p.get(i).cloned()));
+            view! { <PanelCanvas panel id label/> }
+        })
+        .collect_view()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::run_week;
+    use crate::settings::Settings;
+
+    #[test]
+    fn panels_cover_inputs_and_every_method() {
+        let run = run_week(&Settings::default()).unwrap();
+        let p = panels(&run);
+        assert_eq!(
+            p.iter().map(|p| p.id).collect::<Vec<_>>(),
+            [
+                "chart-price",
+                "chart-outside",
+                "chart-storage",
+                "chart-modulation"
+            ]
+        );
+        assert_eq!(p[0].series[0].values.len(), run.week.slots());
+        assert_eq!(p[2].series.len(), run.trajectories.len());
+        assert_eq!(p[3].series.len(), run.trajectories.len());
+        let (lo, hi) = p[2].y_bounds();
+        assert!(lo < run.params.t_min_c && hi > run.params.t_max_c);
+    }
+
+    #[test]
+    fn step_points_hold_each_slot() {
+        assert_eq!(
+            points(&[1.0, 2.0], true),
+            vec![
+                (0.0, 1.0),
+                (1.0 / 48.0, 1.0),
+                (1.0 / 48.0, 2.0),
+                (2.0 / 48.0, 2.0)
+            ]
+        );
+        assert_eq!(points(&[5.0], false), vec![(1.0 / 48.0, 5.0)]);
+    }
+}

@@ -1,0 +1,73 @@
+//! The form that chooses cluster, building and week and starts the run.
+
+use leptos::prelude::*;
+use psc_core::Cluster;
+
+use crate::data;
+use crate::settings::{Settings, building_label};
+
+/// Selects for the scenario and a run button; `on_run` fires on submit (button or Enter).
+#[component]
+pub fn Controls(
+    settings: RwSignal<Settings>,
+    on_run: Callback<()>,
+    /// A run is in progress: the button waits.
+    busy: Signal<bool>,
+) -> impl IntoView {
+    let cluster_options = Cluster::ALL
+        .into_iter()
+        .map(|c| {
+            view! {
+                <option value=c.to_string() prop:selected=move || settings.get().cluster == c>
+                    {format!("{c} kWh/(m²·a), {} kW heat pump", c.heat_pump_w() / 1000.0)}
+                </option>
+            }
+        })
+        .collect_view();
+    let building_options = (0..=data::evaluation_buildings())
+        .map(|b| {
+            view! {
+                <option value=b.to_string() prop:selected=move || settings.get().building == b>
+                    {if b == 0 { "0 (training building)".to_string() } else { building_label(b) }}
+                </option>
+            }
+        })
+        .collect_view();
+    let week_options = data::heating_weeks()
+        .iter()
+        .map(|&w| {
+            view! {
+                <option value=w.to_string() prop:selected=move || settings.get().week == w>
+                    {format!("week {w}")}
+                </option>
+            }
+        })
+        .collect_view();
+    view! {
+        <form class="controls" aria-label="Scenario" on:submit=move |ev| {
+            ev.prevent_default();
+            on_run.run(());
+        }>
+            <label for="cluster">"Cluster"</label>
+            <select id="cluster" name="cluster" on:change=move |ev| {
+                let value = event_target_value(&ev);
+                if let Some(c) = value.parse().ok().and_then(|v| Cluster::from_kwh_per_m2a(v).ok()) {
+                    settings.update(|s| s.cluster = c);
+                }
+            }>{cluster_options}</select>
+            <label for="building">"Building"</label>
+            <select id="building" name="building" on:change=move |ev| {
+                if let Ok(b) = event_target_value(&ev).parse() {
+                    settings.update(|s| s.building = b);
+                }
+            }>{building_options}</select>
+            <label for="week">"Heating week"</label>
+            <select id="week" name="week" on:change=move |ev| {
+                if let Ok(w) = event_target_value(&ev).parse() {
+                    settings.update(|s| s.week = w);
+                }
+            }>{week_options}</select>
+            <button id="run" type="submit" prop:disabled=move || busy.get()>"Run week"</button>
+        </form>
+    }
+}

@@ -1,0 +1,284 @@
+//! Optimal control (method.md §4): perfect foresight, the week MILP solved exactly in
+//! `begin_week`, the schedule replayed through the common simulator. Weeks whose demand exceeds the
+//! heat pump's capacity have no schedule within the comfort band; by default they are re-solved with
+//! penalised degree-hours below T_min and reported in the diagnostics.
+
+use super::{ControlError, Controller, Observation};
+use crate::building::BuildingParams;
+use crate::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
+use crate::milp::{self, Control, Settings, Status, week_dp};
+use crate::week::Week;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// What to do about the comfort band.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ComfortMode {
+    /// T_min is a hard bound; an infeasible week is an error.
+    Hard,
+    /// Hard bound, but an infeasible week is re-solved with the soft variant (reported).
+    #[default]
+    SoftIfInfeasible,
+    /// Always the soft variant.
+    Soft,
+}
+
+/// Which exact algorithm solves the week.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum OptimalSolver {
+    /// The structured dynamic program with piecewise-linear value functions (fast, exact).
+    #[default]
+    DynamicProgram,
+    /// The generic branch-and-bound on the MILP, started from the dynamic program's schedule.
+    BranchAndBound,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct OptimalSettings {
+    /// T_end ≥ T_start (method.md §1: off by default, as in the paper's code).
+    pub end_condition: bool,
+    pub comfort: ComfortMode,
+    /// Penalty of the soft variant, € per K·h below T_min.
+    pub soft_comfort_eur_per_kh: f64,
+    pub solver: OptimalSolver,
+    /// Gap and node limit of the branch-and-bound path.
+    pub milp: Settings,
+}
+
+impl Default for OptimalSettings {
+    fn default() -> Self {
+        Self {
+            end_condition: false,
+            comfort: ComfortMode::default(),
+            soft_comfort_eur_per_kh: 100.0,
+            solver: OptimalSolver::default(),
+            milp: Settings {
+                node_limit: 100_000,
+                ..Settings::default()
+            },
+        }
+    }
+}
+
+/// The outcome of the last solve, also reported by [`Controller::diagnostics`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct OptimalReport {
+    /// Total cost of the week by the model (heat pump + household + comfort penalty), €.
+    pub objective_eur: f64,
+    pub bound_eur: f64,
+    pub gap: f64,
+    pub nodes: u64,
+    pub status: Option<Status>,
+    /// The week had no schedule within the comfort band.
+    pub hard_infeasible: bool,
+    /// The soft-comfort variant was solved.
+    pub soft: bool,
+    pub penalty_eur: f64,
+    pub max_pieces: usize,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct OptimalControl {
+    pub settings: OptimalSettings,
+    schedule: Vec<f64>,
+    pub report: OptimalReport,
+}
+
+impl OptimalControl {
+    pub fn new(settings: OptimalSettings) -> Self {
+        Self {
+            settings,
+            ..Self::default()
+        }
+    }
+
+    /// The planned modulation of the last week.
+    pub fn schedule(&self) -> &[f64] {
+        &self.schedule
+    }
+
+    fn options(&self, soft: bool) -> WeekOptions {
+        WeekOptions {
+            end_condition: self.settings.end_condition,
+            soft_comfort_eur_per_kh: soft.then_some(self.settings.soft_comfort_eur_per_kh),
+            ..WeekOptions::default()
+        }
+    }
+
+    /// Solves one posing of the week; `None` when it is infeasible.
+    fn solve(&mut self, coef: &WeekCoefficients, soft: bool) -> Result<bool, ControlError> {
+        let options = self.options(soft);
+        let dp = week_dp::solve(coef, &options);
+        self.report.max_pieces = dp.max_pieces;
+        if dp.status == Status::Infeasible {
+            return Ok(false);
+        }
+        match self.settings.solver {
+            OptimalSolver::DynamicProgram => {
+                self.report.objective_eur = dp.objective;
+                self.report.bound_eur = dp.bound;
+                self.report.gap = dp.gap;
+                self.report.nodes = 0;
+                self.report.status = Some(dp.status);
+                self.report.penalty_eur = dp.penalty_eur;
+                self.schedule = dp.schedule;
+            }
+            OptimalSolver::BranchAndBound => {
+                let wm = WeekModel::from_coefficients(coef.clone(), &options);
+                let start = wm.point(&dp.schedule);
+                let res =
+                    milp::solve_with(&wm.model, &self.settings.milp, Some(&start), &mut |_| {
+                        Control::Continue
+                    })
+                    .map_err(|e| ControlError::Other(e.to_string()))?;
+                let Some(x) = res.x.as_deref() else {
+                    return Ok(false);
+                };
+                self.schedule = wm.schedule(x);
+                self.report.objective_eur = res.objective.unwrap_or(f64::INFINITY);
+                self.report.bound_eur = res.bound;
+                self.report.gap = res.gap;
+                self.report.nodes = res.nodes;
+                self.report.status = Some(res.status);
+                self.report.penalty_eur = wm
+                    .under
+                    .iter()
+                    .map(|u| x[u.0] * wm.model.vars[u.0].obj)
+                    .sum();
+            }
+        }
+        Ok(true)
+    }
+}
+
+impl Controller for OptimalControl {
+    fn name(&self) -> &str {
+        "optimal"
+    }
+
+    fn begin_week(&mut self, week: &Week, params: &BuildingParams) -> Result<(), ControlError> {
+        self.report = OptimalReport::default();
+        self.schedule.clear();
+        let coef = WeekCoefficients::new(week, params);
+        let first_soft = self.settings.comfort == ComfortMode::Soft;
+        self.report.soft = first_soft;
+        if self.solve(&coef, first_soft)? {
+            return Ok(());
+        }
+        if !first_soft {
+            self.report.hard_infeasible = true;
+        }
+        if self.settings.comfort == ComfortMode::SoftIfInfeasible {
+            self.report.soft = true;
+            if self.solve(&coef, true)? {
+                return Ok(());
+            }
+        }
+        self.report.status = Some(Status::Infeasible);
+        Err(ControlError::Infeasible(
+            "the heating demand exceeds what the heat pump can deliver within the comfort band \
+             and the start budget"
+                .into(),
+        ))
+    }
+
+    fn decide(&mut self, obs: &Observation<'_>) -> f64 {
+        self.schedule.get(obs.slot).copied().unwrap_or(0.0)
+    }
+
+    fn diagnostics(&self) -> BTreeMap<String, f64> {
+        let r = &self.report;
+        BTreeMap::from([
+            ("objective_eur".to_string(), r.objective_eur),
+            ("bound_eur".to_string(), r.bound_eur),
+            ("gap".to_string(), r.gap),
+            ("nodes".to_string(), r.nodes as f64),
+            (
+                "status".to_string(),
+                r.status.map_or(Status::Limit.code(), Status::code),
+            ),
+            (
+                "hard_infeasible".to_string(),
+                f64::from(u8::from(r.hard_infeasible)),
+            ),
+            ("soft_comfort".to_string(), f64::from(u8::from(r.soft))),
+            ("comfort_penalty_eur".to_string(), r.penalty_eur),
+            ("value_function_pieces".to_string(), r.max_pieces as f64),
+        ])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulation::simulate;
+
+    fn small_week(n: usize, demand_w: f64) -> Week {
+        let price: Vec<f64> = (0..n)
+            .map(|t| 20.0 + 10.0 * ((t as f64) * 0.7).sin())
+            .collect();
+        Week::new(price, vec![2.0; n], vec![demand_w; n], vec![500.0; n]).unwrap()
+    }
+
+    #[test]
+    fn replays_the_optimal_schedule_in_the_simulator() {
+        let week = small_week(48, 8000.0);
+        let params = BuildingParams::default();
+        let mut c = OptimalControl::default();
+        let traj = simulate(&week, &params, &mut c).unwrap();
+        let d = &traj.diagnostics;
+        assert_eq!(d["status"], 0.0);
+        assert!(d["gap"] < 1e-9);
+        assert!((traj.total_cost_eur - d["objective_eur"]).abs() < 1e-9);
+        assert!(traj.comfort_kh < 1e-9);
+        assert!(traj.starts <= params.max_starts);
+        // No cheaper schedule than the bound exists; the replayed one attains it.
+        assert!(traj.total_cost_eur >= d["bound_eur"] - 1e-9);
+    }
+
+    #[test]
+    fn the_branch_and_bound_path_agrees_with_the_dynamic_program() {
+        let week = small_week(16, 9000.0);
+        let params = BuildingParams {
+            max_starts: 2,
+            ..BuildingParams::default()
+        };
+        let mut dp = OptimalControl::default();
+        let a = simulate(&week, &params, &mut dp).unwrap();
+        let mut bb = OptimalControl::new(OptimalSettings {
+            solver: OptimalSolver::BranchAndBound,
+            ..OptimalSettings::default()
+        });
+        let b = simulate(&week, &params, &mut bb).unwrap();
+        assert!((a.total_cost_eur - b.total_cost_eur).abs() < 1e-6);
+        assert_eq!(b.diagnostics["status"], 0.0);
+    }
+
+    #[test]
+    fn infeasible_weeks_fall_back_to_soft_comfort_or_report() {
+        // 100 kW of demand is far beyond 12 kW electric × COP 4.8.
+        let week = small_week(24, 100_000.0);
+        let params = BuildingParams::default();
+        let mut hard = OptimalControl::new(OptimalSettings {
+            comfort: ComfortMode::Hard,
+            ..OptimalSettings::default()
+        });
+        assert!(matches!(
+            simulate(&week, &params, &mut hard),
+            Err(crate::simulation::SimError::Control {
+                source: ControlError::Infeasible(_),
+                ..
+            })
+        ));
+        let mut soft = OptimalControl::default();
+        let traj = simulate(&week, &params, &mut soft).unwrap();
+        assert_eq!(traj.diagnostics["hard_infeasible"], 1.0);
+        assert_eq!(traj.diagnostics["soft_comfort"], 1.0);
+        assert!(traj.comfort_kh > 0.0);
+        // With the penalty far above the price, the heat pump runs flat out from the start.
+        assert!(traj.modulation.iter().all(|&x| (x - 1.0).abs() < 1e-9));
+    }
+}

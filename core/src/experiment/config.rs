@@ -1,0 +1,276 @@
+//! The experiment's serde configuration (method.md §6) and its validation.
+
+use super::ExperimentError;
+use crate::building::Cluster;
+use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig};
+use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig};
+use serde::{Deserialize, Serialize};
+
+/// A method evaluated in an experiment; the names are the `method` column of `records.csv`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ExperimentMethod {
+    Optimal,
+    Conventional,
+    Psc,
+    PscAnn,
+    PscRf,
+    PscGbdt,
+}
+
+impl ExperimentMethod {
+    pub const ALL: [ExperimentMethod; 6] = [
+        ExperimentMethod::Optimal,
+        ExperimentMethod::Conventional,
+        ExperimentMethod::Psc,
+        ExperimentMethod::PscAnn,
+        ExperimentMethod::PscRf,
+        ExperimentMethod::PscGbdt,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ExperimentMethod::Optimal => "optimal",
+            ExperimentMethod::Conventional => "conventional",
+            ExperimentMethod::Psc => "psc",
+            ExperimentMethod::PscAnn => "psc-ann",
+            ExperimentMethod::PscRf => "psc-rf",
+            ExperimentMethod::PscGbdt => "psc-gbdt",
+        }
+    }
+
+    pub fn parse(text: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == text.trim())
+    }
+
+    /// PSC-ML methods need a trained model; the others run as they are.
+    pub fn is_learned(self) -> bool {
+        matches!(
+            self,
+            ExperimentMethod::PscAnn | ExperimentMethod::PscRf | ExperimentMethod::PscGbdt
+        )
+    }
+}
+
+impl std::fmt::Display for ExperimentMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A named MLP setting of a hyperparameter study (Figure 3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MlpVariant {
+    pub label: String,
+    pub mlp: MlpConfig,
+}
+
+/// Everything that defines an experiment. Serde with defaults, so a JSON file only lists what differs
+/// from the paper's protocol; unknown fields are rejected so that typos do not pass silently.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ExperimentConfig {
+    pub name: String,
+    pub clusters: Vec<Cluster>,
+    /// The building the models are trained on (0 = the cluster's training building).
+    pub training_building: usize,
+    /// The buildings the methods are evaluated on (1–20).
+    pub evaluation_buildings: Vec<usize>,
+    /// Also train each PSC-ML model on every evaluation building itself (variant `self`), to compare
+    /// generalisation from the training building with training on the building.
+    pub self_training: bool,
+    /// Heating weeks to control (paper numbering 1–12, 39–52).
+    pub test_weeks: Vec<u32>,
+    /// Training weeks drawn per test week and run from the other heating weeks.
+    pub training_weeks: usize,
+    pub runs: usize,
+    pub seed: u64,
+    pub methods: Vec<ExperimentMethod>,
+    /// The method whose schedules are imitated (optimal control in the paper).
+    pub expert: ExperimentMethod,
+    pub mlp: MlpConfig,
+    /// If not empty, PSC-ANN is trained once per variant instead of with `mlp` (Figure 3).
+    pub mlp_variants: Vec<MlpVariant>,
+    pub forest: ForestConfig,
+    pub boosting: BoostingConfig,
+    /// The scenario data (prices, weather, buildings) the weeks are made from.
+    pub scenario: ScenarioConfig,
+}
+
+impl Default for ExperimentConfig {
+    /// The paper's Table 2 protocol on the 50 kWh cluster.
+    fn default() -> Self {
+        Self {
+            name: "custom".into(),
+            clusters: vec![Cluster::C50],
+            training_building: 0,
+            evaluation_buildings: (1..=EVALUATION_BUILDINGS).collect(),
+            self_training: false,
+            test_weeks: TABLE2_WEEKS.to_vec(),
+            training_weeks: 20,
+            runs: 3,
+            seed: 1,
+            methods: vec![
+                ExperimentMethod::Optimal,
+                ExperimentMethod::Conventional,
+                ExperimentMethod::Psc,
+                ExperimentMethod::PscAnn,
+            ],
+            expert: ExperimentMethod::Optimal,
+            mlp: MlpConfig::default(),
+            mlp_variants: Vec::new(),
+            forest: ForestConfig::default(),
+            boosting: BoostingConfig::default(),
+            scenario: ScenarioConfig::default(),
+        }
+    }
+}
+
+/// The test weeks of the paper's Table 2: 1–12 and 39–46.
+pub const TABLE2_WEEKS: [u32; 20] = [
+    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 39, 40, 41, 42, 43, 44, 45, 46,
+];
+
+impl ExperimentConfig {
+    pub fn from_json(text: &str) -> Result<Self, ExperimentError> {
+        let config: Self =
+            serde_json::from_str(text).map_err(|e| ExperimentError::Config(e.to_string()))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The models to train, with their variant labels (empty label = the default setting).
+    pub fn models(&self) -> Vec<(ExperimentMethod, String, ModelConfig)> {
+        let mut out = Vec::new();
+        for &m in &self.methods {
+            match m {
+                ExperimentMethod::PscAnn if !self.mlp_variants.is_empty() => {
+                    for v in &self.mlp_variants {
+                        out.push((m, v.label.clone(), ModelConfig::Mlp(v.mlp.clone())));
+                    }
+                }
+                ExperimentMethod::PscAnn => {
+                    out.push((m, String::new(), ModelConfig::Mlp(self.mlp.clone())))
+                }
+                ExperimentMethod::PscRf => {
+                    out.push((m, String::new(), ModelConfig::Forest(self.forest.clone())))
+                }
+                ExperimentMethod::PscGbdt => out.push((
+                    m,
+                    String::new(),
+                    ModelConfig::Boosting(self.boosting.clone()),
+                )),
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// Rejects configurations the runner cannot carry out, with a message naming the field.
+    pub fn validate(&self) -> Result<(), ExperimentError> {
+        let bad =
+            |field: &'static str, message: String| Err(ExperimentError::Invalid { field, message });
+        if self.clusters.is_empty() {
+            return bad("clusters", "list at least one cluster (25, 50, 80)".into());
+        }
+        if has_duplicates(&self.clusters) {
+            return bad("clusters", "a cluster is listed twice".into());
+        }
+        if self.training_building > EVALUATION_BUILDINGS {
+            return bad(
+                "training_building",
+                format!(
+                    "{} is out of range: 0 is the training building, 1–{EVALUATION_BUILDINGS} the evaluation buildings",
+                    self.training_building
+                ),
+            );
+        }
+        if self.evaluation_buildings.is_empty() {
+            return bad("evaluation_buildings", "list at least one building".into());
+        }
+        if let Some(b) = self
+            .evaluation_buildings
+            .iter()
+            .find(|&&b| b == 0 || b > EVALUATION_BUILDINGS)
+        {
+            return bad(
+                "evaluation_buildings",
+                format!("building {b} is out of range: expected 1–{EVALUATION_BUILDINGS}"),
+            );
+        }
+        if has_duplicates(&self.evaluation_buildings) {
+            return bad("evaluation_buildings", "a building is listed twice".into());
+        }
+        if self.test_weeks.is_empty() {
+            return bad("test_weeks", "list at least one heating week".into());
+        }
+        if let Some(w) = self.test_weeks.iter().find(|w| !HEATING_WEEKS.contains(w)) {
+            return bad(
+                "test_weeks",
+                format!("week {w} is not a heating week (1–12, 39–52)"),
+            );
+        }
+        if has_duplicates(&self.test_weeks) {
+            return bad("test_weeks", "a week is listed twice".into());
+        }
+        let available = HEATING_WEEKS.len() - 1;
+        if self.training_weeks == 0 || self.training_weeks > available {
+            return bad(
+                "training_weeks",
+                format!(
+                    "{} training weeks requested; 1–{available} other heating weeks are available",
+                    self.training_weeks
+                ),
+            );
+        }
+        if self.runs == 0 || self.runs > 100 {
+            return bad("runs", format!("{}: expected 1–100", self.runs));
+        }
+        if self.methods.is_empty() {
+            return bad("methods", "list at least one method".into());
+        }
+        if has_duplicates(&self.methods) {
+            return bad("methods", "a method is listed twice".into());
+        }
+        if self.expert.is_learned() {
+            return bad(
+                "expert",
+                format!("{} cannot be the expert: it is itself learned", self.expert),
+            );
+        }
+        let result = self
+            .mlp
+            .validate()
+            .and_then(|_| self.forest.validate())
+            .and_then(|_| self.boosting.validate());
+        if let Err(e) = result {
+            return bad("model", e.to_string());
+        }
+        for v in &self.mlp_variants {
+            if let Err(e) = v.mlp.validate() {
+                return bad("mlp_variants", format!("{}: {e}", v.label));
+            }
+        }
+        if has_duplicates(
+            &self
+                .mlp_variants
+                .iter()
+                .map(|v| &v.label)
+                .collect::<Vec<_>>(),
+        ) {
+            return bad("mlp_variants", "two variants share a label".into());
+        }
+        Ok(())
+    }
+}
+
+fn has_duplicates<T: PartialEq>(items: &[T]) -> bool {
+    items
+        .iter()
+        .enumerate()
+        .any(|(i, a)| items[..i].iter().any(|b| a == b))
+}

@@ -1,0 +1,267 @@
+//! Named experiments: the paper's Table 2 and Figures 1–4 at full scale, and small versions of each
+//! that finish in seconds (`smoke` shows the whole pipeline in under a minute natively).
+
+use super::config::{ExperimentConfig, ExperimentMethod, MlpVariant};
+use crate::building::Cluster;
+use crate::learning::{BoostingConfig, ForestConfig, MlpConfig};
+use crate::scenario::EVALUATION_BUILDINGS;
+
+/// `(name, what it reproduces)` for every preset.
+pub const PRESETS: [(&str, &str); 13] = [
+    (
+        "smoke",
+        "every method on 2 buildings × 1 week of the 25 kWh cluster, tiny models",
+    ),
+    (
+        "table2",
+        "Table 2: 50 kWh cluster, 20 buildings × 20 weeks × 3 runs",
+    ),
+    (
+        "table2-small",
+        "Table 2 in small: 3 buildings × 3 weeks, 1 run",
+    ),
+    (
+        "figure1",
+        "Figure 1: 3 clusters × 20 buildings × 20 weeks × 3 runs",
+    ),
+    (
+        "figure1-small",
+        "Figure 1 in small: 3 clusters × 2 buildings × 2 weeks",
+    ),
+    (
+        "figure2",
+        "Figure 2: MLP vs random forest vs gradient boosting, 6 buildings per cluster, 20 weeks",
+    ),
+    (
+        "figure2-small",
+        "Figure 2 in small: 3 clusters × 2 buildings × 2 weeks",
+    ),
+    (
+        "figure3",
+        "Figure 3: MLP hyperparameter study on one 25 kWh building, 20 weeks",
+    ),
+    ("figure3-small", "Figure 3 in small: 3 variants × 2 weeks"),
+    (
+        "figure4",
+        "Figure 4: training and validation loss per epoch for three weeks",
+    ),
+    (
+        "figure4-small",
+        "Figure 4 in small: 10 epochs, 5 training weeks",
+    ),
+    (
+        "generalisation",
+        "training on building 0 vs on each building itself, 3 clusters × 20 buildings × 20 weeks",
+    ),
+    (
+        "generalisation-small",
+        "generalisation in small: 3 clusters × 2 buildings × 2 weeks",
+    ),
+];
+
+fn all_buildings() -> Vec<usize> {
+    (1..=EVALUATION_BUILDINGS).collect()
+}
+
+fn quick_models(config: &mut ExperimentConfig, epochs: usize) {
+    config.mlp.epochs = epochs;
+    config.forest = ForestConfig {
+        trees: 30,
+        ..ForestConfig::default()
+    };
+    config.boosting = BoostingConfig {
+        trees: 50,
+        ..BoostingConfig::default()
+    };
+}
+
+/// One-at-a-time variations around the paper's best setting (5 × 50, batch 30, lr 0.0018).
+fn figure3_grid() -> Vec<MlpVariant> {
+    let base = MlpConfig::default();
+    let mut grid = vec![MlpVariant {
+        label: "best (5×50, batch 30, lr 0.0018)".into(),
+        mlp: base.clone(),
+    }];
+    for batch in [10, 100] {
+        grid.push(MlpVariant {
+            label: format!("batch {batch}"),
+            mlp: MlpConfig {
+                batch_size: batch,
+                ..base.clone()
+            },
+        });
+    }
+    for lr in [0.0005, 0.005] {
+        grid.push(MlpVariant {
+            label: format!("lr {lr}"),
+            mlp: MlpConfig {
+                learning_rate: lr,
+                ..base.clone()
+            },
+        });
+    }
+    for neurons in [20, 100] {
+        grid.push(MlpVariant {
+            label: format!("{neurons} neurons"),
+            mlp: MlpConfig {
+                neurons,
+                ..base.clone()
+            },
+        });
+    }
+    for layers in [2, 8] {
+        grid.push(MlpVariant {
+            label: format!("{layers} layers"),
+            mlp: MlpConfig {
+                hidden_layers: layers,
+                ..base.clone()
+            },
+        });
+    }
+    grid
+}
+
+/// The preset of that name, or `None`.
+pub fn preset(name: &str) -> Option<ExperimentConfig> {
+    use ExperimentMethod::*;
+    let base = ExperimentConfig {
+        name: name.to_string(),
+        ..ExperimentConfig::default()
+    };
+    let config = match name {
+        "smoke" => {
+            let mut c = ExperimentConfig {
+                clusters: vec![Cluster::C25],
+                evaluation_buildings: vec![1, 2],
+                test_weeks: vec![2],
+                training_weeks: 3,
+                runs: 1,
+                methods: ExperimentMethod::ALL.to_vec(),
+                ..base
+            };
+            quick_models(&mut c, 5);
+            c
+        }
+        "table2" => base,
+        "table2-small" => {
+            let mut c = ExperimentConfig {
+                evaluation_buildings: vec![1, 2, 3],
+                test_weeks: vec![2, 6, 42],
+                training_weeks: 5,
+                runs: 1,
+                ..base
+            };
+            quick_models(&mut c, 10);
+            c
+        }
+        "figure1" => ExperimentConfig {
+            clusters: Cluster::ALL.to_vec(),
+            ..base
+        },
+        "figure1-small" => {
+            let mut c = ExperimentConfig {
+                clusters: Cluster::ALL.to_vec(),
+                evaluation_buildings: vec![1, 2],
+                test_weeks: vec![3, 44],
+                training_weeks: 5,
+                runs: 1,
+                ..base
+            };
+            quick_models(&mut c, 10);
+            c
+        }
+        "figure2" => ExperimentConfig {
+            clusters: Cluster::ALL.to_vec(),
+            evaluation_buildings: (1..=6).collect(),
+            runs: 1,
+            methods: vec![Optimal, Conventional, Psc, PscAnn, PscRf, PscGbdt],
+            ..base
+        },
+        "figure2-small" => {
+            let mut c = ExperimentConfig {
+                clusters: Cluster::ALL.to_vec(),
+                evaluation_buildings: vec![1, 2],
+                test_weeks: vec![3, 44],
+                training_weeks: 5,
+                runs: 1,
+                methods: vec![Optimal, Conventional, Psc, PscAnn, PscRf, PscGbdt],
+                ..base
+            };
+            quick_models(&mut c, 10);
+            c
+        }
+        "figure3" => ExperimentConfig {
+            clusters: vec![Cluster::C25],
+            evaluation_buildings: vec![1],
+            runs: 1,
+            methods: vec![Conventional, PscAnn],
+            mlp_variants: figure3_grid(),
+            ..base
+        },
+        "figure3-small" => ExperimentConfig {
+            clusters: vec![Cluster::C25],
+            evaluation_buildings: vec![1],
+            test_weeks: vec![3, 44],
+            training_weeks: 5,
+            runs: 1,
+            methods: vec![Conventional, PscAnn],
+            mlp_variants: figure3_grid()
+                .into_iter()
+                .take(3)
+                .map(|mut v| {
+                    v.mlp.epochs = 10;
+                    v
+                })
+                .collect(),
+            ..base
+        },
+        "figure4" => ExperimentConfig {
+            evaluation_buildings: vec![1],
+            test_weeks: vec![2, 8, 44],
+            runs: 1,
+            methods: vec![Conventional, PscAnn],
+            ..base
+        },
+        "figure4-small" => ExperimentConfig {
+            evaluation_buildings: vec![1],
+            test_weeks: vec![2, 8, 44],
+            training_weeks: 5,
+            runs: 1,
+            methods: vec![Conventional, PscAnn],
+            mlp: MlpConfig {
+                epochs: 10,
+                ..MlpConfig::default()
+            },
+            ..base
+        },
+        "generalisation" => ExperimentConfig {
+            clusters: Cluster::ALL.to_vec(),
+            evaluation_buildings: all_buildings(),
+            runs: 1,
+            self_training: true,
+            methods: vec![Conventional, Psc, PscAnn],
+            ..base
+        },
+        "generalisation-small" => {
+            let mut c = ExperimentConfig {
+                clusters: Cluster::ALL.to_vec(),
+                evaluation_buildings: vec![1, 2],
+                test_weeks: vec![3, 44],
+                training_weeks: 5,
+                runs: 1,
+                self_training: true,
+                methods: vec![Conventional, Psc, PscAnn],
+                ..base
+            };
+            quick_models(&mut c, 10);
+            c
+        }
+        _ => return None,
+    };
+    Some(config)
+}
+
+/// Every preset name, in the order of [`PRESETS`].
+pub fn preset_names() -> impl Iterator<Item = &'static str> {
+    PRESETS.iter().map(|(n, _)| *n)
+}

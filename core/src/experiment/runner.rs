@@ -1,0 +1,694 @@
+//! The experiment as a list of small, independent [`Task`]s. [`Experiment::step`] runs the next one;
+//! [`Experiment::run_task`] runs any one (a worker can take a task, return its [`TaskOutput`] and the
+//! main thread [`Experiment::absorb`]s it). Expert schedules are cached per (cluster, building, week),
+//! so each week is solved once per experiment.
+
+use super::ExperimentError;
+use super::config::{ExperimentConfig, ExperimentMethod};
+use crate::building::{BuildingParams, Cluster};
+use crate::controller::psc_ml::PscMl;
+use crate::controller::{Controller, Method, Schedule};
+use crate::learning::{
+    Dataset, EpochReport, ModelConfig, Regressor, TrainControl, TrainOutcome, features_along, train,
+};
+use crate::scenario::{HEATING_WEEKS, ScenarioSet};
+use crate::simulation::{Trajectory, simulate};
+use crate::week::Week;
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Where the weeks and building parameters come from: the embedded scenarios, or anything else
+/// (imported data, synthetic weeks in tests).
+pub trait WeekSource {
+    fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, String>;
+
+    fn params(&self, cluster: Cluster, _building: usize) -> BuildingParams {
+        BuildingParams::for_cluster(cluster)
+    }
+}
+
+impl WeekSource for ScenarioSet {
+    fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, String> {
+        ScenarioSet::week(self, cluster, building, week).map_err(|e| e.to_string())
+    }
+}
+
+/// One unit of work.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "task", rename_all = "kebab-case")]
+pub enum Task {
+    /// The methods without a model (optimal, conventional, PSC) on every evaluation building.
+    Baselines { cluster: Cluster, week: u32 },
+    /// Draw training weeks, build the data, train every model, control the week on every building.
+    Learn {
+        cluster: Cluster,
+        week: u32,
+        run: usize,
+    },
+}
+
+impl std::fmt::Display for Task {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Task::Baselines { cluster, week } => {
+                write!(f, "cluster {cluster}, week {week}: reference methods")
+            }
+            Task::Learn { cluster, week, run } => {
+                write!(f, "cluster {cluster}, week {week}, run {}: PSC-ML", run + 1)
+            }
+        }
+    }
+}
+
+/// A progress report; `fraction` is the share of the whole experiment done.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    pub task: usize,
+    pub tasks: usize,
+    pub fraction: f64,
+    pub message: String,
+}
+
+/// The progress callback's answer: go on, or cancel the experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    Continue,
+    Cancel,
+}
+
+/// One evaluated (cluster, building, week, run, method[, variant]): a row of `records.csv`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub cluster: Cluster,
+    pub building: usize,
+    pub week: u32,
+    /// 0-based run.
+    pub run: usize,
+    pub method: ExperimentMethod,
+    /// Hyperparameter variant or `self` (trained on the building itself); empty for the default.
+    pub variant: String,
+    pub cost_eur: f64,
+    pub hp_cost_eur: f64,
+    pub comfort_kh: f64,
+    pub starts: u32,
+    pub training_building: Option<usize>,
+    pub training_rows: Option<usize>,
+    pub training_seconds: Option<f64>,
+    pub validation_mse: Option<f64>,
+    pub best_epoch: Option<usize>,
+    pub overrule_total: Option<u32>,
+    pub overrule_clipped: Option<u32>,
+    pub overrule_off_small: Option<u32>,
+    pub overrule_lifted_to_min: Option<u32>,
+    pub overrule_comfort_heat: Option<u32>,
+    pub overrule_comfort_cool: Option<u32>,
+    pub overrule_start_budget: Option<u32>,
+    pub overrule_start_budget_overridden: Option<u32>,
+}
+
+impl Record {
+    fn new(
+        cluster: Cluster,
+        building: usize,
+        week: u32,
+        run: usize,
+        method: ExperimentMethod,
+        traj: &Trajectory,
+    ) -> Self {
+        let d = |k: &str| traj.diagnostics.get(k).map(|v| *v as u32);
+        Self {
+            cluster,
+            building,
+            week,
+            run,
+            method,
+            variant: String::new(),
+            cost_eur: traj.total_cost_eur,
+            hp_cost_eur: traj.hp_cost_eur,
+            comfort_kh: traj.comfort_kh,
+            starts: traj.starts,
+            training_building: None,
+            training_rows: None,
+            training_seconds: None,
+            validation_mse: None,
+            best_epoch: None,
+            overrule_total: d("overrule_total"),
+            overrule_clipped: d("overrule_clipped"),
+            overrule_off_small: d("overrule_off_small"),
+            overrule_lifted_to_min: d("overrule_lifted_to_min"),
+            overrule_comfort_heat: d("overrule_comfort_heat"),
+            overrule_comfort_cool: d("overrule_comfort_cool"),
+            overrule_start_budget: d("overrule_start_budget"),
+            overrule_start_budget_overridden: d("overrule_start_budget_overridden"),
+        }
+    }
+}
+
+/// Training and validation loss per epoch of one trained MLP (Figure 4).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LossCurve {
+    pub cluster: Cluster,
+    pub week: u32,
+    pub run: usize,
+    pub variant: String,
+    pub training_building: usize,
+    pub best_epoch: Option<usize>,
+    pub epochs: Vec<EpochReport>,
+}
+
+/// What a task produced.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TaskOutput {
+    pub records: Vec<Record>,
+    pub loss_curves: Vec<LossCurve>,
+    /// Weeks that could not be used (an infeasible expert week, say), in words.
+    pub notes: Vec<String>,
+    /// Expert schedules solved during the task, to merge into the main cache.
+    pub solved: Vec<((Cluster, usize, u32), Result<Vec<f64>, String>)>,
+}
+
+/// The expert's schedules per (cluster, building, week); failures are cached too, so an infeasible
+/// week is tried once.
+#[derive(Clone, Debug, Default)]
+pub struct ExpertCache {
+    schedules: BTreeMap<(Cluster, usize, u32), Result<Vec<f64>, String>>,
+    /// Weeks solved (cache misses).
+    pub solved: usize,
+    /// Weeks served from the cache.
+    pub hits: usize,
+}
+
+impl ExpertCache {
+    pub fn len(&self) -> usize {
+        self.schedules.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.schedules.is_empty()
+    }
+
+    pub fn insert(&mut self, key: (Cluster, usize, u32), value: Result<Vec<f64>, String>) {
+        self.schedules.insert(key, value);
+    }
+}
+
+/// A stable 64-bit mix of several numbers (splitmix64 steps), for per-task seeds.
+fn mix(parts: &[u64]) -> u64 {
+    let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
+    for &p in parts {
+        let mut z = h ^ p.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        h = z ^ (z >> 31);
+    }
+    h
+}
+
+/// A controller for a method without a model, by name (so optimal control is picked up by name
+/// once the controller module offers it).
+fn reference_controller(method: ExperimentMethod) -> Result<Box<dyn Controller>, ExperimentError> {
+    Method::parse(method.name())
+        .map(|m| m.controller())
+        .ok_or_else(|| ExperimentError::Unavailable(method.name().to_string()))
+}
+
+pub struct Experiment<'s> {
+    config: ExperimentConfig,
+    source: &'s dyn WeekSource,
+    tasks: Vec<Task>,
+    next: usize,
+    cache: ExpertCache,
+    records: Vec<Record>,
+    loss_curves: Vec<LossCurve>,
+    notes: Vec<String>,
+    clock: Option<Box<dyn Fn() -> f64 + 's>>,
+}
+
+impl<'s> Experiment<'s> {
+    /// Validates the configuration and plans the tasks.
+    pub fn new(
+        config: ExperimentConfig,
+        source: &'s dyn WeekSource,
+    ) -> Result<Self, ExperimentError> {
+        config.validate()?;
+        let needs_expert = config.methods.iter().any(|m| m.is_learned());
+        if needs_expert {
+            reference_controller(config.expert)?;
+        }
+        for &m in config.methods.iter().filter(|m| !m.is_learned()) {
+            reference_controller(m)?;
+        }
+        let mut tasks = Vec::new();
+        for &cluster in &config.clusters {
+            for &week in &config.test_weeks {
+                if config.methods.iter().any(|m| !m.is_learned()) {
+                    tasks.push(Task::Baselines { cluster, week });
+                }
+                if needs_expert {
+                    for run in 0..config.runs {
+                        tasks.push(Task::Learn { cluster, week, run });
+                    }
+                }
+            }
+        }
+        Ok(Self {
+            config,
+            source,
+            tasks,
+            next: 0,
+            cache: ExpertCache::default(),
+            records: Vec::new(),
+            loss_curves: Vec::new(),
+            notes: Vec::new(),
+            clock: None,
+        })
+    }
+
+    /// A clock in seconds (e.g. `Instant` natively, `performance.now()/1000` in the browser), used
+    /// only to record training times.
+    pub fn with_clock(mut self, clock: impl Fn() -> f64 + 's) -> Self {
+        self.clock = Some(Box::new(clock));
+        self
+    }
+
+    pub fn config(&self) -> &ExperimentConfig {
+        &self.config
+    }
+
+    pub fn tasks(&self) -> &[Task] {
+        &self.tasks
+    }
+
+    pub fn next_task(&self) -> usize {
+        self.next
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.next >= self.tasks.len()
+    }
+
+    pub fn records(&self) -> &[Record] {
+        &self.records
+    }
+
+    pub fn loss_curves(&self) -> &[LossCurve] {
+        &self.loss_curves
+    }
+
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    pub fn cache(&self) -> &ExpertCache {
+        &self.cache
+    }
+
+    pub fn summary(&self) -> super::Summary {
+        super::summarise(
+            &self.config.name,
+            &self.records,
+            &self.loss_curves,
+            &self.notes,
+        )
+    }
+
+    /// Runs the next task; returns `false` when there was none left.
+    pub fn step(
+        &mut self,
+        progress: &mut dyn FnMut(&Progress) -> Flow,
+    ) -> Result<bool, ExperimentError> {
+        let Some(task) = self.tasks.get(self.next).cloned() else {
+            return Ok(false);
+        };
+        let output = self.run_task(self.next, &task, progress)?;
+        self.absorb(output);
+        self.next += 1;
+        Ok(true)
+    }
+
+    /// Runs every remaining task.
+    pub fn run(
+        &mut self,
+        progress: &mut dyn FnMut(&Progress) -> Flow,
+    ) -> Result<(), ExperimentError> {
+        while self.step(progress)? {}
+        Ok(())
+    }
+
+    /// Merges a task's output (from [`Self::run_task`], possibly run elsewhere).
+    pub fn absorb(&mut self, output: TaskOutput) {
+        self.records.extend(output.records);
+        self.loss_curves.extend(output.loss_curves);
+        self.notes.extend(output.notes);
+        for (key, value) in output.solved {
+            self.cache.insert(key, value);
+        }
+    }
+
+    fn now(&self) -> Option<f64> {
+        self.clock.as_ref().map(|c| c())
+    }
+
+    fn report(
+        &self,
+        index: usize,
+        within: f64,
+        message: String,
+        progress: &mut dyn FnMut(&Progress) -> Flow,
+    ) -> Result<(), ExperimentError> {
+        let tasks = self.tasks.len().max(1);
+        let p = Progress {
+            task: index,
+            tasks,
+            fraction: ((index as f64 + within.clamp(0.0, 1.0)) / tasks as f64).min(1.0),
+            message,
+        };
+        match progress(&p) {
+            Flow::Continue => Ok(()),
+            Flow::Cancel => Err(ExperimentError::Cancelled),
+        }
+    }
+
+    fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, ExperimentError> {
+        self.source
+            .week(cluster, building, week)
+            .map_err(ExperimentError::Data)
+    }
+
+    /// The expert's schedule of a week, from the cache or solved now (and recorded in `solved`).
+    fn expert_schedule(
+        &mut self,
+        cluster: Cluster,
+        building: usize,
+        week: u32,
+        solved: &mut Vec<((Cluster, usize, u32), Result<Vec<f64>, String>)>,
+    ) -> Result<Result<Vec<f64>, String>, ExperimentError> {
+        let key = (cluster, building, week);
+        if let Some(found) = self.cache.schedules.get(&key) {
+            self.cache.hits += 1;
+            return Ok(found.clone());
+        }
+        let data = self.week(cluster, building, week)?;
+        let params = self.source.params(cluster, building);
+        let mut expert = reference_controller(self.config.expert)?;
+        let result = simulate(&data, &params, expert.as_mut())
+            .map(|t| t.modulation)
+            .map_err(|e| e.to_string());
+        self.cache.solved += 1;
+        self.cache.insert(key, result.clone());
+        solved.push((key, result.clone()));
+        Ok(result)
+    }
+
+    /// The training data of a building over some weeks: features along the expert's trajectory and
+    /// its modulation as label. Weeks without an expert schedule are skipped with a note.
+    fn training_data(
+        &mut self,
+        cluster: Cluster,
+        building: usize,
+        weeks: &[u32],
+        out: &mut TaskOutput,
+    ) -> Result<Dataset, ExperimentError> {
+        let params = self.source.params(cluster, building);
+        let mut data = Dataset::default();
+        for &w in weeks {
+            match self.expert_schedule(cluster, building, w, &mut out.solved)? {
+                Ok(schedule) => {
+                    let week = self.week(cluster, building, w)?;
+                    let mut replay = Schedule::new("expert", schedule);
+                    let (traj, rows) = features_along(&week, &params, &mut replay)
+                        .map_err(|e| ExperimentError::Simulation(e.to_string()))?;
+                    data.extend(Dataset::new(rows, traj.modulation)?);
+                }
+                Err(e) => out.notes.push(format!(
+                    "cluster {cluster}, building {building}, week {w}: no {} schedule for training ({e})",
+                    self.config.expert
+                )),
+            }
+        }
+        Ok(data)
+    }
+
+    /// The training weeks of a (cluster, test week, run): drawn from the other heating weeks.
+    pub fn training_weeks(&self, cluster: Cluster, week: u32, run: usize) -> Vec<u32> {
+        let mut candidates: Vec<u32> = HEATING_WEEKS
+            .iter()
+            .copied()
+            .filter(|&w| w != week)
+            .collect();
+        let seed = mix(&[
+            self.config.seed,
+            u64::from(cluster.kwh_per_m2a()),
+            u64::from(week),
+            run as u64,
+        ]);
+        candidates.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
+        candidates.truncate(self.config.training_weeks);
+        candidates.sort_unstable();
+        candidates
+    }
+
+    /// Runs one task (index `index` of [`Self::tasks`], for progress) and returns what it produced.
+    pub fn run_task(
+        &mut self,
+        index: usize,
+        task: &Task,
+        progress: &mut dyn FnMut(&Progress) -> Flow,
+    ) -> Result<TaskOutput, ExperimentError> {
+        self.report(index, 0.0, task.to_string(), progress)?;
+        let mut out = TaskOutput::default();
+        match *task {
+            Task::Baselines { cluster, week } => {
+                self.baselines(index, cluster, week, &mut out, progress)?
+            }
+            Task::Learn { cluster, week, run } => {
+                self.learn(index, cluster, week, run, &mut out, progress)?
+            }
+        }
+        Ok(out)
+    }
+
+    fn baselines(
+        &mut self,
+        index: usize,
+        cluster: Cluster,
+        week: u32,
+        out: &mut TaskOutput,
+        progress: &mut dyn FnMut(&Progress) -> Flow,
+    ) -> Result<(), ExperimentError> {
+        let methods: Vec<ExperimentMethod> = self
+            .config
+            .methods
+            .iter()
+            .copied()
+            .filter(|m| !m.is_learned())
+            .collect();
+        let buildings = self.config.evaluation_buildings.clone();
+        for (i, &building) in buildings.iter().enumerate() {
+            let data = self.week(cluster, building, week)?;
+            let params = self.source.params(cluster, building);
+            for &method in &methods {
+                // The expert's schedule is cached: replaying it is the same closed loop.
+                let traj = if method == self.config.expert {
+                    match self.expert_schedule(cluster, building, week, &mut out.solved)? {
+                        Ok(s) => simulate(&data, &params, &mut Schedule::new(method.name(), s)),
+                        Err(e) => {
+                            out.notes.push(format!(
+                                "cluster {cluster}, building {building}, week {week}: {method} failed ({e})"
+                            ));
+                            continue;
+                        }
+                    }
+                } else {
+                    simulate(&data, &params, reference_controller(method)?.as_mut())
+                };
+                let traj = match traj {
+                    Ok(t) => t,
+                    Err(e) => {
+                        out.notes.push(format!(
+                            "cluster {cluster}, building {building}, week {week}: {method} failed ({e})"
+                        ));
+                        continue;
+                    }
+                };
+                for run in 0..self.config.runs {
+                    out.records
+                        .push(Record::new(cluster, building, week, run, method, &traj));
+                }
+            }
+            self.report(
+                index,
+                (i + 1) as f64 / buildings.len() as f64,
+                format!("cluster {cluster}, week {week}: reference methods on building {building}"),
+                progress,
+            )?;
+        }
+        Ok(())
+    }
+
+    fn train_model(
+        &self,
+        index: usize,
+        config: &ModelConfig,
+        data: &Dataset,
+        seed: u64,
+        label: &str,
+        progress: &mut dyn FnMut(&Progress) -> Flow,
+    ) -> Result<(TrainOutcome, Option<f64>), ExperimentError> {
+        if data.len() < 2 {
+            return Err(ExperimentError::Data(format!(
+                "{label}: no training data (every training week failed)"
+            )));
+        }
+        let start = self.now();
+        let mut cancelled = false;
+        let outcome = train(config, data, seed, &mut |e: &EpochReport| {
+            let message = format!(
+                "{label}: epoch {}/{}, validation loss {:.4}",
+                e.epoch, e.epochs, e.validation_loss
+            );
+            if self.report(index, 0.5, message, progress).is_err() {
+                cancelled = true;
+                TrainControl::Stop
+            } else {
+                TrainControl::Continue
+            }
+        })?;
+        if cancelled {
+            return Err(ExperimentError::Cancelled);
+        }
+        let seconds = match (start, self.now()) {
+            (Some(a), Some(b)) => Some(b - a),
+            _ => None,
+        };
+        Ok((outcome, seconds))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate(
+        &self,
+        cluster: Cluster,
+        building: usize,
+        week: u32,
+        run: usize,
+        method: ExperimentMethod,
+        variant: &str,
+        trained: &(TrainOutcome, Option<f64>),
+        training_building: usize,
+        training_rows: usize,
+    ) -> Result<Record, ExperimentError> {
+        let data = self.week(cluster, building, week)?;
+        let params = self.source.params(cluster, building);
+        let model: &dyn Regressor = &trained.0.model;
+        let mut controller = PscMl::new(method.name(), model);
+        let traj = simulate(&data, &params, &mut controller)
+            .map_err(|e| ExperimentError::Simulation(e.to_string()))?;
+        let mut r = Record::new(cluster, building, week, run, method, &traj);
+        r.variant = variant.to_string();
+        r.training_building = Some(training_building);
+        r.training_rows = Some(training_rows);
+        r.training_seconds = trained.1;
+        r.validation_mse = Some(trained.0.validation_mse);
+        r.best_epoch = trained.0.best_epoch;
+        Ok(r)
+    }
+
+    fn learn(
+        &mut self,
+        index: usize,
+        cluster: Cluster,
+        week: u32,
+        run: usize,
+        out: &mut TaskOutput,
+        progress: &mut dyn FnMut(&Progress) -> Flow,
+    ) -> Result<(), ExperimentError> {
+        let weeks = self.training_weeks(cluster, week, run);
+        let tb = self.config.training_building;
+        let mut sources = vec![(tb, None)];
+        if self.config.self_training {
+            sources.extend(
+                self.config
+                    .evaluation_buildings
+                    .iter()
+                    .map(|&b| (b, Some(b))),
+            );
+        }
+        let models = self.config.models();
+        let buildings = self.config.evaluation_buildings.clone();
+        for (si, &(train_building, only)) in sources.iter().enumerate() {
+            self.report(
+                index,
+                si as f64 / sources.len() as f64,
+                format!(
+                    "cluster {cluster}, week {week}: expert schedules of building {train_building}"
+                ),
+                progress,
+            )?;
+            let data = self.training_data(cluster, train_building, &weeks, out)?;
+            for (mi, (method, variant, model_config)) in models.iter().enumerate() {
+                let variant = match only {
+                    Some(_) if variant.is_empty() => "self".to_string(),
+                    Some(_) => format!("self/{variant}"),
+                    None => variant.clone(),
+                };
+                let label = format!(
+                    "cluster {cluster}, week {week}, run {}: {method}{}",
+                    run + 1,
+                    if variant.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" [{variant}]")
+                    }
+                );
+                let seed = mix(&[
+                    self.config.seed,
+                    u64::from(cluster.kwh_per_m2a()),
+                    u64::from(week),
+                    run as u64,
+                    mi as u64,
+                    train_building as u64,
+                ]);
+                let trained =
+                    self.train_model(index, model_config, &data, seed, &label, progress)?;
+                if !trained.0.epochs.is_empty() {
+                    out.loss_curves.push(LossCurve {
+                        cluster,
+                        week,
+                        run,
+                        variant: variant.clone(),
+                        training_building: train_building,
+                        best_epoch: trained.0.best_epoch,
+                        epochs: trained.0.epochs.clone(),
+                    });
+                }
+                let targets: Vec<usize> = match only {
+                    Some(b) => vec![b],
+                    None => buildings.clone(),
+                };
+                for &building in &targets {
+                    out.records.push(self.evaluate(
+                        cluster,
+                        building,
+                        week,
+                        run,
+                        *method,
+                        &variant,
+                        &trained,
+                        train_building,
+                        data.len(),
+                    )?);
+                }
+            }
+        }
+        self.report(
+            index,
+            1.0,
+            format!("cluster {cluster}, week {week}, run {}: done", run + 1),
+            progress,
+        )?;
+        Ok(())
+    }
+}

@@ -1,0 +1,144 @@
+//! Summaries of the records: Table 2 (mean weekly cost per week and method), Figures 1–3 (mean cost
+//! and improvement over conventional control per cluster, method and variant) and Figure 4 (loss
+//! curves). Improvements compare each method with conventional control on the same
+//! (cluster, building, week, run), so weeks a method could not run do not bias the ratio.
+
+use super::config::ExperimentMethod;
+use super::runner::{LossCurve, Record};
+use crate::building::Cluster;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// One bar of Figures 1–3: a method (and variant) on a cluster.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MethodSummary {
+    pub cluster: Cluster,
+    pub method: ExperimentMethod,
+    pub variant: String,
+    /// Evaluated weeks (buildings × weeks × runs).
+    pub weeks: usize,
+    pub mean_cost_eur: f64,
+    pub mean_hp_cost_eur: f64,
+    pub mean_comfort_kh: f64,
+    pub mean_starts: f64,
+    /// `1 − cost / cost of conventional control` on the same weeks.
+    pub improvement_vs_conventional: Option<f64>,
+    /// `1 − cost / cost of PSC` on the same weeks (the paper's PSC-ANN vs PSC).
+    pub improvement_vs_psc: Option<f64>,
+    pub mean_overrules: Option<f64>,
+    pub mean_validation_mse: Option<f64>,
+    pub mean_training_seconds: Option<f64>,
+}
+
+/// One cell of Table 2: mean weekly cost of a method in a week, over buildings and runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WeekRow {
+    pub cluster: Cluster,
+    pub week: u32,
+    pub method: ExperimentMethod,
+    pub variant: String,
+    pub weeks: usize,
+    pub mean_cost_eur: f64,
+    pub mean_comfort_kh: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub name: String,
+    /// Figures 1–3.
+    pub methods: Vec<MethodSummary>,
+    /// Table 2.
+    pub table2: Vec<WeekRow>,
+    /// Figure 4.
+    pub loss_curves: Vec<LossCurve>,
+    pub notes: Vec<String>,
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    (n > 0).then(|| sum / n as f64)
+}
+
+type Key = (Cluster, usize, u32, usize);
+
+fn key(r: &Record) -> Key {
+    (r.cluster, r.building, r.week, r.run)
+}
+
+fn improvement(group: &[&Record], reference: &BTreeMap<Key, f64>) -> Option<f64> {
+    let pairs: Vec<(f64, f64)> = group
+        .iter()
+        .filter_map(|r| reference.get(&key(r)).map(|c| (r.cost_eur, *c)))
+        .collect();
+    let own = mean(pairs.iter().map(|p| p.0))?;
+    let other = mean(pairs.iter().map(|p| p.1))?;
+    (other != 0.0).then(|| 1.0 - own / other)
+}
+
+pub fn summarise(
+    name: &str,
+    records: &[Record],
+    loss_curves: &[LossCurve],
+    notes: &[String],
+) -> Summary {
+    let reference = |m: ExperimentMethod| -> BTreeMap<Key, f64> {
+        records
+            .iter()
+            .filter(|r| r.method == m && r.variant.is_empty())
+            .map(|r| (key(r), r.cost_eur))
+            .collect()
+    };
+    let conventional = reference(ExperimentMethod::Conventional);
+    let psc = reference(ExperimentMethod::Psc);
+
+    let mut groups: BTreeMap<(Cluster, ExperimentMethod, String), Vec<&Record>> = BTreeMap::new();
+    let mut cells: BTreeMap<(Cluster, u32, ExperimentMethod, String), Vec<&Record>> =
+        BTreeMap::new();
+    for r in records {
+        groups
+            .entry((r.cluster, r.method, r.variant.clone()))
+            .or_default()
+            .push(r);
+        cells
+            .entry((r.cluster, r.week, r.method, r.variant.clone()))
+            .or_default()
+            .push(r);
+    }
+    let methods = groups
+        .into_iter()
+        .map(|((cluster, method, variant), g)| MethodSummary {
+            cluster,
+            method,
+            variant,
+            weeks: g.len(),
+            mean_cost_eur: mean(g.iter().map(|r| r.cost_eur)).unwrap_or(f64::NAN),
+            mean_hp_cost_eur: mean(g.iter().map(|r| r.hp_cost_eur)).unwrap_or(f64::NAN),
+            mean_comfort_kh: mean(g.iter().map(|r| r.comfort_kh)).unwrap_or(f64::NAN),
+            mean_starts: mean(g.iter().map(|r| f64::from(r.starts))).unwrap_or(f64::NAN),
+            improvement_vs_conventional: improvement(&g, &conventional),
+            improvement_vs_psc: improvement(&g, &psc),
+            mean_overrules: mean(g.iter().filter_map(|r| r.overrule_total.map(f64::from))),
+            mean_validation_mse: mean(g.iter().filter_map(|r| r.validation_mse)),
+            mean_training_seconds: mean(g.iter().filter_map(|r| r.training_seconds)),
+        })
+        .collect();
+    let table2 = cells
+        .into_iter()
+        .map(|((cluster, week, method, variant), g)| WeekRow {
+            cluster,
+            week,
+            method,
+            variant,
+            weeks: g.len(),
+            mean_cost_eur: mean(g.iter().map(|r| r.cost_eur)).unwrap_or(f64::NAN),
+            mean_comfort_kh: mean(g.iter().map(|r| r.comfort_kh)).unwrap_or(f64::NAN),
+        })
+        .collect();
+    Summary {
+        name: name.to_string(),
+        methods,
+        table2,
+        loss_curves: loss_curves.to_vec(),
+        notes: notes.to_vec(),
+    }
+}

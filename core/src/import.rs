@@ -1,1 +1,0 @@
-//! Import of user data (filled in by the import work).

@@ -1,0 +1,43 @@
+//! Import of user data from text: the project's week CSV, SMARD and ENTSO-E price exports.
+//!
+//! Everything works on `&str` (no file system): the caller reads the file and passes its name for
+//! the messages. Every function returns the complete result or one [`ImportError`] that names
+//! file, line, column and what was expected, e.g.
+//! `prices.csv:14:9: expected a number with a decimal point, found `12,5` (decimal comma?)`.
+//! Nothing is half-loaded.
+//!
+//! - [`parse_week_csv`] / [`week_to_csv`]: the week format (`time` or `slot`, `price_ct_kwh`,
+//!   `t_out_c`, `q_heat_w`, `p_el_w`, 30-min rows) into a [`crate::Week`] and back.
+//! - [`parse_smard`], [`parse_entsoe`], or [`parse_prices`] to tell them apart by the header:
+//!   day-ahead prices in €/MWh as a [`PriceSeries`]; [`PriceSeries::to_slots_ct_kwh`] gives the
+//!   30-min slot prices in ct/kWh.
+
+mod entsoe;
+mod error;
+mod number;
+mod prices;
+mod smard;
+mod table;
+mod time;
+mod week_csv;
+
+pub use entsoe::parse_entsoe;
+pub use error::{ErrorKind, ImportError};
+pub use prices::{PriceOptions, PriceSeries};
+pub use smard::parse_smard;
+pub use week_csv::{ImportedWeek, WEEK_CSV_COLUMNS, WeekCsvOptions, parse_week_csv, week_to_csv};
+
+/// Reads a SMARD or an ENTSO-E export, chosen by its first line (ENTSO-E headers name an `MTU`
+/// column; anything else is read as SMARD, whose errors then describe what was expected).
+pub fn parse_prices(
+    text: &str,
+    file: &str,
+    options: &PriceOptions,
+) -> Result<PriceSeries, ImportError> {
+    let first = table::strip_bom(text).lines().next().unwrap_or("");
+    if first.to_ascii_uppercase().contains("MTU") {
+        parse_entsoe(text, file, options)
+    } else {
+        parse_smard(text, file, options)
+    }
+}

@@ -1,0 +1,255 @@
+//! Price series of the market exports: one checked timeline for SMARD and ENTSO-E.
+
+use serde::{Deserialize, Serialize};
+
+use super::error::{ErrorKind, ImportError};
+use super::table::Ctx;
+use super::time::{Zone, iso_naive, iso_with_offset};
+
+/// A contiguous day-ahead price series.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PriceSeries {
+    /// Start of the first value as ISO 8601 local time with its UTC offset,
+    /// e.g. `2018-01-01T00:00+01:00`.
+    pub start: String,
+    /// 60 for hourly series; 30 when the file holds 15- or 30-min values (15-min values are
+    /// averaged in pairs to half hours, the project's slot; hours in a mixed file hold for both
+    /// half-hours).
+    pub step_minutes: u32,
+    /// One price per step, in €/MWh, contiguous in physical time (the autumn hour that repeats on
+    /// the clock appears twice, the spring hour that the clock skips not at all).
+    pub eur_per_mwh: Vec<f64>,
+}
+
+impl PriceSeries {
+    /// The prices per 30-min slot in ct/kWh (1 €/MWh = 0.1 ct/kWh): an hourly price holds for both
+    /// half-hours. Only the unit changes here; scaling to a retail level is the caller's business.
+    pub fn to_slots_ct_kwh(&self) -> Vec<f64> {
+        let repeat = (self.step_minutes / 30).max(1) as usize;
+        self.eur_per_mwh
+            .iter()
+            .flat_map(|&p| std::iter::repeat_n(p / 10.0, repeat))
+            .collect()
+    }
+
+    /// Number of values.
+    pub fn len(&self) -> usize {
+        self.eur_per_mwh.len()
+    }
+
+    /// Whether the series holds no value (never true for an imported series).
+    pub fn is_empty(&self) -> bool {
+        self.eur_per_mwh.is_empty()
+    }
+}
+
+/// Choices for the price importers. `Default` picks the German bidding zone and fails on any
+/// missing value.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PriceOptions {
+    /// The price column by name (SMARD: e.g. `France` or the full header
+    /// `France [€/MWh] Original resolutions`; ENTSO-E: the full header). Default: SMARD's
+    /// `Germany/Luxembourg` (`Deutschland/Luxemburg`), per row falling back to
+    /// `Germany/Austria/Luxembourg` (`Deutschland/Österreich/Luxemburg`) where the former is `-`
+    /// (the zone split of 2018-10-01); ENTSO-E's `Day-ahead Price …` column.
+    pub column: Option<String>,
+    /// ENTSO-E `Area` to keep (e.g. `BZN|DE-LU`) when a file holds several.
+    pub area: Option<String>,
+    /// ENTSO-E `Sequence` to keep when a file holds several; default `Sequence Sequence 1`.
+    pub sequence: Option<String>,
+    /// Cut missing values (`-`, `n/e`, empty) at the start and the end of the file instead of
+    /// failing (SMARD's 2015 file has no German price for 1–4 January); missing values inside the
+    /// series stay an error.
+    pub trim_missing_edges: bool,
+}
+
+/// Where a cell stood, for errors.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct At {
+    pub line: usize,
+    pub col: usize,
+    pub field: usize,
+}
+
+/// One row of a price file as read.
+#[derive(Clone, Debug)]
+pub(crate) struct Point {
+    /// Wall-clock start in naive minutes.
+    pub local: i64,
+    /// `Some(true)` for an explicit summer-time label (`(CEST)`), `Some(false)` for `(CET)`.
+    pub summer: Option<bool>,
+    /// Wall-clock end, when the file gives one.
+    pub end_local: Option<i64>,
+    /// `None` for a missing-value marker.
+    pub value: Option<f64>,
+    pub value_text: String,
+    pub column: String,
+    pub time_at: At,
+    pub value_at: At,
+}
+
+const STEPS: [i64; 3] = [15, 30, 60];
+
+/// Checks the timeline of `points` in `zone` and resamples it (see [`PriceSeries`]).
+pub(crate) fn build_series(
+    mut points: Vec<Point>,
+    zone: Zone,
+    options: &PriceOptions,
+    ctx: Ctx<'_>,
+    end_line: usize,
+) -> Result<PriceSeries, ImportError> {
+    let at = |a: At, kind| ctx.at(a.line, a.col, Some(a.field), kind);
+    let shown = |utc: i64| iso_with_offset(utc, zone.offset_at(utc));
+
+    // Placeholder rows for the hour the clock skips carry no value: drop them.
+    points.retain(|p| p.value.is_some() || !zone.candidates(p.local, p.summer).is_empty());
+    if options.trim_missing_edges {
+        let first = points.iter().position(|p| p.value.is_some());
+        let last = points.iter().rposition(|p| p.value.is_some());
+        match (first, last) {
+            (Some(f), Some(l)) => {
+                points.truncate(l + 1);
+                points.drain(..f);
+            }
+            _ => points.clear(),
+        }
+    }
+    if points.is_empty() {
+        return Err(ctx.at(end_line, 1, None, ErrorKind::NoData));
+    }
+    if let Some(p) = points.iter().find(|p| p.value.is_none()) {
+        return Err(at(
+            p.value_at,
+            ErrorKind::MissingValue {
+                column: p.column.clone(),
+                found: p.value_text.trim().to_owned(),
+            },
+        ));
+    }
+
+    // Instants: the earliest reading after the previous row.
+    let mut utc: Vec<i64> = Vec::with_capacity(points.len());
+    for p in &points {
+        let cands = zone.candidates(p.local, p.summer);
+        if cands.is_empty() {
+            return Err(at(
+                p.time_at,
+                ErrorKind::NonexistentLocalTime {
+                    time: iso_naive(p.local),
+                },
+            ));
+        }
+        let t = match utc.last() {
+            None => cands[0],
+            Some(&prev) => match cands.iter().find(|&&c| c > prev) {
+                Some(&c) => c,
+                None => {
+                    return Err(at(
+                        p.time_at,
+                        ErrorKind::Duplicate {
+                            found: shown(*cands.last().unwrap_or(&prev)),
+                            previous: shown(prev),
+                        },
+                    ));
+                }
+            },
+        };
+        utc.push(t);
+    }
+
+    // Durations from the next row's start; the step may change only at local midnight.
+    let n = points.len();
+    let mut dur = Vec::with_capacity(n);
+    for i in 0..n.saturating_sub(1) {
+        let d = utc[i + 1] - utc[i];
+        let prev = dur.last().copied();
+        let next_at = points[i + 1].time_at;
+        if !STEPS.contains(&d) {
+            let step = prev.unwrap_or(60);
+            return Err(at(
+                next_at,
+                if d > step {
+                    ErrorKind::Gap {
+                        expected: shown(utc[i] + step),
+                        found: shown(utc[i + 1]),
+                    }
+                } else {
+                    ErrorKind::BadStep {
+                        expected: "15, 30 or 60",
+                        found: d,
+                    }
+                },
+            ));
+        }
+        if let Some(p) = prev
+            && p != d
+            && points[i].local.rem_euclid(1440) != 0
+        {
+            return Err(at(
+                next_at,
+                if d > p {
+                    ErrorKind::Gap {
+                        expected: shown(utc[i] + p),
+                        found: shown(utc[i + 1]),
+                    }
+                } else {
+                    ErrorKind::StepChange {
+                        expected: p,
+                        found: d,
+                    }
+                },
+            ));
+        }
+        dur.push(d);
+    }
+    let last = match dur.last() {
+        Some(&d) => d,
+        None => points[0]
+            .end_local
+            .and_then(|e| {
+                zone.candidates(e, None)
+                    .into_iter()
+                    .map(|c| c - utc[0])
+                    .find(|d| STEPS.contains(d))
+            })
+            .unwrap_or(60),
+    };
+    dur.push(last);
+
+    let values: Vec<f64> = points.iter().map(|p| p.value.unwrap_or(0.0)).collect();
+    let start = shown(utc[0]);
+    if dur.iter().all(|&d| d == 60) {
+        return Ok(PriceSeries {
+            start,
+            step_minutes: 60,
+            eur_per_mwh: values,
+        });
+    }
+    let mut out = Vec::with_capacity(2 * n);
+    let mut i = 0;
+    while i < n {
+        match dur[i] {
+            60 => out.extend([values[i]; 2]),
+            30 => out.push(values[i]),
+            _ => {
+                let paired = utc[i].rem_euclid(30) == 0 && i + 1 < n && dur[i + 1] == 15;
+                if !paired {
+                    return Err(at(
+                        points[i].time_at,
+                        ErrorKind::Unaligned {
+                            found: format!("the quarter hour at {} has no partner", shown(utc[i])),
+                        },
+                    ));
+                }
+                out.push(0.5 * (values[i] + values[i + 1]));
+                i += 1;
+            }
+        }
+        i += 1;
+    }
+    Ok(PriceSeries {
+        start,
+        step_minutes: 30,
+        eur_per_mwh: out,
+    })
+}

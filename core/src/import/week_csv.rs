@@ -1,0 +1,389 @@
+//! The project's own week CSV: read and write.
+
+use std::fmt::Write as _;
+
+use super::error::{ErrorKind, ImportError};
+use super::number::{Locale, parse_number};
+use super::table::{
+    Ctx, Row, check_duplicates, check_field_count, column_list, find_column, read_table, strip_bom,
+};
+use super::time::{CET, iso_naive, iso_with_offset, parse_iso};
+use crate::week::{SLOTS_PER_WEEK, Week};
+
+/// Half an hour in minutes: the slot length of the project.
+const STEP: i64 = 30;
+
+/// Header of the time-stamped format.
+pub const WEEK_CSV_COLUMNS: [&str; 5] = ["time", "price_ct_kwh", "t_out_c", "q_heat_w", "p_el_w"];
+
+/// Options of [`parse_week_csv`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WeekCsvOptions {
+    /// Demand exactly this many slots (e.g. [`SLOTS_PER_WEEK`]); `None` accepts any length ≥ 1
+    /// (the MILP fixtures hold 48-slot days as well as 336-slot weeks).
+    pub expected_slots: Option<usize>,
+}
+
+impl WeekCsvOptions {
+    /// A full week of 336 slots.
+    pub fn week() -> Self {
+        Self {
+            expected_slots: Some(SLOTS_PER_WEEK),
+        }
+    }
+}
+
+/// A loaded week and what the file said about it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedWeek {
+    pub week: Week,
+    /// The first row's time, normalised to `YYYY-MM-DDTHH:MM` plus `±HH:MM` when the file gave an
+    /// offset; `None` for files with a `slot` column only.
+    pub start: Option<String>,
+    /// Number of controlled slots (rows with all values).
+    pub slots: usize,
+    /// Price-only rows after the last full row: PSC's look-ahead past the period's end.
+    pub lookahead: usize,
+}
+
+/// Reads the week CSV.
+///
+/// Format: `,`-separated, header required, columns in any order (names are matched without
+/// regard to case and surrounding blanks; unknown extra columns are ignored):
+/// - `time` (ISO 8601, `2018-01-08T00:00`, optional seconds `:00`, optional offset `Z`/`+01:00`)
+///   and/or `slot` (0, 1, 2, … counting up by one from any start);
+/// - `price_ct_kwh`, `t_out_c`, `q_heat_w` (≥ 0), `p_el_w`: finite numbers with a decimal point.
+///
+/// Rows are 30 min apart. Without offsets the times are wall-clock times that must advance by
+/// exactly 30 min: the repeated 02:00–03:00 of an autumn clock change and the skipped hour in spring
+/// are reported as errors that say so (add offsets, or write UTC). With offsets, instants must be 30
+/// min apart, so both clock changes load.
+///
+/// Rows at the end that carry only a price (the other three fields empty) are look-ahead prices:
+/// they extend [`Week::price_ct_kwh`] past the period, as PSC's 24-h window may read them.
+pub fn parse_week_csv(
+    text: &str,
+    file: &str,
+    options: &WeekCsvOptions,
+) -> Result<ImportedWeek, ImportError> {
+    let ctx = Ctx { file };
+    let text = strip_bom(text);
+    let table = read_table(text, b',', ctx)?;
+    let header = &table.header;
+
+    let col = |name: &str| find_column(header, name);
+    let (time_col, slot_col) = (col("time"), col("slot"));
+    let value_cols = ["price_ct_kwh", "t_out_c", "q_heat_w", "p_el_w"].map(col);
+
+    if time_col.is_none() && slot_col.is_none() || value_cols.iter().any(Option::is_none) {
+        check_header_shape(header, ctx)?;
+    }
+    check_duplicates(header, ctx)?;
+    if time_col.is_none() && slot_col.is_none() {
+        return Err(ctx.at(1, 1, None, missing(header, "time` or `slot")));
+    }
+    let names = ["price_ct_kwh", "t_out_c", "q_heat_w", "p_el_w"];
+    let mut idx = [0usize; 4];
+    for (k, c) in value_cols.iter().enumerate() {
+        idx[k] = c.ok_or_else(|| ctx.at(1, 1, None, missing(header, names[k])))?;
+    }
+
+    if table.rows.is_empty() {
+        return Err(ctx.at(header.end.0 + 1, 1, None, ErrorKind::NoData));
+    }
+
+    let mut series: [Vec<f64>; 4] = Default::default();
+    let mut start = None;
+    let mut times = TimeCheck::default();
+    let mut prev_slot: Option<u64> = None;
+    // Index in `table.rows` of the first price-only row.
+    let mut lookahead_from: Option<usize> = None;
+
+    for (r, row) in table.rows.iter().enumerate() {
+        check_field_count(
+            header,
+            row,
+            ctx,
+            " (a decimal comma splits a number into two fields: use a decimal point)",
+        )?;
+        if let Some(c) = time_col {
+            let s = times.check(row, c, ctx)?;
+            if r == 0 {
+                start = Some(s);
+            }
+        }
+        if let Some(c) = slot_col {
+            let v = row.cells[c].value();
+            let slot: Option<u64> = if !v.is_empty() && v.bytes().all(|b| b.is_ascii_digit()) {
+                v.parse().ok()
+            } else {
+                None
+            };
+            match (slot, prev_slot) {
+                (None, _) => {
+                    return Err(ctx.cell(
+                        row,
+                        c,
+                        ErrorKind::NotANumber {
+                            expected: "a whole slot number (0, 1, 2, …)",
+                            found: v.to_owned(),
+                        },
+                    ));
+                }
+                (Some(s), Some(p)) if p.checked_add(1) != Some(s) => {
+                    return Err(ctx.cell(
+                        row,
+                        c,
+                        ErrorKind::SlotSequence {
+                            expected: p + 1,
+                            found: v.to_owned(),
+                        },
+                    ));
+                }
+                _ => prev_slot = slot,
+            }
+        }
+        let empty = |k: usize| row.cells[idx[k]].value().is_empty();
+        let price_only = (1..4).all(empty);
+        if price_only && lookahead_from.is_none() && r > 0 {
+            lookahead_from = Some(r);
+        } else if !price_only && lookahead_from.is_some() {
+            return Err(ctx.cell(row, idx[1], ErrorKind::BadLookAhead {
+                what: "a full row after price-only look-ahead rows: look-ahead prices must come last",
+            }));
+        }
+        for k in 0..4 {
+            if k > 0 && lookahead_from.is_some() {
+                break;
+            }
+            let cell = &row.cells[idx[k]];
+            if cell.value().is_empty() {
+                return Err(ctx.cell(
+                    row,
+                    idx[k],
+                    ErrorKind::MissingValue {
+                        column: names[k].to_owned(),
+                        found: String::new(),
+                    },
+                ));
+            }
+            let v = parse_number(cell.value(), Locale::Point { thousands: false })
+                .map_err(|kind| ctx.cell(row, idx[k], kind))?;
+            if k == 2 && v < 0.0 {
+                return Err(ctx.cell(row, idx[k], ErrorKind::NegativeDemand { value: v }));
+            }
+            series[k].push(v);
+        }
+    }
+
+    let slots = series[1].len();
+    if let Some(expected) = options.expected_slots
+        && slots != expected
+    {
+        // Too many: point at the first surplus row; too few: just past the last full row.
+        let line = if slots > expected {
+            table.rows[expected].line
+        } else {
+            match lookahead_from {
+                Some(r) => table.rows[r].line,
+                None => table.end_line,
+            }
+        };
+        return Err(ctx.at(
+            line,
+            1,
+            None,
+            ErrorKind::WrongLength {
+                expected,
+                found: slots,
+            },
+        ));
+    }
+    let lookahead = series[0].len() - slots;
+    let [price, t_out, q_heat, p_el] = series;
+    let week = Week::new(price, t_out, q_heat, p_el).map_err(|e| ctx.at(1, 1, None, e.into()))?;
+    Ok(ImportedWeek {
+        week,
+        start,
+        slots,
+        lookahead,
+    })
+}
+
+fn missing(header: &Row, name: &str) -> ErrorKind {
+    ErrorKind::MissingColumn {
+        name: name.to_owned(),
+        found: column_list(header),
+    }
+}
+
+/// Tells a header split by the wrong separator, or data where the header should be, from a header
+/// that merely lacks a column.
+fn check_header_shape(header: &Row, ctx: Ctx<'_>) -> Result<(), ImportError> {
+    if let Some((off, found)) = header
+        .raw
+        .char_indices()
+        .find(|&(_, ch)| ch == ';' || ch == '\t')
+    {
+        let col = 1 + header.raw[..off].chars().count();
+        let field = header
+            .cells
+            .iter()
+            .rposition(|c| c.col <= col)
+            .map(|j| j + 1);
+        return Err(ctx.at(
+            header.line,
+            col,
+            field,
+            ErrorKind::WrongSeparator {
+                expected: ',',
+                found,
+            },
+        ));
+    }
+    if let Some(first) = header.cells.first() {
+        let v = first.value();
+        if parse_iso(v).is_some() || (!v.is_empty() && v.parse::<f64>().is_ok()) {
+            return Err(ctx.at(
+                first.line,
+                first.col,
+                Some(1),
+                ErrorKind::MissingHeader {
+                    found: v.to_owned(),
+                },
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks that `time` advances by 30 minutes row by row.
+#[derive(Default)]
+struct TimeCheck {
+    /// Previous row: minutes (naive, or UTC when offsets are given), the offset, its text.
+    prev: Option<(i64, Option<i32>, String)>,
+}
+
+impl TimeCheck {
+    /// Returns the normalised time of the row.
+    fn check(&mut self, row: &Row, c: usize, ctx: Ctx<'_>) -> Result<String, ImportError> {
+        let v = row.cells[c].value();
+        let err = |kind| ctx.cell(row, c, kind);
+        let (naive, offset) = parse_iso(v).ok_or_else(|| {
+            err(ErrorKind::BadTimestamp {
+                expected: "2018-01-08T00:30 or 2018-01-08T00:30+01:00",
+                found: v.to_owned(),
+            })
+        })?;
+        let t = naive - i64::from(offset.unwrap_or(0));
+        let shown = match offset {
+            Some(o) => iso_with_offset(t, o),
+            None => iso_naive(t),
+        };
+        if let Some((p, p_off, p_shown)) = &self.prev {
+            match (p_off.is_some(), offset.is_some()) {
+                (true, false) => {
+                    return Err(err(ErrorKind::MixedOffsets {
+                        expected: "with a UTC offset like the previous rows (e.g. +01:00)",
+                        found: v.to_owned(),
+                    }));
+                }
+                (false, true) => {
+                    return Err(err(ErrorKind::MixedOffsets {
+                        expected: "without UTC offset like the previous rows",
+                        found: v.to_owned(),
+                    }));
+                }
+                _ => {}
+            }
+            let expected = p + STEP;
+            let show = |m: i64| match offset {
+                Some(o) => iso_with_offset(m, o),
+                None => iso_naive(m),
+            };
+            if t <= *p {
+                // A naive repeat inside the autumn clock change is the DST duplicate.
+                return Err(err(
+                    if offset.is_none() && CET.candidates(t, None).len() == 2 {
+                        ErrorKind::DstDuplicate { found: shown }
+                    } else {
+                        ErrorKind::Duplicate {
+                            found: shown,
+                            previous: p_shown.clone(),
+                        }
+                    },
+                ));
+            }
+            if t > expected {
+                return Err(err(
+                    if offset.is_none()
+                        && CET.candidates(expected, None).is_empty()
+                        && t == expected + 60
+                    {
+                        ErrorKind::DstGap {
+                            expected: show(expected),
+                            found: shown,
+                        }
+                    } else {
+                        ErrorKind::Gap {
+                            expected: show(expected),
+                            found: shown,
+                        }
+                    },
+                ));
+            }
+            if t < expected {
+                return Err(err(ErrorKind::StepChange {
+                    expected: STEP,
+                    found: t - p,
+                }));
+            }
+        }
+        self.prev = Some((t, offset, shown.clone()));
+        Ok(shown)
+    }
+}
+
+/// Writes a week in the format [`parse_week_csv`] reads.
+///
+/// With `start` (an ISO 8601 time as `parse_week_csv` accepts it) the first column is `time`,
+/// counting on in 30-min steps (keeping `start`'s UTC offset, if it has one, so the instants stay
+/// right across clock changes); without it, or if `start` cannot be read, the first column is
+/// `slot` (0, 1, …). Look-ahead prices become price-only rows. Numbers are written in Rust's
+/// shortest round-trip form, so reading the text back gives the same week bit for bit.
+pub fn week_to_csv(week: &Week, start: Option<&str>) -> String {
+    let start = start.and_then(parse_iso);
+    let mut out = String::with_capacity(40 * (week.price_ct_kwh.len() + 1));
+    out.push_str(if start.is_some() { "time" } else { "slot" });
+    for name in &WEEK_CSV_COLUMNS[1..] {
+        out.push(',');
+        out.push_str(name);
+    }
+    out.push('\n');
+    let n = week.slots();
+    for (i, price) in week.price_ct_kwh.iter().enumerate() {
+        match start {
+            Some((naive, offset)) => {
+                let t = naive + STEP * i as i64;
+                let stamp = match offset {
+                    Some(o) => iso_with_offset(t - i64::from(o), o),
+                    None => iso_naive(t),
+                };
+                out.push_str(&stamp);
+            }
+            None => {
+                let _ = write!(out, "{i}");
+            }
+        }
+        let _ = if i < n {
+            writeln!(
+                out,
+                ",{price},{},{},{}",
+                week.t_out_c[i], week.q_heat_w[i], week.p_el_w[i]
+            )
+        } else {
+            writeln!(out, ",{price},,,")
+        };
+    }
+    out
+}

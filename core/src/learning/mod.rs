@@ -1,0 +1,134 @@
+//! Imitation learning for PSC-ML: the features, the training data built from an expert's schedules,
+//! and three regression models (MLP on burn, random forest, gradient-boosted trees) behind one
+//! [`Regressor`] interface. Every trained model is serde-serialisable ([`TrainedModel`]), so it can be
+//! saved, downloaded and loaded again.
+
+pub mod dataset;
+pub mod features;
+pub mod mlp;
+pub mod trees;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+pub use dataset::{Dataset, Scale, Standardizer};
+pub use features::{FEATURE_NAMES, Features, N_FEATURES, features, features_along};
+pub use mlp::{EpochReport, MlpConfig, MlpModel, TrainControl};
+pub use trees::{BoostingConfig, BoostingModel, ForestConfig, ForestModel};
+
+#[derive(Debug, Error, PartialEq)]
+pub enum LearnError {
+    #[error("training data: {0}")]
+    Shape(String),
+    #[error("training data: row {row} holds a non-finite value")]
+    NotFinite { row: usize },
+    #[error("training data: {rows} rows, at least {needed} needed")]
+    TooFewRows { rows: usize, needed: usize },
+    #[error("model configuration: {0}")]
+    Config(String),
+    #[error("training failed: {0}")]
+    Training(String),
+    #[error("model file: {0}")]
+    Serde(String),
+}
+
+/// A trained model mapping one slot's features to a modulation (before the overrule rules).
+pub trait Regressor {
+    /// Short machine name: `mlp`, `forest`, `boosting`.
+    fn kind(&self) -> &'static str;
+
+    fn predict(&self, x: &Features) -> f64;
+
+    fn predict_many(&self, xs: &[Features]) -> Vec<f64> {
+        xs.iter().map(|x| self.predict(x)).collect()
+    }
+
+    /// Mean squared error in label units (modulation²) on a data set.
+    fn mse(&self, data: &Dataset) -> f64 {
+        if data.is_empty() {
+            return f64::NAN;
+        }
+        let se: f64 = data
+            .x
+            .iter()
+            .zip(&data.y)
+            .map(|(x, y)| (self.predict(x) - y).powi(2))
+            .sum();
+        se / data.len() as f64
+    }
+}
+
+/// Which model to train, with its hyperparameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum ModelConfig {
+    Mlp(MlpConfig),
+    Forest(ForestConfig),
+    Boosting(BoostingConfig),
+}
+
+/// Any trained model: what is saved and loaded.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum TrainedModel {
+    Mlp(MlpModel),
+    Forest(ForestModel),
+    Boosting(BoostingModel),
+}
+
+impl TrainedModel {
+    pub fn to_json(&self) -> Result<String, LearnError> {
+        serde_json::to_string(self).map_err(|e| LearnError::Serde(e.to_string()))
+    }
+
+    pub fn from_json(text: &str) -> Result<Self, LearnError> {
+        serde_json::from_str(text).map_err(|e| LearnError::Serde(e.to_string()))
+    }
+}
+
+impl Regressor for TrainedModel {
+    fn kind(&self) -> &'static str {
+        match self {
+            TrainedModel::Mlp(m) => m.kind(),
+            TrainedModel::Forest(m) => m.kind(),
+            TrainedModel::Boosting(m) => m.kind(),
+        }
+    }
+
+    fn predict(&self, x: &Features) -> f64 {
+        match self {
+            TrainedModel::Mlp(m) => m.predict(x),
+            TrainedModel::Forest(m) => m.predict(x),
+            TrainedModel::Boosting(m) => m.predict(x),
+        }
+    }
+}
+
+/// What training produced: the model, its validation error and, for the MLP, the loss per epoch.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct TrainOutcome {
+    pub model: TrainedModel,
+    /// MSE on the validation split in label units (modulation²), comparable across models.
+    pub validation_mse: f64,
+    /// Per-epoch losses (MLP only; standardised label units, what the optimiser minimises).
+    pub epochs: Vec<EpochReport>,
+    /// The epoch whose weights were kept (MLP only).
+    pub best_epoch: Option<usize>,
+    /// Whether the progress callback stopped training early.
+    pub stopped_early: bool,
+}
+
+/// Trains a model from scratch on `data` (split 70/30 inside, with `seed`). `progress` is called after
+/// every MLP epoch and may stop training; the tree models call it once at the end.
+pub fn train(
+    config: &ModelConfig,
+    data: &Dataset,
+    seed: u64,
+    progress: &mut dyn FnMut(&EpochReport) -> TrainControl,
+) -> Result<TrainOutcome, LearnError> {
+    match config {
+        ModelConfig::Mlp(c) => mlp::train_mlp(c, data, seed, progress),
+        ModelConfig::Forest(c) => trees::train_forest(c, data, seed),
+        ModelConfig::Boosting(c) => trees::train_boosting(c, data, seed),
+    }
+}

@@ -1,0 +1,239 @@
+//! The paper's week MILP (method.md §4, Eqs. 1–11) in the sparse form of
+//! `fixtures/milp/README.md`: per slot the modulation x_t, the temperature T_t, the on/off binary
+//! y_t and the start binary s_t; Σ s_t ≤ max_starts; optional end condition T_end ≥ T_start; and a
+//! soft-comfort variant with penalised degree-hours below T_min for weeks that are infeasible.
+//! Every coefficient comes from [`BuildingParams`]' own formulas.
+
+use super::model::{Model, Sense, VarId};
+use crate::building::BuildingParams;
+use crate::week::Week;
+use serde::{Deserialize, Serialize};
+
+/// How the week is posed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct WeekOptions {
+    /// Require the storage to end the week at least at its start temperature.
+    pub end_condition: bool,
+    /// Penalty in € per K·h below T_min; `None` makes T_min a hard bound.
+    pub soft_comfort_eur_per_kh: Option<f64>,
+    /// How far below T_min the soft variant lets the storage fall, K.
+    pub soft_floor_k: f64,
+}
+
+impl Default for WeekOptions {
+    fn default() -> Self {
+        Self {
+            end_condition: false,
+            soft_comfort_eur_per_kh: None,
+            soft_floor_k: 30.0,
+        }
+    }
+}
+
+/// The week's data as the linear coefficients of the model, derived from the building's formulas.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WeekCoefficients {
+    /// Temperature gain per unit modulation in slot t, K.
+    pub gain_k: Vec<f64>,
+    /// Temperature drop of slot t with the heat pump off (demand and losses), K.
+    pub drop_k: Vec<f64>,
+    /// Heat-pump cost per unit modulation in slot t, €.
+    pub cost_eur: Vec<f64>,
+    /// Household electricity cost of the week, € (a constant).
+    pub household_eur: f64,
+    pub min_modulation: f64,
+    pub t_min_c: f64,
+    pub t_max_c: f64,
+    pub t_start_c: f64,
+    pub max_starts: u32,
+    /// Slot length in hours (for K·h).
+    pub slot_hours: f64,
+}
+
+impl WeekCoefficients {
+    pub fn new(week: &Week, params: &BuildingParams) -> Self {
+        let n = week.slots();
+        let mut gain_k = Vec::with_capacity(n);
+        let mut drop_k = Vec::with_capacity(n);
+        let mut cost_eur = Vec::with_capacity(n);
+        let mut household_eur = 0.0;
+        for t in 0..n {
+            let (t_out, q) = (week.t_out_c[t], week.q_heat_w[t]);
+            // The update is affine in x: T' = T + gain·x − drop.
+            let off = params.next_temperature(0.0, 0.0, t_out, q);
+            let on = params.next_temperature(0.0, 1.0, t_out, q);
+            gain_k.push(on - off);
+            drop_k.push(-off);
+            let p = week.price_ct_kwh[t];
+            cost_eur.push(params.slot_cost_eur(1.0, 0.0, p));
+            household_eur += params.slot_cost_eur(0.0, week.p_el_w[t], p);
+        }
+        Self {
+            gain_k,
+            drop_k,
+            cost_eur,
+            household_eur,
+            min_modulation: params.min_modulation,
+            t_min_c: params.t_min_c,
+            t_max_c: params.t_max_c,
+            t_start_c: params.t_start_c,
+            max_starts: params.max_starts,
+            slot_hours: params.slot_hours(),
+        }
+    }
+
+    pub fn slots(&self) -> usize {
+        self.gain_k.len()
+    }
+
+    /// Heat-pump cost of a modulation schedule, €.
+    pub fn hp_cost(&self, x: &[f64]) -> f64 {
+        x.iter().zip(&self.cost_eur).map(|(x, c)| x * c).sum()
+    }
+}
+
+/// The MILP of one week and where its variables are.
+#[derive(Clone, Debug)]
+pub struct WeekModel {
+    pub model: Model,
+    pub x: Vec<VarId>,
+    pub temp: Vec<VarId>,
+    pub on: Vec<VarId>,
+    pub start: Vec<VarId>,
+    /// Degrees below T_min per slot (soft variant only).
+    pub under: Vec<VarId>,
+    pub coef: WeekCoefficients,
+    pub options: WeekOptions,
+}
+
+impl WeekModel {
+    /// Builds the model; its objective is the total cost (the household part as the constant).
+    pub fn new(week: &Week, params: &BuildingParams, options: &WeekOptions) -> Self {
+        Self::from_coefficients(WeekCoefficients::new(week, params), options)
+    }
+
+    pub fn from_coefficients(coef: WeekCoefficients, options: &WeekOptions) -> Self {
+        let n = coef.slots();
+        let mut m = Model::new("psc_week", Sense::Minimize);
+        m.obj_offset = coef.household_eur;
+        let soft = options.soft_comfort_eur_per_kh;
+        let t_lo = match soft {
+            Some(_) => coef.t_min_c - options.soft_floor_k,
+            None => coef.t_min_c,
+        };
+        let mut x = Vec::with_capacity(n);
+        let mut temp = Vec::with_capacity(n);
+        let mut on = Vec::with_capacity(n);
+        let mut start = Vec::with_capacity(n);
+        let mut under = Vec::new();
+        for t in 0..n {
+            x.push(m.add_var(format!("x{t}"), 0.0, 1.0, coef.cost_eur[t]));
+            let mut hi = coef.t_max_c;
+            let mut lo = t_lo;
+            if t + 1 == n && options.end_condition {
+                lo = lo.max(coef.t_start_c);
+                hi = hi.max(lo);
+            }
+            temp.push(m.add_var(format!("T{t}"), lo, hi, 0.0));
+            on.push(m.add_binary(format!("y{t}"), 0.0));
+            start.push(m.add_binary(format!("s{t}"), 0.0));
+            if let Some(k) = soft {
+                under.push(m.add_var(
+                    format!("u{t}"),
+                    0.0,
+                    options.soft_floor_k,
+                    k * coef.slot_hours,
+                ));
+            }
+        }
+        for t in 0..n {
+            // T_t − T_{t−1} − gain·x_t = −drop (T_{−1} = T_start).
+            let mut row = vec![(temp[t], 1.0), (x[t], -coef.gain_k[t])];
+            let mut rhs = -coef.drop_k[t];
+            if t == 0 {
+                rhs += coef.t_start_c;
+            } else {
+                row.push((temp[t - 1], -1.0));
+            }
+            m.add_eq(format!("heat{t}"), row, rhs);
+            m.add_ge(
+                format!("minmod{t}"),
+                [(x[t], 1.0), (on[t], -coef.min_modulation)],
+                0.0,
+            );
+            m.add_le(format!("onoff{t}"), [(x[t], 1.0), (on[t], -1.0)], 0.0);
+            // s_t ≥ y_t − y_{t−1}, s_t ≤ y_t, s_t ≤ 1 − y_{t−1} (y_{−1} = 0).
+            if t == 0 {
+                m.add_ge(format!("st{t}"), [(start[t], 1.0), (on[t], -1.0)], 0.0);
+            } else {
+                m.add_ge(
+                    format!("st{t}"),
+                    [(start[t], 1.0), (on[t], -1.0), (on[t - 1], 1.0)],
+                    0.0,
+                );
+                m.add_le(format!("sp{t}"), [(start[t], 1.0), (on[t - 1], 1.0)], 1.0);
+            }
+            m.add_le(format!("so{t}"), [(start[t], 1.0), (on[t], -1.0)], 0.0);
+            if soft.is_some() {
+                m.add_ge(
+                    format!("comfort{t}"),
+                    [(temp[t], 1.0), (under[t], 1.0)],
+                    coef.t_min_c,
+                );
+            }
+        }
+        m.add_le(
+            "starts",
+            start.iter().map(|&s| (s, 1.0)),
+            f64::from(coef.max_starts),
+        );
+        Self {
+            model: m,
+            x,
+            temp,
+            on,
+            start,
+            under,
+            coef,
+            options: options.clone(),
+        }
+    }
+
+    /// The modulation schedule of a solution of [`Self::model`].
+    pub fn schedule(&self, solution: &[f64]) -> Vec<f64> {
+        self.x
+            .iter()
+            .zip(&self.on)
+            .map(|(&x, &y)| {
+                if solution[y.0] > 0.5 {
+                    solution[x.0].clamp(self.coef.min_modulation, 1.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// The full model point of a modulation schedule (temperatures by the update, starts counted),
+    /// for offering a schedule as a start solution.
+    pub fn point(&self, schedule: &[f64]) -> Vec<f64> {
+        let mut p = vec![0.0; self.model.vars.len()];
+        let mut t_prev = self.coef.t_start_c;
+        let mut prev_on = false;
+        for (t, &x) in schedule.iter().enumerate() {
+            let is_on = x > 0.0;
+            let temp = t_prev + self.coef.gain_k[t] * x - self.coef.drop_k[t];
+            p[self.x[t].0] = x;
+            p[self.temp[t].0] = temp;
+            p[self.on[t].0] = f64::from(u8::from(is_on));
+            p[self.start[t].0] = f64::from(u8::from(is_on && !prev_on));
+            if !self.under.is_empty() {
+                p[self.under[t].0] = (self.coef.t_min_c - temp).max(0.0);
+            }
+            t_prev = temp;
+            prev_on = is_on;
+        }
+        p
+    }
+}

@@ -1,0 +1,285 @@
+//! The exact structured solver of the week MILP: a backward dynamic program over (slot, starts
+//! left, on/off in the previous slot) whose value functions are kept exactly as piecewise-linear
+//! functions of the storage temperature (no grid), then a forward pass that reads the optimal
+//! schedule off them.
+//!
+//! Why it is exact: for a fixed slot, starts left and on/off state, the cost-to-go is a minimum over
+//! finitely many closed convex pieces of affine functions of the temperature, and each step of the
+//! recursion (off: a shift; on: a linear cost plus a sliding-window minimum over the reachable
+//! temperatures) maps such functions to such functions. The value at the start temperature is the
+//! optimum of the MILP, so it is both the objective and the proven bound (up to rounding, which the
+//! reported gap shows).
+
+use super::bnb::Status;
+use super::pwl::{EVAL_TOL, Pwl};
+use super::week::{WeekCoefficients, WeekOptions};
+use serde::{Deserialize, Serialize};
+use std::rc::Rc;
+
+/// What the dynamic program found.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DpResult {
+    pub status: Status,
+    /// Modulation per slot (0 or in [min_modulation, 1]); empty when infeasible.
+    pub schedule: Vec<f64>,
+    /// Heat-pump cost of the schedule, €.
+    pub hp_cost_eur: f64,
+    /// Comfort penalty of the schedule (soft variant), €.
+    pub penalty_eur: f64,
+    /// Total objective (heat pump + household + penalty), €.
+    pub objective: f64,
+    /// The optimum by the value functions, €: a proven bound.
+    pub bound: f64,
+    pub gap: f64,
+    pub starts: u32,
+    /// Largest number of linear pieces in one value function (what the run time grows with).
+    pub max_pieces: usize,
+    /// Value functions computed (after sharing identical ones).
+    pub functions: usize,
+}
+
+type F = Rc<Pwl>;
+
+/// Solves the week exactly.
+pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
+    let n = coef.slots();
+    let k_max = coef.max_starts as usize;
+    let m = coef.min_modulation;
+    let soft = options.soft_comfort_eur_per_kh.map(|k| k * coef.slot_hours);
+    let lo = match soft {
+        Some(_) => coef.t_min_c - options.soft_floor_k,
+        None => coef.t_min_c,
+    };
+    let hi = coef.t_max_c;
+    let end_lo = if options.end_condition {
+        lo.max(coef.t_start_c)
+    } else {
+        lo
+    };
+    // Starts that can still be used when slots t.. remain, entering with the heat pump off.
+    let cap_enter = |t: usize| k_max.min((n - t).div_ceil(2));
+    let with_penalty = |f: &Pwl| -> Pwl {
+        match soft {
+            Some(k) => f.plus_hinge_below(coef.t_min_c, k),
+            None => f.clone(),
+        }
+    };
+    // after[t][r][s]: cost of slots t+1.. as a function of T_t, including T_t's own penalty.
+    let terminal: F = Rc::new(with_penalty(&Pwl::constant(end_lo, hi, 0.0)));
+    let mut after: Vec<Vec<[F; 2]>> = vec![Vec::new(); n];
+    if n == 0 {
+        return infeasible_or_empty(coef, 0);
+    }
+    after[n - 1] = (0..=cap_enter(n))
+        .map(|_| [terminal.clone(), terminal.clone()])
+        .collect();
+    let mut max_pieces = 1;
+    let mut functions = 0usize;
+    let mut enter0: Vec<[F; 2]> = Vec::new();
+    for t in (0..n).rev() {
+        let (a, d, c) = (coef.gain_k[t], coef.drop_k[t], coef.cost_eur[t]);
+        let rc = cap_enter(t);
+        let next = &after[t];
+        let get = |r: usize, s: usize| -> &F { &next[r.min(next.len() - 1)][s] };
+        // off_r: T_t = T − d; on_r: through A[r][1].
+        let mut off: Vec<F> = Vec::with_capacity(rc + 1);
+        let mut on: Vec<F> = Vec::with_capacity(rc + 1);
+        for r in 0..=rc {
+            let a0 = get(r, 0);
+            let a1 = get(r, 1);
+            if r > 0 && Rc::ptr_eq(a0, get(r - 1, 0)) {
+                off.push(off[r - 1].clone());
+            } else {
+                functions += 1;
+                off.push(Rc::new(a0.shifted(d).restricted(lo, hi)));
+            }
+            if r > 0 && Rc::ptr_eq(a1, get(r - 1, 1)) {
+                on.push(on[r - 1].clone());
+            } else {
+                functions += 1;
+                on.push(Rc::new(on_transform(a1, a, d, c, m, lo, hi)));
+            }
+        }
+        let mut enter: Vec<[F; 2]> = Vec::with_capacity(rc + 1);
+        for r in 0..=rc {
+            // Entering off: starting uses one of the r starts.
+            let v0: F = if r == 0 {
+                off[0].clone()
+            } else if r >= 2
+                && Rc::ptr_eq(&off[r], &off[r - 1])
+                && Rc::ptr_eq(&on[r - 1], &on[r - 2])
+            {
+                enter[r - 1][0].clone()
+            } else {
+                share(Rc::new(off[r].min(&on[r - 1])), enter.last().map(|e| &e[0]))
+            };
+            let v1: F =
+                if r >= 1 && Rc::ptr_eq(&off[r], &off[r - 1]) && Rc::ptr_eq(&on[r], &on[r - 1]) {
+                    enter[r - 1][1].clone()
+                } else {
+                    share(Rc::new(off[r].min(&on[r])), enter.last().map(|e| &e[1]))
+                };
+            max_pieces = max_pieces.max(v0.len()).max(v1.len());
+            enter.push([v0, v1]);
+        }
+        if t == 0 {
+            enter0 = enter;
+        } else {
+            // Value after slot t−1 = penalty of T_{t−1} + value entering slot t.
+            let mut prev: Vec<[F; 2]> = Vec::with_capacity(enter.len());
+            for r in 0..enter.len() {
+                let mut pair: [Option<F>; 2] = [None, None];
+                for s in 0..2 {
+                    let same_as_below = r > 0 && Rc::ptr_eq(&enter[r][s], &enter[r - 1][s]);
+                    pair[s] = Some(if same_as_below {
+                        prev[r - 1][s].clone()
+                    } else if soft.is_some() {
+                        Rc::new(with_penalty(&enter[r][s]))
+                    } else {
+                        enter[r][s].clone()
+                    });
+                }
+                let [p0, p1] = pair;
+                prev.push([
+                    p0.unwrap_or_else(|| terminal.clone()),
+                    p1.unwrap_or_else(|| terminal.clone()),
+                ]);
+            }
+            after[t - 1] = prev;
+        }
+    }
+    let root = &enter0[k_max.min(enter0.len() - 1)][0];
+    let best = root.eval(coef.t_start_c);
+    if !best.is_finite() {
+        return DpResult {
+            max_pieces,
+            functions,
+            ..infeasible_or_empty(coef, n)
+        };
+    }
+    // Forward pass.
+    let mut schedule = Vec::with_capacity(n);
+    let mut temp = coef.t_start_c;
+    let mut r = k_max;
+    let mut running = false;
+    let mut penalty = 0.0;
+    let mut starts = 0u32;
+    for (t, next) in after.iter().enumerate() {
+        let (a, d, c) = (coef.gain_k[t], coef.drop_k[t], coef.cost_eur[t]);
+        let get = |r: usize, s: usize| -> &F { &next[r.min(next.len() - 1)][s] };
+        let off_val = get(r, 0).eval(temp - d);
+        let mut on_best = (f64::INFINITY, 0.0);
+        if running || r >= 1 {
+            let f = get(if running { r } else { r - 1 }, 1);
+            let y_lo = (temp + m * a - d).max(lo);
+            let y_hi = (temp + a - d).min(hi);
+            if y_lo <= y_hi + EVAL_TOL {
+                let mut consider = |y: f64| {
+                    let y = y.clamp(y_lo.min(y_hi), y_hi.max(y_lo));
+                    let x = ((y - temp + d) / a).clamp(m, 1.0);
+                    let v = f.eval(temp + a * x - d) + c * x;
+                    if v < on_best.0 {
+                        on_best = (v, x);
+                    }
+                };
+                consider(y_lo);
+                consider(y_hi);
+                let i0 = f.pieces.partition_point(|q| q.x1 < y_lo);
+                for q in &f.pieces[i0..] {
+                    if q.x0 > y_hi {
+                        break;
+                    }
+                    consider(q.x0);
+                    consider(q.x1);
+                }
+            }
+        }
+        let x = if off_val <= on_best.0 { 0.0 } else { on_best.1 };
+        if x > 0.0 && !running {
+            r -= 1;
+            starts += 1;
+        }
+        running = x > 0.0;
+        temp += a * x - d;
+        if let Some(k) = soft {
+            penalty += k * (coef.t_min_c - temp).max(0.0);
+        }
+        schedule.push(x);
+    }
+    let hp = coef.hp_cost(&schedule);
+    let objective = hp + penalty + coef.household_eur;
+    let bound = (best + coef.household_eur).min(objective);
+    DpResult {
+        status: Status::Optimal,
+        schedule,
+        hp_cost_eur: hp,
+        penalty_eur: penalty,
+        objective,
+        bound,
+        gap: (objective - bound).abs() / objective.abs().max(1e-9),
+        starts,
+        max_pieces,
+        functions,
+    }
+}
+
+/// Reuses the previous function (one start fewer) when the new one equals it up to rounding, so
+/// that later steps can skip work. With one start more the value can only be lower, so the shared
+/// function is off by at most the rounding tolerance.
+fn share(f: F, previous: Option<&F>) -> F {
+    let same = |a: &Pwl, b: &Pwl| {
+        a.len() == b.len()
+            && a.pieces.iter().zip(&b.pieces).all(|(p, q)| {
+                let scale = 1.0 + p.v0.abs();
+                (p.x0 - q.x0).abs() <= 1e-12
+                    && (p.x1 - q.x1).abs() <= 1e-12
+                    && (p.v0 - q.v0).abs() <= 1e-12 * scale
+                    && (p.slope - q.slope).abs() <= 1e-12 * (1.0 + p.slope.abs())
+            })
+    };
+    match previous {
+        Some(p) if same(p, &f) => p.clone(),
+        _ => f,
+    }
+}
+
+/// `g(T) = min over x in [m, 1] of c·x + A(T + a·x − d)`, on `[lo, hi]`.
+fn on_transform(f: &Pwl, a: f64, d: f64, c: f64, m: f64, lo: f64, hi: f64) -> Pwl {
+    // With y = T + a·x − d: c·x = (c/a)(y − T + d); minimise h(y) = A(y) + (c/a)·y over the window
+    // y ∈ [T + m·a − d, T + a − d].
+    let k = c / a;
+    let h = f.plus_line(0.0, k);
+    let win = h.window_min((1.0 - m) * a);
+    // M(z) at z = T + m·a − d, then the terms in T.
+    win.shifted(d - m * a)
+        .plus_line(k * d, -k)
+        .restricted(lo, hi)
+}
+
+fn infeasible_or_empty(coef: &WeekCoefficients, n: usize) -> DpResult {
+    let empty = n == 0;
+    DpResult {
+        status: if empty {
+            Status::Optimal
+        } else {
+            Status::Infeasible
+        },
+        schedule: Vec::new(),
+        hp_cost_eur: 0.0,
+        penalty_eur: 0.0,
+        objective: if empty {
+            coef.household_eur
+        } else {
+            f64::INFINITY
+        },
+        bound: if empty {
+            coef.household_eur
+        } else {
+            f64::INFINITY
+        },
+        gap: if empty { 0.0 } else { f64::INFINITY },
+        starts: 0,
+        max_pieces: 0,
+        functions: 0,
+    }
+}

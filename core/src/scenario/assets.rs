@@ -1,0 +1,395 @@
+//! The compact source data embedded in the build (`core/assets/`, written by `cargo xtask data`) and
+//! their parsers. Parsing never panics: a malformed asset is a typed error naming file and line.
+
+use thiserror::Error;
+
+pub(crate) const SMARD_2015: Asset = Asset {
+    name: "smard_da_2015.txt",
+    text: include_str!("../../assets/smard_da_2015.txt"),
+};
+pub(crate) const SMARD_2018: Asset = Asset {
+    name: "smard_da_2018.txt",
+    text: include_str!("../../assets/smard_da_2018.txt"),
+};
+pub(crate) const TRY_AVERAGE: Asset = Asset {
+    name: "try2015_hamburg_jahr.txt",
+    text: include_str!("../../assets/try2015_hamburg_jahr.txt"),
+};
+pub(crate) const TRY_EXTREME_WINTER: Asset = Asset {
+    name: "try2015_hamburg_wint.txt",
+    text: include_str!("../../assets/try2015_hamburg_wint.txt"),
+};
+pub(crate) const H25: Asset = Asset {
+    name: "bdew_h25.txt",
+    text: include_str!("../../assets/bdew_h25.txt"),
+};
+pub(crate) const TABULA_MFH: Asset = Asset {
+    name: "tabula_de_mfh.csv",
+    text: include_str!("../../assets/tabula_de_mfh.csv"),
+};
+
+/// Hours of the (non-leap) years the assets cover.
+pub const HOURS_PER_YEAR: usize = 8760;
+
+/// A malformed embedded asset (or text handed to one of the parsers).
+#[derive(Clone, Debug, Error, PartialEq)]
+#[error("asset {file}, line {line}: {message}")]
+pub struct AssetError {
+    pub file: &'static str,
+    pub line: usize,
+    pub message: String,
+}
+
+/// An embedded text file: its name (for error messages) and content.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Asset {
+    pub name: &'static str,
+    pub text: &'static str,
+}
+
+impl Asset {
+    fn error(&self, line: usize, message: impl Into<String>) -> AssetError {
+        AssetError {
+            file: self.name,
+            line,
+            message: message.into(),
+        }
+    }
+
+    /// Data lines with their 1-based line numbers: comments (`#`) and blank lines are skipped.
+    fn data_lines(&self) -> impl Iterator<Item = (usize, &'static str)> {
+        self.text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l.trim()))
+            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
+    }
+
+    fn number(&self, line: usize, field: &str, what: &str) -> Result<f64, AssetError> {
+        field
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| self.error(line, format!("{what}: expected a number, found {field:?}")))
+    }
+
+    fn check_count(&self, found: usize, expected: usize, what: &str) -> Result<(), AssetError> {
+        if found == expected {
+            Ok(())
+        } else {
+            let last = self.text.lines().count();
+            Err(self.error(last, format!("{found} {what}, expected {expected}")))
+        }
+    }
+}
+
+/// Hourly day-ahead prices in EUR/MWh; `None` where the source has no value.
+pub(crate) fn parse_prices(asset: Asset) -> Result<Vec<Option<f64>>, AssetError> {
+    let mut out = Vec::with_capacity(HOURS_PER_YEAR);
+    for (line, text) in asset.data_lines() {
+        if text == "-" {
+            out.push(None);
+        } else {
+            out.push(Some(asset.number(line, text, "price")?));
+        }
+    }
+    asset.check_count(out.len(), HOURS_PER_YEAR, "hourly prices")?;
+    Ok(out)
+}
+
+/// Hourly test-reference-year weather: air temperature and horizontal irradiance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HourlyWeather {
+    pub t_air_c: Vec<f64>,
+    pub direct_w_m2: Vec<f64>,
+    pub diffuse_w_m2: Vec<f64>,
+}
+
+pub(crate) fn parse_weather(asset: Asset) -> Result<HourlyWeather, AssetError> {
+    let mut w = HourlyWeather {
+        t_air_c: Vec::with_capacity(HOURS_PER_YEAR),
+        direct_w_m2: Vec::with_capacity(HOURS_PER_YEAR),
+        diffuse_w_m2: Vec::with_capacity(HOURS_PER_YEAR),
+    };
+    for (line, text) in asset.data_lines() {
+        let fields: Vec<&str> = text.split_whitespace().collect();
+        let [t, b, d] = fields[..] else {
+            return Err(asset.error(
+                line,
+                format!("expected 3 fields (t B D), found {}", fields.len()),
+            ));
+        };
+        w.t_air_c.push(asset.number(line, t, "temperature")?);
+        let b = asset.number(line, b, "direct irradiance")?;
+        let d = asset.number(line, d, "diffuse irradiance")?;
+        if b < 0.0 || d < 0.0 {
+            return Err(asset.error(line, "negative irradiance"));
+        }
+        w.direct_w_m2.push(b);
+        w.diffuse_w_m2.push(d);
+    }
+    asset.check_count(w.t_air_c.len(), HOURS_PER_YEAR, "hourly weather rows")?;
+    Ok(w)
+}
+
+/// The BDEW H25 table: `values[month 0..12][day type][quarter hour 0..96]` in kWh per quarter hour
+/// for 1 GWh/a; day types in the file's order SA, FT, WT.
+#[derive(Clone, Debug, PartialEq)]
+pub struct H25Table {
+    pub values: Vec<[[f64; 96]; 3]>,
+}
+
+pub(crate) fn parse_h25(asset: Asset) -> Result<H25Table, AssetError> {
+    let mut values = vec![[[0.0; 96]; 3]; 12];
+    let mut rows = 0usize;
+    for (line, text) in asset.data_lines() {
+        if rows >= 96 {
+            return Err(asset.error(line, "more than 96 quarter-hour rows"));
+        }
+        let fields: Vec<&str> = text.split_whitespace().collect();
+        if fields.len() != 36 {
+            return Err(asset.error(
+                line,
+                format!(
+                    "expected 36 values (12 months × SA FT WT), found {}",
+                    fields.len()
+                ),
+            ));
+        }
+        for (j, field) in fields.iter().enumerate() {
+            let v = asset.number(line, field, "load")?;
+            if v < 0.0 {
+                return Err(asset.error(line, "negative load"));
+            }
+            values[j / 3][j % 3][rows] = v;
+        }
+        rows += 1;
+    }
+    asset.check_count(rows, 96, "quarter-hour rows")?;
+    Ok(H25Table { values })
+}
+
+/// One TABULA building variant: the raw columns a 5R1C parameterisation needs (names as in TABULA).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TabulaVariant {
+    pub code: String,
+    pub year_from: f64,
+    pub year_to: f64,
+    /// Reference floor area in m².
+    pub a_c_ref_m2: f64,
+    pub apartments: f64,
+    pub room_height_m: f64,
+    /// Transmission conductance of the opaque elements (roof, walls, floors, thermal bridges) in W/K,
+    /// including TABULA's b-factors for elements towards unheated spaces or soil.
+    pub h_tr_opaque_w_k: f64,
+    /// Transmission conductance of windows and doors in W/K.
+    pub h_tr_windows_w_k: f64,
+    pub n_air_infiltration_per_h: f64,
+    pub n_air_use_per_h: f64,
+    /// Internal heat capacity in Wh/(m²·K) of reference floor area.
+    pub c_m_wh_m2k: f64,
+    /// Window areas in m²: horizontal, east, south, west, north.
+    pub window_area_m2: [f64; 5],
+    pub g_gl_n: f64,
+    pub f_sh_hor: f64,
+    pub f_sh_vert: f64,
+    pub f_frame: f64,
+    pub f_w: f64,
+    /// TABULA's constant internal gains in W/m² (for reference; the scenario uses a schedule).
+    pub phi_int_w_m2: f64,
+    pub theta_i_c: f64,
+    /// TABULA's own space-heating need (monthly method, Potsdam climate) in kWh/(m²·a).
+    pub q_h_nd_kwh_m2a: f64,
+}
+
+pub(crate) fn parse_tabula(asset: Asset) -> Result<Vec<TabulaVariant>, AssetError> {
+    let mut lines = asset.data_lines();
+    let (header_line, header) = lines
+        .next()
+        .ok_or_else(|| asset.error(1, "no header line"))?;
+    let names: Vec<&str> = header.split(',').collect();
+    let col = |name: &str| {
+        names
+            .iter()
+            .position(|n| *n == name)
+            .ok_or_else(|| asset.error(header_line, format!("no column {name}")))
+    };
+    let c = |name: &str| col(name);
+    let cols = TabulaColumns {
+        code: c("Code_BuildingVariant")?,
+        year1: c("Year1_Building")?,
+        year2: c("Year2_Building")?,
+        area: c("A_C_Ref")?,
+        apartments: c("n_Apartment")?,
+        h_room: c("h_room")?,
+        opaque: [
+            "H_Transmission_Roof_1",
+            "H_Transmission_Roof_2",
+            "H_Transmission_Wall_1",
+            "H_Transmission_Wall_2",
+            "H_Transmission_Wall_3",
+            "H_Transmission_Floor_1",
+            "H_Transmission_Floor_2",
+            "H_Transmission_ThermalBridging",
+        ]
+        .iter()
+        .map(|n| c(n))
+        .collect::<Result<_, _>>()?,
+        windows: [
+            "H_Transmission_Window_1",
+            "H_Transmission_Window_2",
+            "H_Transmission_Door_1",
+        ]
+        .iter()
+        .map(|n| c(n))
+        .collect::<Result<_, _>>()?,
+        n_inf: c("n_air_infiltration")?,
+        n_use: c("n_air_use")?,
+        c_m: c("c_m")?,
+        window_areas: [
+            c("A_Window_Horizontal")?,
+            c("A_Window_East")?,
+            c("A_Window_South")?,
+            c("A_Window_West")?,
+            c("A_Window_North")?,
+        ],
+        g_gl: c("g_gl_n_Window_1")?,
+        f_sh_hor: c("F_sh_hor")?,
+        f_sh_vert: c("F_sh_vert")?,
+        f_f: c("F_f")?,
+        f_w: c("F_w")?,
+        phi_int: c("phi_int")?,
+        theta_i: c("theta_i")?,
+        q_h_nd: c("q_h_nd")?,
+    };
+    let mut out = Vec::new();
+    for (line, text) in lines {
+        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(asset.error(
+                line,
+                format!("{} fields, expected {}", fields.len(), names.len()),
+            ));
+        }
+        let num = |i: usize| asset.number(line, fields[i], names[i]);
+        let sum = |idx: &[usize]| -> Result<f64, AssetError> {
+            idx.iter().map(|&i| num(i)).sum::<Result<f64, AssetError>>()
+        };
+        out.push(TabulaVariant {
+            code: fields[cols.code].to_owned(),
+            year_from: num(cols.year1)?,
+            year_to: num(cols.year2)?,
+            a_c_ref_m2: num(cols.area)?,
+            apartments: num(cols.apartments)?,
+            room_height_m: num(cols.h_room)?,
+            h_tr_opaque_w_k: sum(&cols.opaque)?,
+            h_tr_windows_w_k: sum(&cols.windows)?,
+            n_air_infiltration_per_h: num(cols.n_inf)?,
+            n_air_use_per_h: num(cols.n_use)?,
+            c_m_wh_m2k: num(cols.c_m)?,
+            window_area_m2: [
+                num(cols.window_areas[0])?,
+                num(cols.window_areas[1])?,
+                num(cols.window_areas[2])?,
+                num(cols.window_areas[3])?,
+                num(cols.window_areas[4])?,
+            ],
+            g_gl_n: num(cols.g_gl)?,
+            f_sh_hor: num(cols.f_sh_hor)?,
+            f_sh_vert: num(cols.f_sh_vert)?,
+            f_frame: num(cols.f_f)?,
+            f_w: num(cols.f_w)?,
+            phi_int_w_m2: num(cols.phi_int)?,
+            theta_i_c: num(cols.theta_i)?,
+            q_h_nd_kwh_m2a: num(cols.q_h_nd)?,
+        });
+    }
+    if out.is_empty() {
+        return Err(asset.error(header_line, "no building variants"));
+    }
+    Ok(out)
+}
+
+struct TabulaColumns {
+    code: usize,
+    year1: usize,
+    year2: usize,
+    area: usize,
+    apartments: usize,
+    h_room: usize,
+    opaque: Vec<usize>,
+    windows: Vec<usize>,
+    n_inf: usize,
+    n_use: usize,
+    c_m: usize,
+    window_areas: [usize; 5],
+    g_gl: usize,
+    f_sh_hor: usize,
+    f_sh_vert: usize,
+    f_f: usize,
+    f_w: usize,
+    phi_int: usize,
+    theta_i: usize,
+    q_h_nd: usize,
+}
+
+/// Every multi-family TABULA variant in the embedded asset.
+pub fn tabula_variants() -> Result<Vec<TabulaVariant>, AssetError> {
+    parse_tabula(TABULA_MFH)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_assets_parse() {
+        assert_eq!(parse_prices(SMARD_2018).unwrap().len(), HOURS_PER_YEAR);
+        let p15 = parse_prices(SMARD_2015).unwrap();
+        assert_eq!(p15.iter().filter(|v| v.is_none()).count(), 96);
+        let w = parse_weather(TRY_AVERAGE).unwrap();
+        assert_eq!(w.t_air_c.len(), HOURS_PER_YEAR);
+        assert_eq!(w.t_air_c[0], -3.5);
+        let h25 = parse_h25(H25).unwrap();
+        assert_eq!(h25.values[0][0][0], 22.152);
+        let t = tabula_variants().unwrap();
+        assert_eq!(t.len(), 16);
+        let v = t
+            .iter()
+            .find(|v| v.code.starts_with("DE.N.MFH.09"))
+            .unwrap();
+        assert!((v.h_tr_windows_w_k - 313.32).abs() < 1e-9);
+        assert_eq!(v.window_area_m2, [0.0, 22.7, 77.5, 22.7, 39.9]);
+    }
+
+    #[test]
+    fn malformed_assets_are_typed_errors() {
+        let bad = Asset {
+            name: "bad.txt",
+            text: "# header\n1.0\nx\n",
+        };
+        let err = parse_prices(bad).unwrap_err();
+        assert_eq!(err.file, "bad.txt");
+        assert_eq!(err.line, 3);
+        let short = Asset {
+            name: "short.txt",
+            text: "1.0\n2.0\n",
+        };
+        assert!(
+            parse_prices(short)
+                .unwrap_err()
+                .message
+                .contains("expected 8760")
+        );
+        let weather = Asset {
+            name: "w.txt",
+            text: "1.0 2\n",
+        };
+        assert_eq!(parse_weather(weather).unwrap_err().line, 1);
+        let tab = Asset {
+            name: "t.csv",
+            text: "Code_BuildingVariant,A_C_Ref\nX,1\n",
+        };
+        assert!(parse_tabula(tab).unwrap_err().message.contains("no column"));
+    }
+}

@@ -1,0 +1,145 @@
+//! The calendar of a scenario year: weekdays, months and the German national public holidays, for
+//! the day types of the household profile and the occupancy schedule.
+//!
+//! Time convention of every scenario series: slot 0 starts on 1 January 00:00 CET (UTC+1) and slots
+//! follow in elapsed time, without daylight-saving changes. The SMARD rows (chronological, the spring
+//! gap and the autumn duplicate cancel) and the TRY (MEZ) are in this time base already; the BDEW
+//! profile and the occupancy schedule are applied in it too, so in summer time they run one clock
+//! hour early (this matches `../shared/fixtures/milp`).
+
+/// Day type of the BDEW profiles: working day, Saturday, Sunday or public holiday.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DayType {
+    Workday,
+    Saturday,
+    SundayOrHoliday,
+}
+
+/// Days since 1970-01-01 of a Gregorian date (Howard Hinnant's `days_from_civil`).
+fn days_from_civil(year: i32, month: u32, day: u32) -> i64 {
+    let y = i64::from(year) - i64::from(month <= 2);
+    let era = y.div_euclid(400);
+    let yoe = y - era * 400;
+    let m = i64::from(month);
+    let doy = (153 * (if m > 2 { m - 3 } else { m + 9 }) + 2) / 5 + i64::from(day) - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    era * 146_097 + doe - 719_468
+}
+
+pub fn is_leap(year: i32) -> bool {
+    (year % 4 == 0 && year % 100 != 0) || year % 400 == 0
+}
+
+pub fn days_in_year(year: i32) -> u32 {
+    if is_leap(year) { 366 } else { 365 }
+}
+
+fn month_lengths(year: i32) -> [u32; 12] {
+    let feb = if is_leap(year) { 29 } else { 28 };
+    [31, feb, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31]
+}
+
+/// Month (1–12) and day of month of the 0-based day of the year.
+pub fn month_day(year: i32, day_of_year: u32) -> (u32, u32) {
+    let mut rest = day_of_year;
+    for (i, len) in month_lengths(year).iter().enumerate() {
+        if rest < *len {
+            return (i as u32 + 1, rest + 1);
+        }
+        rest -= len;
+    }
+    (12, 31)
+}
+
+/// 0-based day of the year of a date.
+pub fn day_of_year(year: i32, month: u32, day: u32) -> u32 {
+    (days_from_civil(year, month, day) - days_from_civil(year, 1, 1)) as u32
+}
+
+/// Weekday of the 0-based day of the year: 0 = Monday … 6 = Sunday.
+pub fn weekday(year: i32, day_of_year: u32) -> u32 {
+    // 1970-01-01 was a Thursday (3).
+    (days_from_civil(year, 1, 1) + i64::from(day_of_year) + 3).rem_euclid(7) as u32
+}
+
+/// 0-based day of the year of Easter Sunday (anonymous Gregorian algorithm).
+pub fn easter_sunday(year: i32) -> u32 {
+    let a = year % 19;
+    let b = year / 100;
+    let c = year % 100;
+    let d = b / 4;
+    let e = b % 4;
+    let f = (b + 8) / 25;
+    let g = (b - f + 1) / 3;
+    let h = (19 * a + b - d - g + 15) % 30;
+    let i = c / 4;
+    let k = c % 4;
+    let l = (32 + 2 * e + 2 * i - h - k) % 7;
+    let m = (a + 11 * h + 22 * l) / 451;
+    let month = (h + l - 7 * m + 114) / 31;
+    let day = (h + l - 7 * m + 114) % 31 + 1;
+    day_of_year(year, month as u32, day as u32)
+}
+
+/// The nine nationwide German public holidays: New Year, Good Friday, Easter Monday, Labour Day,
+/// Ascension, Whit Monday, German Unity Day, Christmas Day and Boxing Day (0-based days of the year).
+pub fn national_holidays(year: i32) -> [u32; 9] {
+    let easter = easter_sunday(year);
+    [
+        day_of_year(year, 1, 1),
+        easter - 2,
+        easter + 1,
+        day_of_year(year, 5, 1),
+        easter + 39,
+        easter + 50,
+        day_of_year(year, 10, 3),
+        day_of_year(year, 12, 25),
+        day_of_year(year, 12, 26),
+    ]
+}
+
+/// Day types of every day of the year: Sundays and national holidays are `SundayOrHoliday`.
+pub fn day_types(year: i32) -> Vec<DayType> {
+    let holidays = national_holidays(year);
+    (0..days_in_year(year))
+        .map(|d| match weekday(year, d) {
+            _ if holidays.contains(&d) => DayType::SundayOrHoliday,
+            6 => DayType::SundayOrHoliday,
+            5 => DayType::Saturday,
+            _ => DayType::Workday,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weekdays_and_easter() {
+        assert_eq!(weekday(2018, 0), 0, "1 Jan 2018 was a Monday");
+        assert_eq!(weekday(2015, 0), 3, "1 Jan 2015 was a Thursday");
+        assert_eq!(month_day(2018, easter_sunday(2018)), (4, 1));
+        assert_eq!(month_day(2015, easter_sunday(2015)), (4, 5));
+        assert_eq!(month_day(2018, 364), (12, 31));
+        assert_eq!(day_of_year(2018, 3, 1), 59);
+    }
+
+    #[test]
+    fn day_types_2018() {
+        let t = day_types(2018);
+        assert_eq!(t.len(), 365);
+        assert_eq!(t[0], DayType::SundayOrHoliday, "New Year");
+        assert_eq!(t[1], DayType::Workday);
+        assert_eq!(t[5], DayType::Saturday);
+        assert_eq!(t[6], DayType::SundayOrHoliday);
+        // Good Friday 30 March, Whit Monday 21 May, Unity Day 3 October 2018.
+        for (m, d) in [(3, 30), (5, 21), (10, 3)] {
+            assert_eq!(
+                t[day_of_year(2018, m, d) as usize],
+                DayType::SundayOrHoliday
+            );
+        }
+        assert_eq!(t[day_of_year(2018, 10, 4) as usize], DayType::Workday);
+    }
+}

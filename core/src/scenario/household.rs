@@ -1,0 +1,96 @@
+//! Household electricity (BDEW H25) and the internal heat gains of the occupants and appliances.
+
+use super::assets::H25Table;
+use super::calendar::{DayType, day_types, month_day};
+
+/// Column of a day type in the H25 table (file order SA, FT, WT).
+fn h25_column(t: DayType) -> usize {
+    match t {
+        DayType::Saturday => 0,
+        DayType::SundayOrHoliday => 1,
+        DayType::Workday => 2,
+    }
+}
+
+/// Household electricity per 30-min slot in W for `annual_kwh` a year, from the H25 table of
+/// each day's month and day type (Sundays and national holidays of `year` count as FT). H25's
+/// values are kWh per quarter hour for 1 GWh/a and already carry the seasonal dynamisation, so they
+/// are used as they are (the year's sum is within a fraction of a percent of `annual_kwh`).
+pub fn household_power_w(table: &H25Table, year: i32, annual_kwh: f64) -> Vec<f64> {
+    let scale = annual_kwh / 1.0e6;
+    let mut out = Vec::new();
+    for (day, &t) in day_types(year).iter().enumerate() {
+        let (month, _) = month_day(year, day as u32);
+        let profile = &table.values[month as usize - 1][h25_column(t)];
+        for slot in 0..48 {
+            // Two quarter hours of kWh → mean power in W.
+            let kwh = profile[2 * slot] + profile[2 * slot + 1];
+            out.push(kwh * scale * 2.0 * 1000.0);
+        }
+    }
+    out
+}
+
+/// Share of the residents at home per hour of the day (CET), on working days and on weekends and
+/// holidays: everyone at night, about a third during working hours, most in the evening. A plain
+/// schedule in the spirit of the occupancy the paper took from CREST.
+pub const PRESENCE_WORKDAY: [f64; 24] = [
+    1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 0.6, 0.4, 0.3, 0.3, 0.3, 0.35, 0.3, 0.3, 0.35, 0.45, 0.6,
+    0.8, 0.9, 0.9, 0.9, 1.0, 1.0,
+];
+pub const PRESENCE_WEEKEND: [f64; 24] = [
+    1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.9, 0.8, 0.6, 0.6, 0.7, 0.6, 0.55, 0.55, 0.6, 0.7,
+    0.85, 0.9, 0.9, 0.95, 1.0, 1.0,
+];
+
+/// Internal gains per slot in W: sensible heat of the residents present (`persons` ×
+/// `gain_per_person_w` × presence share) plus `appliance_fraction` of the household electricity
+/// (lighting and appliances end up as heat inside; the rest leaves with waste water and air).
+pub fn internal_gains_w(
+    year: i32,
+    persons: f64,
+    gain_per_person_w: f64,
+    appliance_fraction: f64,
+    household_w: &[f64],
+) -> Vec<f64> {
+    let types = day_types(year);
+    household_w
+        .iter()
+        .enumerate()
+        .map(|(slot, &p_el)| {
+            let day = slot / 48;
+            let hour = (slot % 48) / 2;
+            let presence = match types.get(day) {
+                Some(DayType::Workday) => PRESENCE_WORKDAY[hour],
+                _ => PRESENCE_WEEKEND[hour],
+            };
+            persons * gain_per_person_w * presence + appliance_fraction * p_el
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::assets::{H25, parse_h25};
+
+    #[test]
+    fn h25_year_and_fixture_value() {
+        let t = parse_h25(H25).unwrap();
+        let p = household_power_w(&t, 2018, 30_000.0);
+        assert_eq!(p.len(), 17_520);
+        let annual_kwh = p.iter().sum::<f64>() * 0.5 / 1000.0;
+        assert!((annual_kwh / 30_000.0 - 1.0).abs() < 0.01, "{annual_kwh}");
+        // Monday 8 January 2018 00:00–00:30, as in ../shared/fixtures/milp/c50_w02.csv.
+        assert!((p[7 * 48] - 2342.5).abs() < 0.05, "{}", p[7 * 48]);
+    }
+
+    #[test]
+    fn gains_follow_presence() {
+        let g = internal_gains_w(2018, 24.0, 70.0, 0.0, &vec![0.0; 48 * 7]);
+        // Monday 1 January is a holiday (weekend schedule); Tuesday 10:00 is a working day.
+        assert_eq!(g[10 * 2], 24.0 * 70.0 * PRESENCE_WEEKEND[10]);
+        assert_eq!(g[48 + 10 * 2], 24.0 * 70.0 * PRESENCE_WORKDAY[10]);
+        assert_eq!(g[48 + 3 * 2], 24.0 * 70.0);
+    }
+}

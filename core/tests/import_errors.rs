@@ -1,0 +1,900 @@
+//! Every import error class with its exact place, the good samples of each format, the round trip
+//! week → CSV → week, and garbage that must not panic. No file system: samples are compiled in.
+
+use proptest::prelude::*;
+use psc_core::Week;
+use psc_core::import::{
+    ErrorKind, ImportError, PriceOptions, PriceSeries, WeekCsvOptions, parse_entsoe, parse_prices,
+    parse_smard, parse_week_csv, week_to_csv,
+};
+
+const HEADER: &str = "time,price_ct_kwh,t_out_c,q_heat_w,p_el_w";
+
+fn week(text: &str) -> Result<psc_core::import::ImportedWeek, ImportError> {
+    parse_week_csv(text, "w.csv", &WeekCsvOptions::default())
+}
+
+/// A valid week CSV of `n` rows from 2018-01-08T00:00 (naive times).
+fn week_text(n: usize) -> String {
+    let mut s = format!("{HEADER}\n");
+    for i in 0..n {
+        let (h, m) = (i / 2 % 24, if i % 2 == 0 { 0 } else { 30 });
+        let day = 8 + i / 48;
+        s.push_str(&format!(
+            "2018-01-{day:02}T{h:02}:{m:02},{}.5,{},{},{}\n",
+            20 + i % 7,
+            -2.0 + 0.25 * i as f64,
+            3000 + i,
+            2500 - i
+        ));
+    }
+    s
+}
+
+/// Replaces (1-based) line `line` of `text`.
+fn with_line(text: &str, line: usize, new: &str) -> String {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| if i + 1 == line { new } else { l })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+#[track_caller]
+fn assert_at<T: std::fmt::Debug>(
+    r: Result<T, ImportError>,
+    line: usize,
+    column: usize,
+) -> ErrorKind {
+    let e = r.expect_err("expected an error");
+    assert_eq!((e.line, e.column), (line, column), "wrong place for: {e}");
+    e.kind
+}
+
+// ---------------------------------------------------------------- week CSV: errors
+
+#[test]
+fn empty_file() {
+    assert_eq!(assert_at(week(""), 1, 1), ErrorKind::EmptyFile);
+    assert_eq!(assert_at(week("\n  \n\n"), 1, 1), ErrorKind::EmptyFile);
+    let e = week("").unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "w.csv:1:1: the file is empty; expected a header line"
+    );
+}
+
+#[test]
+fn header_without_rows() {
+    assert_eq!(
+        assert_at(week(&format!("{HEADER}\n")), 2, 1),
+        ErrorKind::NoData
+    );
+}
+
+#[test]
+fn wrong_separator() {
+    let text = "time;price_ct_kwh;t_out_c;q_heat_w;p_el_w\n2018-01-08T00:00;1;2;3;4\n";
+    let kind = assert_at(week(text), 1, 5);
+    assert_eq!(
+        kind,
+        ErrorKind::WrongSeparator {
+            expected: ',',
+            found: ';'
+        }
+    );
+}
+
+#[test]
+fn decimal_comma_quoted_is_named() {
+    let text = with_line(&week_text(3), 3, "2018-01-08T00:30,\"12,5\",1,2,3");
+    let e = week(&text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "w.csv:3:19: expected a number with a decimal point, found `12,5` (decimal comma?)"
+    );
+    assert_eq!(e.field, Some(2));
+}
+
+#[test]
+fn decimal_comma_unquoted_splits_fields() {
+    let text = with_line(&week_text(3), 3, "2018-01-08T00:30,12,5,1,2,3");
+    let e = week(&text).unwrap_err();
+    assert_eq!((e.line, e.column, e.field), (3, 27, Some(6)));
+    assert!(matches!(
+        e.kind,
+        ErrorKind::FieldCount {
+            expected: 5,
+            found: 6,
+            ..
+        }
+    ));
+    assert!(e.to_string().contains("decimal comma"), "{e}");
+}
+
+#[test]
+fn too_few_fields_points_past_the_row() {
+    let text = with_line(&week_text(3), 3, "2018-01-08T00:30,1,2,3");
+    let e = week(&text).unwrap_err();
+    assert_eq!((e.line, e.column, e.field), (3, 23, Some(5)));
+    assert!(matches!(
+        e.kind,
+        ErrorKind::FieldCount {
+            expected: 5,
+            found: 4,
+            ..
+        }
+    ));
+}
+
+#[test]
+fn missing_header() {
+    let kind = assert_at(week("2018-01-08T00:00,1,2,3,4\n"), 1, 1);
+    assert!(matches!(kind, ErrorKind::MissingHeader { .. }), "{kind:?}");
+    let kind = assert_at(week("0,1,2,3,4\n"), 1, 1);
+    assert!(matches!(kind, ErrorKind::MissingHeader { .. }), "{kind:?}");
+}
+
+#[test]
+fn missing_column() {
+    let text = "time,price_ct_kwh,t_out_c,q_heat_w\n2018-01-08T00:00,1,2,3\n";
+    match assert_at(week(text), 1, 1) {
+        ErrorKind::MissingColumn { name, .. } => assert_eq!(name, "p_el_w"),
+        k => panic!("{k:?}"),
+    }
+    let text = "price_ct_kwh,t_out_c,q_heat_w,p_el_w\n1,2,3,4\n";
+    let e = week(text).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("missing column `time` or `slot` (columns found: `price_ct_kwh`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn duplicate_column() {
+    let text = format!("{HEADER},t_out_c\n2018-01-08T00:00,1,2,3,4,5\n");
+    let kind = assert_at(week(&text), 1, 43);
+    assert_eq!(
+        kind,
+        ErrorKind::DuplicateColumn {
+            name: "t_out_c".into(),
+            first_field: 3
+        }
+    );
+}
+
+#[test]
+fn unparsable_number() {
+    let text = with_line(&week_text(4), 4, "2018-01-08T01:00,20,abc,2,3");
+    let kind = assert_at(week(&text), 4, 21);
+    assert!(matches!(kind, ErrorKind::NotANumber { found, .. } if found == "abc"));
+}
+
+#[test]
+fn nan_and_infinity() {
+    for bad in ["NaN", "inf", "-Infinity", "1e400"] {
+        let text = with_line(&week_text(2), 2, &format!("2018-01-08T00:00,20,1,{bad},3"));
+        let kind = assert_at(week(&text), 2, 23);
+        assert!(
+            matches!(kind, ErrorKind::NotFinite { .. }),
+            "{bad}: {kind:?}"
+        );
+    }
+}
+
+#[test]
+fn negative_demand() {
+    let text = with_line(&week_text(2), 3, "2018-01-08T00:30,20,1,-5,3");
+    let kind = assert_at(week(&text), 3, 23);
+    assert_eq!(kind, ErrorKind::NegativeDemand { value: -5.0 });
+}
+
+#[test]
+fn bad_timestamp() {
+    for bad in [
+        "2018-13-08T00:00",
+        "08.01.2018 00:00",
+        "2018-01-08",
+        "2018-01-08T00:00:30",
+    ] {
+        let text = with_line(&week_text(3), 2, &format!("{bad},20,1,2,3"));
+        let kind = assert_at(week(&text), 2, 1);
+        assert!(
+            matches!(kind, ErrorKind::BadTimestamp { .. }),
+            "{bad}: {kind:?}"
+        );
+    }
+}
+
+#[test]
+fn gap_in_time() {
+    let text = with_line(&week_text(4), 4, "2018-01-08T01:30,20,1,2,3");
+    let kind = assert_at(week(&text), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::Gap {
+            expected: "2018-01-08T01:00".into(),
+            found: "2018-01-08T01:30".into()
+        }
+    );
+}
+
+#[test]
+fn step_too_short() {
+    let text = with_line(&week_text(3), 3, "2018-01-08T00:15,20,1,2,3");
+    let kind = assert_at(week(&text), 3, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::StepChange {
+            expected: 30,
+            found: 15
+        }
+    );
+}
+
+#[test]
+fn duplicate_time() {
+    let text = with_line(&week_text(4), 4, "2018-01-08T00:30,20,1,2,3");
+    let kind = assert_at(week(&text), 4, 1);
+    assert!(matches!(kind, ErrorKind::Duplicate { .. }), "{kind:?}");
+}
+
+#[test]
+fn dst_duplicate_without_offsets_is_reported() {
+    let text = format!(
+        "{HEADER}\n2018-10-28T01:30,1,2,3,4\n2018-10-28T02:00,1,2,3,4\n2018-10-28T02:30,1,2,3,4\n\
+         2018-10-28T02:00,1,2,3,4\n2018-10-28T02:30,1,2,3,4\n"
+    );
+    let e = week(&text).unwrap_err();
+    assert_eq!((e.line, e.column), (5, 1));
+    assert_eq!(
+        e.kind,
+        ErrorKind::DstDuplicate {
+            found: "2018-10-28T02:00".into()
+        }
+    );
+    assert!(e.to_string().contains("daylight-saving time ends"), "{e}");
+}
+
+#[test]
+fn dst_duplicate_with_offsets_loads() {
+    let w = week(include_str!("data/import/week_dst_offsets.csv")).unwrap();
+    assert_eq!(w.slots, 8);
+    assert_eq!(w.start.as_deref(), Some("2018-10-28T01:00+02:00"));
+    assert_eq!(w.week.price_ct_kwh[4], 34.5);
+}
+
+#[test]
+fn dst_gap_without_offsets_is_reported() {
+    let text = format!(
+        "{HEADER}\n2018-03-25T01:00,1,2,3,4\n2018-03-25T01:30,1,2,3,4\n2018-03-25T03:00,1,2,3,4\n"
+    );
+    let kind = assert_at(week(&text), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::DstGap {
+            expected: "2018-03-25T02:00".into(),
+            found: "2018-03-25T03:00".into()
+        }
+    );
+    // With offsets the same instants are 30 min apart.
+    let text = format!(
+        "{HEADER}\n2018-03-25T01:00+01:00,1,2,3,4\n2018-03-25T01:30+01:00,1,2,3,4\n\
+         2018-03-25T03:00+02:00,1,2,3,4\n"
+    );
+    assert_eq!(week(&text).unwrap().slots, 3);
+}
+
+#[test]
+fn mixed_offsets() {
+    let text = format!("{HEADER}\n2018-01-08T00:00+01:00,1,2,3,4\n2018-01-08T00:30,1,2,3,4\n");
+    let kind = assert_at(week(&text), 3, 1);
+    assert!(matches!(kind, ErrorKind::MixedOffsets { .. }), "{kind:?}");
+}
+
+#[test]
+fn wrong_length() {
+    let opts = WeekCsvOptions::week();
+    let text = week_text(48);
+    let kind = assert_at(parse_week_csv(&text, "w.csv", &opts), 50, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::WrongLength {
+            expected: 336,
+            found: 48
+        }
+    );
+    let opts = WeekCsvOptions {
+        expected_slots: Some(2),
+    };
+    let kind = assert_at(parse_week_csv(&week_text(3), "w.csv", &opts), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::WrongLength {
+            expected: 2,
+            found: 3
+        }
+    );
+    assert_eq!(
+        parse_week_csv(&week_text(336), "w.csv", &WeekCsvOptions::week())
+            .unwrap()
+            .slots,
+        336
+    );
+}
+
+#[test]
+fn slot_sequence() {
+    let text = "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0,1,2,3,4\n1,1,2,3,4\n3,1,2,3,4\n";
+    let kind = assert_at(week(text), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::SlotSequence {
+            expected: 2,
+            found: "3".into()
+        }
+    );
+    let text = "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0.5,1,2,3,4\n";
+    let kind = assert_at(week(text), 2, 1);
+    assert!(matches!(kind, ErrorKind::NotANumber { .. }));
+}
+
+#[test]
+fn lookahead_rows() {
+    let text =
+        "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0,1,2,3,4\n1,1.5,2,3,4\n2,7,,,\n3,8,,,\n";
+    let w = week(text).unwrap();
+    assert_eq!((w.slots, w.lookahead), (2, 2));
+    assert_eq!(w.week.price_ct_kwh, vec![1.0, 1.5, 7.0, 8.0]);
+    // A full row after a price-only one.
+    let text = "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0,1,2,3,4\n1,7,,,\n2,1,2,3,4\n";
+    let kind = assert_at(week(text), 4, 5);
+    assert!(matches!(kind, ErrorKind::BadLookAhead { .. }));
+    // A partly filled row.
+    let text = "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0,1,2,3,4\n1,7,2,,4\n";
+    let kind = assert_at(week(text), 3, 7);
+    assert!(matches!(kind, ErrorKind::MissingValue { column, .. } if column == "q_heat_w"));
+}
+
+#[test]
+fn columns_in_any_order_and_extra_columns() {
+    let text =
+        "P_EL_W, q_heat_w ,note,slot,t_out_c,price_ct_kwh\n4,3,x,0,2,1\n4.5,3.5,y,1,2.5,1.5\n";
+    let w = week(text).unwrap();
+    assert_eq!(w.start, None);
+    assert_eq!(w.week.p_el_w, vec![4.0, 4.5]);
+    assert_eq!(w.week.q_heat_w, vec![3.0, 3.5]);
+    assert_eq!(w.week.t_out_c, vec![2.0, 2.5]);
+    assert_eq!(w.week.price_ct_kwh, vec![1.0, 1.5]);
+}
+
+#[test]
+fn crlf_bom_and_quotes_load() {
+    let text = "\u{feff}\"time\",\"price_ct_kwh\",t_out_c,q_heat_w,p_el_w\r\n\
+                \"2018-01-08T00:00:00Z\",\"20.5\",1,2,3\r\n2018-01-08T00:30Z,21,1,2,3\r\n";
+    let w = week(text).unwrap();
+    assert_eq!(w.start.as_deref(), Some("2018-01-08T00:00+00:00"));
+    assert_eq!(w.week.price_ct_kwh, vec![20.5, 21.0]);
+    // Positions still count characters, not bytes, on later lines.
+    let text = "time,price_ct_kwh,t_out_c,q_heat_w,p_el_w\r\n\"2018-01-08T00:00\",\"x\",1,2,3\r\n";
+    let e = week(text).unwrap_err();
+    assert_eq!((e.line, e.column), (2, 21));
+}
+
+// ---------------------------------------------------------------- round trip
+
+fn sample_week() -> Week {
+    let n = 5;
+    Week::new(
+        vec![0.1 + 0.2, 1e-300, -0.0, 123_456.789, 32.0, 40.25, 41.5],
+        (0..n).map(|i| -3.3 + i as f64 / 3.0).collect(),
+        (0..n).map(|i| 1000.0 / (i + 1) as f64).collect(),
+        (0..n).map(|i| 2500.0 + (i as f64).sqrt()).collect(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn round_trip_slot_and_time() {
+    let w = sample_week();
+    for start in [
+        None,
+        Some("2018-10-28T01:00"),
+        Some("2018-10-28T01:00+02:00"),
+    ] {
+        let csv = week_to_csv(&w, start);
+        let back = week(&csv).unwrap();
+        assert_eq!(back.week, w, "{csv}");
+        assert_eq!((back.slots, back.lookahead), (5, 2));
+        assert_eq!(back.start.as_deref(), start);
+        // Same text again.
+        assert_eq!(week_to_csv(&back.week, back.start.as_deref()), csv);
+    }
+    let csv = week_to_csv(&w, Some("2018-10-28T02:30+02:00"));
+    assert!(csv.contains("\n2018-10-28T02:30+02:00,"), "{csv}");
+    // Offsets stay fixed: the instants are right, the wall clock shows summer time.
+    assert!(csv.contains("\n2018-10-28T03:00+02:00,"), "{csv}");
+    assert!(week_to_csv(&w, Some("not a time")).starts_with("slot,"));
+}
+
+// ---------------------------------------------------------------- SMARD
+
+fn smard(text: &str) -> Result<PriceSeries, ImportError> {
+    parse_smard(text, "smard.csv", &PriceOptions::default())
+}
+
+#[test]
+fn smard_german_loads_with_zone_fallback() {
+    let s = smard(include_str!("data/import/smard_de.csv")).unwrap();
+    assert_eq!(s.start, "2018-09-30T22:00+02:00");
+    assert_eq!(s.step_minutes, 60);
+    // DE-AT-LU before 2018-10-01, DE-LU after; `1.001,50` is 1001.5.
+    assert_eq!(
+        s.eur_per_mwh,
+        vec![60.87, 58.10, 59.53, 56.10, 1001.5, -3.25]
+    );
+    // A named column.
+    let opts = PriceOptions {
+        column: Some("Frankreich".into()),
+        ..Default::default()
+    };
+    let fr = parse_smard(include_str!("data/import/smard_de.csv"), "f", &opts).unwrap();
+    assert_eq!(fr.eur_per_mwh[0], 61.19);
+}
+
+#[test]
+fn smard_english_autumn_clock_change_loads() {
+    let s = smard(include_str!("data/import/smard_en_dst.csv")).unwrap();
+    assert_eq!(s.start, "2018-10-28T00:00+02:00");
+    assert_eq!(s.step_minutes, 60);
+    assert_eq!(
+        s.eur_per_mwh,
+        vec![44.53, 43.58, 41.62, 41.59, 40.12, 39.05, 1040.34]
+    );
+    let slots = s.to_slots_ct_kwh();
+    assert_eq!(slots.len(), 14);
+    assert!((slots[0] - 4.453).abs() < 1e-12 && (slots[1] - 4.453).abs() < 1e-12);
+}
+
+#[test]
+fn smard_old_english_spring_clock_change_loads() {
+    let s = smard(include_str!("data/import/smard_en_old_spring.csv")).unwrap();
+    assert_eq!(s.start, "2018-03-25T00:00+01:00");
+    assert_eq!(s.eur_per_mwh, vec![38.52, 38.01, 37.85, 37.28, 37.24]);
+}
+
+#[test]
+fn smard_quarter_hours_become_half_hour_means() {
+    let s = smard(include_str!("data/import/smard_de_15min.csv")).unwrap();
+    assert_eq!(s.start, "2025-09-30T22:00+02:00");
+    assert_eq!(s.step_minutes, 30);
+    assert_eq!(
+        s.eur_per_mwh,
+        vec![100.0, 100.0, 80.0, 80.0, 61.0, 71.0, 42.0, 0.0]
+    );
+    assert_eq!(
+        s.to_slots_ct_kwh(),
+        vec![10.0, 10.0, 8.0, 8.0, 6.1, 7.1, 4.2, 0.0]
+    );
+}
+
+const SMARD_EN: &str = "Start date;End date;Germany/Luxembourg [€/MWh] Original resolutions";
+const SMARD_DE: &str = "Datum;Anfang;Ende;Deutschland/Luxemburg [€/MWh] Originalauflösungen";
+
+#[test]
+fn smard_decimal_comma_in_english_file() {
+    let text = format!("{SMARD_EN}\nJan 1, 2018 12:00 AM;Jan 1, 2018 1:00 AM;12,5\n");
+    let e = smard(&text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "smard.csv:2:42: expected a number with a decimal point, found `12,5` (decimal comma?)"
+    );
+}
+
+#[test]
+fn smard_decimal_point_in_german_file() {
+    let text = format!("{SMARD_DE}\n01.01.2018;00:00;01:00;12.5\n");
+    let kind = assert_at(smard(&text), 2, 24);
+    assert_eq!(
+        kind,
+        ErrorKind::DecimalPoint {
+            found: "12.5".into()
+        }
+    );
+}
+
+#[test]
+fn smard_missing_hour() {
+    let text = format!(
+        "{SMARD_DE}\n01.01.2018;00:00;01:00;1\n01.01.2018;01:00;02:00;2\n01.01.2018;03:00;04:00;3\n"
+    );
+    let kind = assert_at(smard(&text), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::Gap {
+            expected: "2018-01-01T02:00+01:00".into(),
+            found: "2018-01-01T03:00+01:00".into()
+        }
+    );
+}
+
+#[test]
+fn smard_autumn_hour_must_repeat_and_only_once() {
+    let rows = |times: &[&str]| {
+        let mut s = format!("{SMARD_DE}\n");
+        for t in times {
+            s.push_str(&format!("28.10.2018;{t};00:00;1\n"));
+        }
+        s
+    };
+    let once = rows(&["01:00", "02:00", "03:00"]);
+    let kind = assert_at(smard(&once), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::Gap {
+            expected: "2018-10-28T02:00+01:00".into(),
+            found: "2018-10-28T03:00+01:00".into()
+        }
+    );
+    let thrice = rows(&["01:00", "02:00", "02:00", "02:00"]);
+    let kind = assert_at(smard(&thrice), 5, 1);
+    assert!(matches!(kind, ErrorKind::Duplicate { .. }), "{kind:?}");
+    let twice = rows(&["01:00", "02:00", "02:00", "03:00"]);
+    assert_eq!(smard(&twice).unwrap().len(), 4);
+}
+
+#[test]
+fn smard_duplicate_on_an_ordinary_day() {
+    let text = format!(
+        "{SMARD_DE}\n02.01.2018;00:00;01:00;1\n02.01.2018;01:00;02:00;2\n02.01.2018;01:00;02:00;2\n"
+    );
+    let kind = assert_at(smard(&text), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::Duplicate {
+            found: "2018-01-02T01:00+01:00".into(),
+            previous: "2018-01-02T01:00+01:00".into()
+        }
+    );
+}
+
+#[test]
+fn smard_value_in_the_skipped_spring_hour() {
+    let text = format!(
+        "{SMARD_DE}\n25.03.2018;01:00;02:00;1\n25.03.2018;02:00;03:00;2\n25.03.2018;03:00;04:00;3\n"
+    );
+    let kind = assert_at(smard(&text), 3, 1);
+    assert!(
+        matches!(kind, ErrorKind::NonexistentLocalTime { .. }),
+        "{kind:?}"
+    );
+    // A placeholder `-` in that hour is dropped.
+    let text = text.replace(";02:00;03:00;2", ";02:00;03:00;-");
+    assert_eq!(smard(&text).unwrap().eur_per_mwh, vec![1.0, 3.0]);
+}
+
+#[test]
+fn smard_missing_value_and_trimming() {
+    let text = format!(
+        "{SMARD_DE}\n01.01.2018;00:00;01:00;-\n01.01.2018;01:00;02:00;2\n\
+         01.01.2018;02:00;03:00;-\n01.01.2018;03:00;04:00;4\n01.01.2018;04:00;05:00;-\n"
+    );
+    let kind = assert_at(smard(&text), 2, 24);
+    assert!(matches!(kind, ErrorKind::MissingValue { .. }), "{kind:?}");
+    let opts = PriceOptions {
+        trim_missing_edges: true,
+        ..Default::default()
+    };
+    // Edges cut, but the hole at 02:00 stays an error.
+    let kind = assert_at(parse_smard(&text, "smard.csv", &opts), 4, 24);
+    assert!(matches!(kind, ErrorKind::MissingValue { .. }), "{kind:?}");
+    let text = text.replace("02:00;03:00;-", "02:00;03:00;3");
+    let s = parse_smard(&text, "smard.csv", &opts).unwrap();
+    assert_eq!(s.start, "2018-01-01T01:00+01:00");
+    assert_eq!(s.eur_per_mwh, vec![2.0, 3.0, 4.0]);
+}
+
+#[test]
+fn smard_layout_errors() {
+    let text = "Start date,End date,Germany/Luxembourg [€/MWh] Original resolutions\n";
+    let kind = assert_at(smard(text), 1, 11);
+    assert_eq!(
+        kind,
+        ErrorKind::WrongSeparator {
+            expected: ';',
+            found: ','
+        }
+    );
+    let kind = assert_at(smard("Foo;Bar\n1;2\n"), 1, 1);
+    assert!(matches!(kind, ErrorKind::UnknownLayout { .. }));
+    let kind = assert_at(smard("01.01.2018;00:00;01:00;12,5\n"), 1, 1);
+    assert!(matches!(kind, ErrorKind::MissingHeader { .. }), "{kind:?}");
+    let kind = assert_at(
+        smard("Datum;Anfang;Ende;Frankreich [€/MWh]\n01.01.2018;00:00;01:00;1\n"),
+        1,
+        1,
+    );
+    assert!(matches!(kind, ErrorKind::MissingColumn { .. }), "{kind:?}");
+    let kind = assert_at(
+        smard(&format!("{SMARD_DE}\n01.01.2018;00:00;01:00\n")),
+        2,
+        23,
+    );
+    assert!(matches!(kind, ErrorKind::FieldCount { .. }), "{kind:?}");
+    let kind = assert_at(
+        smard(&format!("{SMARD_DE}\n2018-01-01;00:00;01:00;1\n")),
+        2,
+        1,
+    );
+    assert!(matches!(kind, ErrorKind::BadTimestamp { .. }), "{kind:?}");
+    let kind = assert_at(
+        smard(&format!("{SMARD_DE}\n01.01.2018;0:0;01:00;1\n")),
+        2,
+        12,
+    );
+    assert!(matches!(kind, ErrorKind::BadTimestamp { .. }), "{kind:?}");
+    let kind = assert_at(smard(&format!("{SMARD_DE};Datum\n")), 1, 69);
+    assert!(
+        matches!(kind, ErrorKind::DuplicateColumn { .. }),
+        "{kind:?}"
+    );
+    assert_eq!(
+        assert_at(smard(&format!("{SMARD_DE}\n")), 2, 1),
+        ErrorKind::NoData
+    );
+    assert_eq!(assert_at(smard("\u{feff}"), 1, 1), ErrorKind::EmptyFile);
+}
+
+// ---------------------------------------------------------------- ENTSO-E
+
+fn entsoe(text: &str) -> Result<PriceSeries, ImportError> {
+    parse_entsoe(text, "entsoe.csv", &PriceOptions::default())
+}
+
+#[test]
+fn entsoe_classic_loads() {
+    let s = entsoe(include_str!("data/import/entsoe_classic.csv")).unwrap();
+    assert_eq!(s.start, "2021-01-01T00:00+01:00");
+    assert_eq!(s.step_minutes, 60);
+    assert_eq!(
+        s.eur_per_mwh,
+        vec![50.87, 48.19, 44.68, 42.92, 40.39, 40.20]
+    );
+    assert_eq!(
+        parse_prices(
+            include_str!("data/import/entsoe_classic.csv"),
+            "x",
+            &Default::default()
+        ),
+        Ok(s)
+    );
+}
+
+#[test]
+fn entsoe_new_layout_quarter_hours_across_the_clock_change() {
+    let text = include_str!("data/import/entsoe_new_dst.csv");
+    let s = entsoe(text).unwrap();
+    assert_eq!(s.start, "2024-10-27T01:00+02:00");
+    assert_eq!(s.step_minutes, 30);
+    // Quarter k holds 10k + 0.5 (sequence 1): half hour j is the mean of quarters 2j and 2j+1.
+    let expected: Vec<f64> = (0..8).map(|j| 20.0 * j as f64 + 5.5).collect();
+    assert_eq!(s.eur_per_mwh, expected);
+    let opts = PriceOptions {
+        sequence: Some("Sequence Sequence 2".into()),
+        area: Some("DE-LU".into()),
+        ..Default::default()
+    };
+    let s2 = parse_entsoe(text, "e", &opts).unwrap();
+    assert_eq!(s2.eur_per_mwh[0], 1005.5);
+    assert_eq!(parse_prices(text, "e", &PriceOptions::default()), Ok(s));
+}
+
+const ENTSOE_NEW: &str = "\"MTU (CET/CEST)\",\"Area\",\"Sequence\",\"Day-ahead Price (EUR/MWh)\"";
+
+#[test]
+fn entsoe_mixed_areas_need_a_choice() {
+    let text = format!(
+        "{ENTSOE_NEW}\n\"01/01/2025 00:00:00 - 01/01/2025 01:00:00\",\"BZN|DE-LU\",\"Without Sequence\",\"1\"\n\
+         \"01/01/2025 00:00:00 - 01/01/2025 01:00:00\",\"BZN|FR\",\"Without Sequence\",\"2\"\n"
+    );
+    let kind = assert_at(entsoe(&text), 3, 46);
+    assert!(matches!(kind, ErrorKind::Ambiguous { .. }), "{kind:?}");
+    let opts = PriceOptions {
+        area: Some("BZN|FR".into()),
+        ..Default::default()
+    };
+    assert_eq!(
+        parse_entsoe(&text, "e", &opts).unwrap().eur_per_mwh,
+        vec![2.0]
+    );
+}
+
+fn quarters(times: &[&str]) -> String {
+    let mut s = format!("{ENTSOE_NEW}\n");
+    for t in times {
+        s.push_str(&format!(
+            "\"01/02/2025 {t}:00 - 01/02/2025 {t}:00\",\"BZN|DE-LU\",\"Without Sequence\",\"1.0\"\n"
+        ));
+    }
+    s
+}
+
+#[test]
+fn entsoe_unpaired_quarter_hours() {
+    let kind = assert_at(
+        entsoe(&quarters(&["00:15", "00:30", "00:45", "01:00"])),
+        2,
+        2,
+    );
+    assert!(matches!(kind, ErrorKind::Unaligned { .. }), "{kind:?}");
+}
+
+#[test]
+fn entsoe_step_change_mid_day_and_gaps() {
+    let kind = assert_at(
+        entsoe(&quarters(&["00:00", "00:15", "00:30", "01:30"])),
+        5,
+        2,
+    );
+    assert!(matches!(kind, ErrorKind::Gap { .. }), "{kind:?}");
+    let kind = assert_at(
+        entsoe(&quarters(&["00:00", "01:00", "01:15", "01:30"])),
+        4,
+        2,
+    );
+    assert_eq!(
+        kind,
+        ErrorKind::StepChange {
+            expected: 60,
+            found: 15
+        }
+    );
+    let kind = assert_at(entsoe(&quarters(&["00:00", "00:45"])), 3, 2);
+    assert!(
+        matches!(kind, ErrorKind::BadStep { found: 45, .. }),
+        "{kind:?}"
+    );
+}
+
+#[test]
+fn entsoe_bad_values_and_layouts() {
+    let classic = "\"MTU (CET/CEST)\",\"Day-ahead Price [EUR/MWh]\",\"Currency\"";
+    let text = format!("{classic}\n\"01.01.2021 00:00 - 01.01.2021 01:00\",\"50,87\",\"\"\n");
+    let e = entsoe(&text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "entsoe.csv:2:40: expected a number with a decimal point, found `50,87` (decimal comma?)"
+    );
+    let text = format!("{classic}\n\"2021-01-01 00:00\",\"50.87\",\"\"\n");
+    let kind = assert_at(entsoe(&text), 2, 2);
+    assert!(matches!(kind, ErrorKind::BadTimestamp { .. }), "{kind:?}");
+    let text = format!("{classic}\n\"01.01.2021 00:00 - 01.01.2021 01:00\",\"n/e\",\"\"\n");
+    let kind = assert_at(entsoe(&text), 2, 40);
+    assert!(matches!(kind, ErrorKind::MissingValue { .. }), "{kind:?}");
+    let text = "\"MTU (CET/CEST)\";\"Day-ahead Price [EUR/MWh]\"\n";
+    let kind = assert_at(entsoe(text), 1, 17);
+    assert!(
+        matches!(kind, ErrorKind::WrongSeparator { found: ';', .. }),
+        "{kind:?}"
+    );
+    let kind = assert_at(
+        entsoe("\"MTU (CET/CEST)\",\"Currency\"\n\"x\",\"EUR\"\n"),
+        1,
+        1,
+    );
+    assert!(matches!(kind, ErrorKind::MissingColumn { .. }), "{kind:?}");
+    let text = format!("{classic}\n\"01.01.2021 00:00 - 01.01.2021 01:00\",\"1\"\n");
+    let kind = assert_at(entsoe(&text), 2, 42);
+    assert!(matches!(kind, ErrorKind::FieldCount { .. }), "{kind:?}");
+    // UTC files have no clock change: the repeated local hour is a duplicate there.
+    let text = "\"MTU (UTC)\",\"Day-ahead Price [EUR/MWh]\"\n\
+                \"27.10.2024 00:00 - 27.10.2024 01:00\",\"1\"\n\"27.10.2024 01:00 - 27.10.2024 02:00\",\"2\"\n";
+    assert_eq!(entsoe(text).unwrap().start, "2024-10-27T00:00+00:00");
+}
+
+#[test]
+fn slot_prices_from_hourly_and_half_hourly() {
+    let hourly = PriceSeries {
+        start: "2018-01-01T00:00+01:00".into(),
+        step_minutes: 60,
+        eur_per_mwh: vec![50.0, -10.0],
+    };
+    assert_eq!(hourly.to_slots_ct_kwh(), vec![5.0, 5.0, -1.0, -1.0]);
+    let half = PriceSeries {
+        step_minutes: 30,
+        ..hourly
+    };
+    assert_eq!(half.to_slots_ct_kwh(), vec![5.0, -1.0]);
+}
+
+// ---------------------------------------------------------------- no panics
+
+/// Pieces that make near-valid files, so that the fuzzing reaches deep into the parsers.
+fn token() -> impl Strategy<Value = &'static str> {
+    prop::sample::select(vec![
+        ",",
+        ";",
+        "\"",
+        "\n",
+        "\r\n",
+        " ",
+        "-",
+        "time",
+        "slot",
+        "price_ct_kwh",
+        "t_out_c",
+        "q_heat_w",
+        "p_el_w",
+        "2018-10-28T02:00",
+        "2018-03-25T02:30+01:00",
+        "0",
+        "1",
+        "12,5",
+        "1e999",
+        "NaN",
+        "Datum",
+        "Anfang",
+        "Ende",
+        "Start date",
+        "End date",
+        "Date",
+        "Time of day",
+        "Germany/Luxembourg",
+        "Deutschland/Luxemburg [€/MWh]",
+        "Oct 28, 2018",
+        "2:00 AM",
+        "28.10.2018",
+        "02:00",
+        "MTU (CET/CEST)",
+        "Day-ahead Price (EUR/MWh)",
+        "Area",
+        "Sequence",
+        "27/10/2024 02:00:00 (CEST) - 27/10/2024 02:15:00 (CET)",
+        "BZN|DE-LU",
+        "ü",
+        "\u{feff}",
+    ])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn garbage_never_panics(text in "\\PC{0,300}") {
+        let _ = week(&text);
+        let _ = parse_prices(&text, "g", &PriceOptions::default());
+        let _ = parse_smard(&text, "g", &PriceOptions::default());
+        let _ = parse_entsoe(&text, "g", &PriceOptions::default());
+    }
+
+    #[test]
+    fn near_valid_garbage_never_panics(parts in prop::collection::vec(token(), 0..80)) {
+        let text: String = parts.concat();
+        let opts = PriceOptions { trim_missing_edges: true, ..Default::default() };
+        if let Err(e) = week(&text) {
+            prop_assert!(e.line >= 1 && e.column >= 1);
+        }
+        let _ = parse_smard(&text, "g", &opts);
+        let _ = parse_entsoe(&text, "g", &opts);
+    }
+
+    #[test]
+    fn round_trip_random_weeks(
+        rows in prop::collection::vec(
+            (-1e6f64..1e6, -40f64..40.0, 0f64..1e5, 0f64..1e5), 1..60),
+        extra in prop::collection::vec(-500f64..500.0, 0..5),
+    ) {
+        let mut price: Vec<f64> = rows.iter().map(|r| r.0).collect();
+        price.extend(&extra);
+        let w = Week::new(
+            price,
+            rows.iter().map(|r| r.1).collect(),
+            rows.iter().map(|r| r.2).collect(),
+            rows.iter().map(|r| r.3).collect(),
+        ).unwrap();
+        let back = week(&week_to_csv(&w, Some("2018-01-08T00:00+01:00"))).unwrap();
+        prop_assert_eq!(back.week, w);
+    }
+}

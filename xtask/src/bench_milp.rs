@@ -1,0 +1,476 @@
+//! `cargo xtask bench milp`: every chosen week as MPS, solved natively by our exact solver and by
+//! HiGHS (`highspy` in a venv the bench creates, one thread, the same relative gap); checks that the
+//! objectives agree and prints a table with both times and their ratio.
+//!
+//! Weeks come from the scenario module (default: the 26 heating weeks of building 0 of every
+//! cluster) or from `shared/fixtures/milp` (`--fixtures`). The bench re-runs itself as a release
+//! build, because timing a debug build of the solver would mean nothing.
+
+use anyhow::{Context, Result, bail};
+use psc_core::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
+use psc_core::milp::{Status, mps, week_dp};
+use psc_core::scenario::{HEATING_WEEKS, ScenarioConfig, ScenarioSet};
+use psc_core::{BuildingParams, Cluster, Week};
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+const USAGE: &str = "usage: cargo xtask bench milp [--fixtures [DIR]] [--clusters 25,50,80] [--weeks 1,2,...]
+       [--building N] [--end-condition] [--rel-gap G] [--time-limit S] [--repeat N] [--no-highs] [--out FILE]";
+
+/// The HiGHS side: one Python process for all files, one JSON line per file.
+const HIGHS_SCRIPT: &str = r#"
+import json, sys, time
+import highspy
+gap, limit = float(sys.argv[1]), float(sys.argv[2])
+for path in sys.argv[3:]:
+    h = highspy.Highs()
+    h.setOptionValue("output_flag", False)
+    h.setOptionValue("threads", 1)
+    h.setOptionValue("mip_rel_gap", gap)
+    h.setOptionValue("time_limit", limit)
+    h.readModel(path)
+    t0 = time.perf_counter()
+    h.run()
+    dt = time.perf_counter() - t0
+    info = h.getInfo()
+    print(json.dumps({
+        "file": path,
+        "status": h.modelStatusToString(h.getModelStatus()),
+        "objective": info.objective_function_value,
+        "bound": info.mip_dual_bound,
+        "nodes": info.mip_node_count,
+        "seconds": dt,
+    }), flush=True)
+"#;
+
+struct Options {
+    fixtures: Option<PathBuf>,
+    clusters: Vec<Cluster>,
+    weeks: Vec<u32>,
+    building: usize,
+    end_condition: bool,
+    rel_gap: f64,
+    time_limit: f64,
+    repeat: usize,
+    highs: bool,
+    out: Option<PathBuf>,
+}
+
+struct Instance {
+    name: String,
+    week: Week,
+    params: BuildingParams,
+    options: WeekOptions,
+}
+
+struct Ours {
+    status: Status,
+    objective: f64,
+    bound: f64,
+    hp_cost: f64,
+    seconds: f64,
+    pieces: usize,
+}
+
+#[derive(Default, Clone)]
+struct Highs {
+    status: String,
+    objective: Option<f64>,
+    nodes: Option<u64>,
+    seconds: Option<f64>,
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+pub fn run_cli(args: &[String]) -> Result<()> {
+    match args.split_first() {
+        Some((what, rest)) if what == "milp" => run_milp(rest),
+        _ => bail!("{USAGE}"),
+    }
+}
+
+fn run_milp(args: &[String]) -> Result<()> {
+    if cfg!(debug_assertions) {
+        // Re-run as an optimised build: timings of a debug build are meaningless.
+        let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .current_dir(root())
+            .args([
+                "run",
+                "--release",
+                "--quiet",
+                "--package",
+                "xtask",
+                "--",
+                "bench",
+                "milp",
+            ])
+            .args(args)
+            .status()
+            .context("running the release build of xtask")?;
+        if !status.success() {
+            bail!("bench milp failed ({status})");
+        }
+        return Ok(());
+    }
+    let opts = parse(args)?;
+    let instances = load(&opts)?;
+    let dir = root().join("target/bench-milp");
+    std::fs::create_dir_all(&dir)?;
+    let mut files = Vec::new();
+    let mut ours = Vec::new();
+    for inst in &instances {
+        let wm = WeekModel::new(&inst.week, &inst.params, &inst.options);
+        let path = dir.join(format!("{}.mps", inst.name));
+        let mut model = wm.model.clone();
+        model.name = inst.name.clone();
+        std::fs::write(&path, mps::write(&model))?;
+        files.push(path);
+        let mut times = Vec::new();
+        let mut last = None;
+        for _ in 0..opts.repeat.max(1) {
+            let started = Instant::now();
+            let coef = WeekCoefficients::new(&inst.week, &inst.params);
+            let res = week_dp::solve(&coef, &inst.options);
+            times.push(started.elapsed().as_secs_f64());
+            last = Some(res);
+        }
+        times.sort_by(f64::total_cmp);
+        let res = last.context("no run")?;
+        eprintln!(
+            "{:<14} ours {:>12.6} € in {:>7.1} ms",
+            inst.name,
+            res.objective,
+            times[times.len() / 2] * 1e3
+        );
+        ours.push(Ours {
+            status: res.status,
+            objective: res.objective,
+            bound: res.bound,
+            hp_cost: res.hp_cost_eur,
+            seconds: times[times.len() / 2],
+            pieces: res.max_pieces,
+        });
+    }
+    let highs: Vec<Highs> = if opts.highs {
+        run_highs(&dir, &files, opts.rel_gap, opts.time_limit)?
+    } else {
+        vec![Highs::default(); files.len()]
+    };
+    let table = report(&instances, &ours, &highs, opts.rel_gap);
+    println!("{table}");
+    if let Some(out) = &opts.out {
+        std::fs::write(out, &table)?;
+    }
+    let mismatches = ours
+        .iter()
+        .zip(&highs)
+        .filter(|(o, h)| {
+            h.objective
+                .is_some_and(|ho| !agree(o.objective, ho, opts.rel_gap))
+        })
+        .count();
+    if mismatches > 0 {
+        bail!("{mismatches} week(s) where our objective and HiGHS's disagree");
+    }
+    Ok(())
+}
+
+fn agree(ours: f64, highs: f64, gap: f64) -> bool {
+    (ours - highs).abs() <= gap.max(1e-9) * highs.abs().max(1.0)
+}
+
+fn parse(args: &[String]) -> Result<Options> {
+    let mut o = Options {
+        fixtures: None,
+        clusters: Cluster::ALL.to_vec(),
+        weeks: HEATING_WEEKS.to_vec(),
+        building: 0,
+        end_condition: false,
+        rel_gap: 1e-6,
+        time_limit: 600.0,
+        repeat: 3,
+        highs: true,
+        out: None,
+    };
+    let mut it = args.iter().peekable();
+    while let Some(a) = it.next() {
+        let mut value = |name: &str| {
+            it.next()
+                .cloned()
+                .with_context(|| format!("{name} needs a value\n{USAGE}"))
+        };
+        match a.as_str() {
+            "--fixtures" => {
+                o.fixtures = Some(root().join("../shared/fixtures/milp"));
+            }
+            "--fixtures-dir" => o.fixtures = Some(PathBuf::from(value(a)?)),
+            "--clusters" => {
+                o.clusters = value(a)?
+                    .split(',')
+                    .map(|c| Ok(Cluster::from_kwh_per_m2a(c.trim().parse()?)?))
+                    .collect::<Result<_>>()?;
+            }
+            "--weeks" => {
+                o.weeks = value(a)?
+                    .split(',')
+                    .map(|w| Ok(w.trim().parse()?))
+                    .collect::<Result<_>>()?;
+            }
+            "--building" => o.building = value(a)?.parse()?,
+            "--end-condition" => o.end_condition = true,
+            "--rel-gap" => o.rel_gap = value(a)?.parse()?,
+            "--time-limit" => o.time_limit = value(a)?.parse()?,
+            "--repeat" => o.repeat = value(a)?.parse()?,
+            "--no-highs" => o.highs = false,
+            "--out" => o.out = Some(PathBuf::from(value(a)?)),
+            other => bail!("unexpected argument `{other}`\n{USAGE}"),
+        }
+    }
+    Ok(o)
+}
+
+fn load(o: &Options) -> Result<Vec<Instance>> {
+    let options = WeekOptions {
+        end_condition: o.end_condition,
+        ..WeekOptions::default()
+    };
+    if let Some(dir) = &o.fixtures {
+        return load_fixtures(dir, o);
+    }
+    let set = ScenarioSet::new(&ScenarioConfig::default())?;
+    let mut out = Vec::new();
+    for &cluster in &o.clusters {
+        for &w in &o.weeks {
+            out.push(Instance {
+                name: format!(
+                    "c{}_b{}_w{w:02}{}",
+                    cluster.kwh_per_m2a(),
+                    o.building,
+                    if o.end_condition { "_end" } else { "" }
+                ),
+                week: set.week(cluster, o.building, w)?,
+                params: BuildingParams::for_cluster(cluster),
+                options: options.clone(),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The fixture instances of `index.json` (all of them, or those of the chosen clusters).
+fn load_fixtures(dir: &Path, o: &Options) -> Result<Vec<Instance>> {
+    let index_path = dir.join("index.json");
+    let index: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&index_path)
+            .with_context(|| format!("reading {}", index_path.display()))?,
+    )?;
+    let mut out = Vec::new();
+    for e in index.as_array().context("index.json is not a list")? {
+        let name = e["instance"].as_str().context("instance")?.to_string();
+        let cluster: u32 = name[1..3].parse()?;
+        if !o.clusters.iter().any(|c| c.kwh_per_m2a() == cluster) {
+            continue;
+        }
+        let p = &e["params"];
+        let mut params = BuildingParams::for_cluster(Cluster::from_kwh_per_m2a(cluster)?);
+        if let Some(w) = p["p_hp_w"].as_f64() {
+            params.p_hp_max_w = w;
+        }
+        if let Some(k) = p["max_starts"].as_u64() {
+            params.max_starts = u32::try_from(k)?;
+        }
+        let end_condition = p["end_condition"].as_bool().unwrap_or(false);
+        if end_condition != o.end_condition && !name.contains("_d") {
+            continue;
+        }
+        let csv = dir.join(e["csv"].as_str().context("csv")?);
+        out.push(Instance {
+            name,
+            week: read_csv(&csv)?,
+            params,
+            options: WeekOptions {
+                end_condition,
+                ..WeekOptions::default()
+            },
+        });
+    }
+    Ok(out)
+}
+
+fn read_csv(path: &Path) -> Result<Week> {
+    let mut reader =
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let headers = reader.headers()?.clone();
+    let col = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .with_context(|| format!("{}: no column {name}", path.display()))
+    };
+    let idx = [
+        col("price_ct_kwh")?,
+        col("t_out_c")?,
+        col("q_heat_w")?,
+        col("p_el_w")?,
+    ];
+    let mut s: [Vec<f64>; 4] = Default::default();
+    for record in reader.records() {
+        let record = record?;
+        for (k, &i) in idx.iter().enumerate() {
+            s[k].push(record.get(i).unwrap_or("").trim().parse()?);
+        }
+    }
+    let [p, t, q, e] = s;
+    Ok(Week::new(p, t, q, e)?)
+}
+
+/// Creates `target/bench-venv` with highspy if needed; returns its Python.
+fn venv_python() -> Result<PathBuf> {
+    let venv = root().join("target/bench-venv");
+    let python = venv.join("bin/python");
+    let ok = python.exists()
+        && Command::new(&python)
+            .args(["-c", "import highspy"])
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+    if ok {
+        return Ok(python);
+    }
+    eprintln!("creating {} with highspy …", venv.display());
+    let status = Command::new("python3")
+        .args(["-m", "venv"])
+        .arg(&venv)
+        .status()
+        .context("python3 -m venv")?;
+    if !status.success() {
+        bail!("could not create the venv");
+    }
+    let status = Command::new(venv.join("bin/pip"))
+        .args(["install", "--quiet", "highspy"])
+        .status()
+        .context("pip install highspy")?;
+    if !status.success() {
+        bail!("pip install highspy failed");
+    }
+    Ok(python)
+}
+
+fn run_highs(dir: &Path, files: &[PathBuf], gap: f64, limit: f64) -> Result<Vec<Highs>> {
+    let python = venv_python()?;
+    let script = dir.join("highs_solve.py");
+    std::fs::write(&script, HIGHS_SCRIPT)?;
+    let mut child = Command::new(python)
+        .arg(&script)
+        .arg(gap.to_string())
+        .arg(limit.to_string())
+        .args(files)
+        .stdout(Stdio::piped())
+        .spawn()
+        .context("starting HiGHS")?;
+    let stdout = child.stdout.take().context("no stdout")?;
+    let mut by_file: HashMap<String, Highs> = HashMap::new();
+    for line in BufReader::new(stdout).lines() {
+        let line = line?;
+        let v: serde_json::Value = match serde_json::from_str(&line) {
+            Ok(v) => v,
+            Err(_) => continue,
+        };
+        let file = v["file"].as_str().unwrap_or("").to_string();
+        let h = Highs {
+            status: v["status"].as_str().unwrap_or("?").to_string(),
+            objective: v["objective"].as_f64(),
+            nodes: v["nodes"].as_u64(),
+            seconds: v["seconds"].as_f64(),
+        };
+        eprintln!(
+            "{:<40} HiGHS {:>12.6} in {:>8.2} s ({})",
+            Path::new(&file)
+                .file_name()
+                .map(|f| f.to_string_lossy().to_string())
+                .unwrap_or_default(),
+            h.objective.unwrap_or(f64::NAN),
+            h.seconds.unwrap_or(f64::NAN),
+            h.status
+        );
+        by_file.insert(file, h);
+    }
+    let status = child.wait()?;
+    if !status.success() {
+        bail!("HiGHS script failed ({status})");
+    }
+    Ok(files
+        .iter()
+        .map(|f| {
+            by_file
+                .get(&f.display().to_string())
+                .cloned()
+                .unwrap_or_default()
+        })
+        .collect())
+}
+
+fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "| week | ours (€) | HiGHS (€) | rel. diff | agree | ours (ms) | HiGHS (s) | ratio ours/HiGHS | HiGHS nodes | HiGHS status | pieces |"
+    );
+    let _ = writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut ratios = Vec::new();
+    let mut ours_ms = Vec::new();
+    for ((inst, o), h) in instances.iter().zip(ours).zip(highs) {
+        let diff = h.objective.map(|ho| (o.objective - ho) / ho.abs().max(1.0));
+        let ratio = h.seconds.map(|hs| o.seconds / hs);
+        if let Some(r) = ratio {
+            ratios.push(r);
+        }
+        ours_ms.push(o.seconds * 1e3);
+        let _ = writeln!(
+            t,
+            "| {} | {:.6} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
+            inst.name,
+            o.objective,
+            h.objective.map_or("-".into(), |v| format!("{v:.6}")),
+            diff.map_or("-".into(), |d| format!("{d:+.1e}")),
+            match h.objective {
+                Some(ho) if agree(o.objective, ho, gap) => "yes",
+                Some(_) => "NO",
+                None => "-",
+            },
+            o.seconds * 1e3,
+            h.seconds.map_or("-".into(), |s| format!("{s:.2}")),
+            ratio.map_or("-".into(), |r| format!("{r:.4}")),
+            h.nodes.map_or("-".into(), |n| n.to_string()),
+            if h.status.is_empty() { "-" } else { &h.status },
+            o.pieces,
+        );
+        let _ = (o.status, o.bound, o.hp_cost);
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
+    };
+    let _ = writeln!(
+        t,
+        "\nweeks: {}; median ours: {} ms; median ratio ours/HiGHS: {}; worst ratio: {}",
+        instances.len(),
+        median(&mut ours_ms).map_or("-".into(), |m| format!("{m:.1}")),
+        median(&mut ratios.clone()).map_or("-".into(), |m| format!("{m:.4}")),
+        ratios
+            .iter()
+            .copied()
+            .fold(None, |a: Option<f64>, r| Some(a.map_or(r, |a| a.max(r))))
+            .map_or("-".into(), |m| format!("{m:.4}")),
+    );
+    t
+}

@@ -1,0 +1,148 @@
+//! `cargo xtask test`: installs what is missing, then fmt, clippy, native tests, wasm tests in headless
+//! Chromium, the trunk release build and the end-to-end browser test, in that order, failing fast.
+
+use anyhow::{Result, bail};
+use std::time::{Duration, Instant};
+
+use crate::cmd::{cmd, path_with_node_bin, root, run};
+use crate::serve::StaticServer;
+use crate::{tools, web};
+
+/// The steps in running order; `--steps a,b` runs a subset, `--quick` the native ones.
+pub const STEPS: [&str; 7] = ["install", "fmt", "clippy", "native", "wasm", "build", "e2e"];
+const QUICK: [&str; 3] = ["fmt", "clippy", "native"];
+
+const HELP: &str = "cargo xtask test [--quick | --steps STEP,...]
+  steps: install fmt clippy native wasm build e2e (default: all, in this order)
+  --quick   fmt, clippy and native tests only (no installs, no browser)";
+
+pub fn run_cli(args: &[String]) -> Result<()> {
+    let selected: Vec<&str> = match args.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+        [] => STEPS.to_vec(),
+        ["--quick"] => QUICK.to_vec(),
+        ["--steps", list] => {
+            let wanted: Vec<&str> = list.split(',').map(str::trim).collect();
+            if let Some(bad) = wanted.iter().find(|s| !STEPS.contains(s)) {
+                bail!("unknown step `{bad}`\n{HELP}");
+            }
+            // Keep the canonical order whatever the order on the command line.
+            STEPS.into_iter().filter(|s| wanted.contains(s)).collect()
+        }
+        ["--help" | "-h"] => {
+            println!("{HELP}");
+            return Ok(());
+        }
+        _ => bail!("unexpected arguments {args:?}\n{HELP}"),
+    };
+    let mut timings = Vec::new();
+    let start = Instant::now();
+    for (i, step) in selected.iter().enumerate() {
+        println!(
+            "\n==> [{}/{}] {step} (at {})",
+            i + 1,
+            selected.len(),
+            format_duration(start.elapsed())
+        );
+        let t = Instant::now();
+        let outcome = run_step(step);
+        let took = t.elapsed();
+        timings.push((*step, took));
+        if let Err(e) = outcome {
+            print_summary(&timings, start.elapsed());
+            bail!(
+                "step `{step}` failed after {}: {e:#}",
+                format_duration(took)
+            );
+        }
+        println!("<== {step} ok in {}", format_duration(took));
+    }
+    print_summary(&timings, start.elapsed());
+    println!("all {} steps passed", selected.len());
+    Ok(())
+}
+
+fn run_step(step: &str) -> Result<()> {
+    match step {
+        "install" => tools::ensure_all(),
+        "fmt" => run(cmd("cargo").args(["fmt", "--all", "--check"])),
+        "clippy" => run(cmd("cargo").args([
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ])),
+        "native" => run(cmd("cargo").args(["test", "--workspace"])),
+        // The same test files run in Node without the variable; the browser is what ships.
+        "wasm" => run(cmd("cargo")
+            .args([
+                "test",
+                "-p",
+                "psc-core",
+                "--target",
+                "wasm32-unknown-unknown",
+            ])
+            .env("WASM_BINDGEN_USE_BROWSER", "1")
+            .env("CHROMEDRIVER", tools::CHROMEDRIVER)),
+        "build" => web::build_release(),
+        "e2e" => e2e(),
+        other => bail!("no step `{other}`"),
+    }
+}
+
+/// Serves dist/ under a sub-path (proving relative asset paths) and runs tests/e2e.mjs against it.
+fn e2e() -> Result<()> {
+    let dist = web::dist();
+    if !dist.join("index.html").is_file() {
+        bail!(
+            "{} has no index.html: run the `build` step first",
+            dist.display()
+        );
+    }
+    let server = StaticServer::bind("127.0.0.1:0", &dist, "/psc-ml-lab/")?;
+    let url = server.spawn();
+    let artifacts = root().join("tests").join("artifacts");
+    run(cmd("node")
+        .arg("tests/e2e.mjs")
+        .arg(&url)
+        .arg(&artifacts)
+        .env("CHROMIUM", tools::CHROMIUM)
+        .env("PATH", path_with_node_bin()))
+}
+
+fn print_summary(timings: &[(&str, Duration)], total: Duration) {
+    println!("\nstep timings:");
+    for (step, took) in timings {
+        println!("  {step:<8} {:>9}", format_duration(*took));
+    }
+    println!("  {:<8} {:>9}", "total", format_duration(total));
+}
+
+/// `1 min 02 s` or `3.4 s`.
+pub fn format_duration(d: Duration) -> String {
+    let secs = d.as_secs_f64();
+    if secs < 60.0 {
+        format!("{secs:.1} s")
+    } else {
+        let whole = d.as_secs();
+        format!("{} min {:02} s", whole / 60, whole % 60)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_read_well() {
+        assert_eq!(format_duration(Duration::from_millis(3_400)), "3.4 s");
+        assert_eq!(format_duration(Duration::from_secs(62)), "1 min 02 s");
+    }
+
+    #[test]
+    fn unknown_steps_are_refused() {
+        let err = run_cli(&["--steps".into(), "fmt,nope".into()]).unwrap_err();
+        assert!(err.to_string().contains("unknown step `nope`"));
+    }
+}

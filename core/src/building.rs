@@ -238,7 +238,7 @@ impl BuildingParams {
     /// Any request is mapped to the nearest admissible point above it, so "a little heat" still runs
     /// at the minimum; values within 1e-9 of zero are off.
     pub fn admissible_modulation(&self, x: f64) -> f64 {
-        if !(x > 1e-9) {
+        if x.is_nan() || x <= 1e-9 {
             0.0
         } else if x < self.min_modulation {
             self.min_modulation
@@ -340,8 +340,10 @@ mod tests {
 
     #[test]
     fn invalid_parameters_are_rejected_by_name() {
-        let mut p = BuildingParams::default();
-        p.t_max_c = 20.0;
+        let p = BuildingParams {
+            t_max_c: 20.0,
+            ..BuildingParams::default()
+        };
         assert!(matches!(
             p.validate(),
             Err(ParamError::OutOfRange {
@@ -349,8 +351,10 @@ mod tests {
                 ..
             })
         ));
-        let mut p = BuildingParams::default();
-        p.p_hp_max_w = f64::NAN;
+        let p = BuildingParams {
+            p_hp_max_w: f64::NAN,
+            ..BuildingParams::default()
+        };
         assert!(matches!(
             p.validate(),
             Err(ParamError::OutOfRange {

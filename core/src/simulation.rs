@@ -204,8 +204,10 @@ mod tests {
             }))
         ));
         let week = synthetic_week();
-        let mut p = BuildingParams::default();
-        p.storage_capacity_j_per_k = 0.0;
+        let p = BuildingParams {
+            storage_capacity_j_per_k: 0.0,
+            ..BuildingParams::default()
+        };
         assert!(matches!(
             simulate(&week, &p, &mut Psc),
             Err(SimError::Params(_))

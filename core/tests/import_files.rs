@@ -105,6 +105,7 @@ fn smard_2015_needs_trimming_of_its_empty_first_days() {
     let e = parse_smard(&text, "Day-ahead_prices_2015.csv", &PriceOptions::default()).unwrap_err();
     assert!(matches!(e.kind, ErrorKind::MissingValue { .. }), "{e}");
     assert_eq!(e.line, 2);
+    assert!(e.to_string().contains("trim_missing_edges"), "{e}");
     let opts = PriceOptions {
         trim_missing_edges: true,
         ..Default::default()

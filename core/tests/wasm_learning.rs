@@ -87,3 +87,50 @@ fn a_tiny_experiment_runs_in_wasm() {
     let summary = exp.summary();
     assert!(summary.methods.iter().all(|m| m.mean_cost_eur > 0.0));
 }
+
+/// Not a test: the wasm half of `cargo xtask bench learn` (the paper's MLP on 20 optimal weeks,
+/// 6,720 rows, and PSC-ANN control of one week). Prints `BENCH name seconds` lines.
+#[wasm_bindgen_test]
+#[ignore]
+fn bench_paper_training() {
+    use psc_core::controller::psc_ml::PscMl;
+    use psc_core::controller::{Controller, Method};
+    use psc_core::scenario::{HEATING_WEEKS, ScenarioConfig, ScenarioSet};
+    use psc_core::simulation::simulate;
+    let set = ScenarioSet::new(&ScenarioConfig::default()).unwrap();
+    let p = BuildingParams::for_cluster(Cluster::C50);
+    let mut data = Dataset::default();
+    for &w in HEATING_WEEKS.iter().filter(|&&w| w != 2).take(20) {
+        let week = set.week(Cluster::C50, 0, w).unwrap();
+        let mut expert: Box<dyn Controller> = Method::parse("optimal").unwrap().controller();
+        let (traj, rows) = features_along(&week, &p, expert.as_mut()).unwrap();
+        data.extend(Dataset::new(rows, traj.modulation).unwrap());
+    }
+    let mut times = Vec::new();
+    let mut model = None;
+    for seed in 0..3 {
+        let t = js_sys::Date::now();
+        let out = train(
+            &ModelConfig::Mlp(MlpConfig::default()),
+            &data,
+            seed,
+            &mut |_| TrainControl::Continue,
+        )
+        .unwrap();
+        times.push((js_sys::Date::now() - t) / 1000.0);
+        model = Some(out.model);
+    }
+    times.sort_by(f64::total_cmp);
+    wasm_bindgen_test::console_log!("BENCH rows {}", data.len());
+    wasm_bindgen_test::console_log!("BENCH train_mlp {}", times[1]);
+    let model = model.unwrap();
+    let mut control = Vec::new();
+    for &w in HEATING_WEEKS.iter().take(10) {
+        let week = set.week(Cluster::C50, 1, w).unwrap();
+        let t = js_sys::Date::now();
+        simulate(&week, &p, &mut PscMl::new("psc-ann", &model)).unwrap();
+        control.push((js_sys::Date::now() - t) / 1000.0);
+    }
+    control.sort_by(f64::total_cmp);
+    wasm_bindgen_test::console_log!("BENCH control_week {}", control[5]);
+}

@@ -1,5 +1,6 @@
 #![cfg(target_arch = "wasm32")]
-//! The exact week solver in the browser: a fixture week solved to the HiGHS reference optimum.
+//! The exact week solver in the browser: every fixture week solved to the HiGHS reference optimum,
+//! and one week replayed by the optimal controller through the simulator.
 
 use psc_core::building::BuildingParams;
 use psc_core::controller::optimal::OptimalControl;
@@ -10,38 +11,82 @@ use psc_core::simulate;
 use psc_core::week::Week;
 use wasm_bindgen_test::wasm_bindgen_test;
 
-/// c50_w10 of `shared/fixtures/milp` (HiGHS: 46.67712005222856 € for the heat pump).
-const CSV: &str = include_str!("../../../shared/fixtures/milp/c50_w10.csv");
-const REFERENCE_HP_EUR: f64 = 46.677_120_052_228_56;
+const INDEX: &str = include_str!("../../../shared/fixtures/milp/index.json");
 
-fn week() -> Week {
+macro_rules! fixtures {
+    ($($name:literal),*) => {
+        &[$(($name, include_str!(concat!("../../../shared/fixtures/milp/", $name, ".csv")))),*]
+    };
+}
+
+const WEEKS: &[(&str, &str)] = fixtures!(
+    "c25_w02", "c25_w06", "c25_w10", "c25_w42", "c25_w48", "c50_w02", "c50_w06", "c50_w10",
+    "c50_w42", "c50_w48", "c80_w02", "c80_w06", "c80_w10", "c80_w42", "c80_w48"
+);
+
+fn week(csv: &str) -> Week {
     let mut cols: [Vec<f64>; 4] = Default::default();
-    for line in CSV.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+    for line in csv.lines().skip(1).filter(|l| !l.trim().is_empty()) {
         let f: Vec<f64> = line.split(',').map(|v| v.trim().parse().unwrap()).collect();
-        for k in 0..4 {
-            cols[k].push(f[k + 1]);
+        for (k, col) in cols.iter_mut().enumerate() {
+            col.push(f[k + 1]);
         }
     }
     let [p, t, q, e] = cols;
     Week::new(p, t, q, e).unwrap()
 }
 
-#[wasm_bindgen_test]
-fn solves_a_fixture_week_exactly() {
-    let week = week();
-    let params = BuildingParams::default();
-    let res = week_dp::solve(
-        &WeekCoefficients::new(&week, &params),
-        &WeekOptions::default(),
-    );
-    assert_eq!(res.status, Status::Optimal);
-    assert!(res.gap < 1e-9);
-    // The CSV holds rounded inputs; see tests/milp_fixtures.rs for the tolerance.
-    assert!((res.hp_cost_eur - REFERENCE_HP_EUR).abs() < 1e-6 * REFERENCE_HP_EUR + 2e-4);
-    assert!(res.starts <= params.max_starts);
+fn reference(name: &str) -> (f64, f64) {
+    let index: serde_json::Value = serde_json::from_str(INDEX).unwrap();
+    let e = index
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["instance"] == name)
+        .unwrap();
+    (
+        e["params"]["p_hp_w"].as_f64().unwrap(),
+        e["hp_cost_eur"].as_f64().unwrap(),
+    )
+}
 
+#[wasm_bindgen_test]
+fn solves_every_fixture_week_exactly() {
+    for (name, csv) in WEEKS {
+        let (p_hp, hp_ref) = reference(name);
+        let params = BuildingParams {
+            p_hp_max_w: p_hp,
+            ..BuildingParams::default()
+        };
+        let week = week(csv);
+        let res = week_dp::solve(
+            &WeekCoefficients::new(&week, &params),
+            &WeekOptions::default(),
+        );
+        assert_eq!(res.status, Status::Optimal, "{name}");
+        assert!(res.gap < 1e-9, "{name}");
+        // The CSV holds rounded inputs; see tests/milp_fixtures.rs for the tolerance.
+        assert!(
+            (res.hp_cost_eur - hp_ref).abs() < 1e-6 * hp_ref + 2e-4,
+            "{name}: {} vs {hp_ref}",
+            res.hp_cost_eur
+        );
+        assert!(res.starts <= params.max_starts);
+    }
+}
+
+#[wasm_bindgen_test]
+fn the_optimal_controller_replays_a_week() {
+    let (name, csv) = WEEKS[7];
+    let (p_hp, hp_ref) = reference(name);
+    let params = BuildingParams {
+        p_hp_max_w: p_hp,
+        ..BuildingParams::default()
+    };
+    let week = week(csv);
     let mut control = OptimalControl::default();
     let traj = simulate(&week, &params, &mut control).unwrap();
-    assert!((traj.hp_cost_eur - res.hp_cost_eur).abs() < 1e-9);
+    assert!((traj.hp_cost_eur - hp_ref).abs() < 1e-6 * hp_ref + 2e-4);
     assert!(traj.comfort_kh < 1e-6);
+    assert_eq!(traj.diagnostics["status"], 0.0);
 }

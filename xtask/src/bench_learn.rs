@@ -1,7 +1,8 @@
-//! `cargo xtask bench learn`: MLP training at the paper's setting (20 epochs on 20 weeks = 6,720
-//! rows), the tree models, and PSC-ML control of one week, natively; optionally the same network and
-//! data trained with PyTorch on the CPU in the same run (`--pytorch`, needs `torch` importable or
-//! installable from PyPI). Printed as a table with ratios.
+//! `cargo xtask bench learn`: MLP training at the paper's setting (20 epochs on 20 optimal weeks =
+//! 6,720 rows), the tree models and PSC-ML control of one week, natively and in headless Chromium
+//! (the ignored wasm test `bench_paper_training`), against the same network and data trained with
+//! PyTorch on one CPU thread (installed from PyPI into `target/bench-learn/venv` if missing).
+//! Printed as a Markdown table with ratios. `--no-wasm` / `--no-pytorch` skip those parts.
 
 use anyhow::{Context, Result, bail};
 use psc_core::controller::psc_ml::PscMl;
@@ -17,7 +18,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-const USAGE: &str = "usage: cargo xtask bench learn [--expert optimal|psc] [--repeat N] [--pytorch]";
+const USAGE: &str =
+    "usage: cargo xtask bench learn [--expert optimal|psc] [--repeat N] [--no-wasm] [--no-pytorch]";
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -31,7 +33,16 @@ pub fn run_cli(args: &[String]) -> Result<()> {
         // Timings of a debug build are meaningless: re-run optimised.
         let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
             .current_dir(root())
-            .args(["run", "--release", "--quiet", "--package", "xtask", "--", "bench", "learn"])
+            .args([
+                "run",
+                "--release",
+                "--quiet",
+                "--package",
+                "xtask",
+                "--",
+                "bench",
+                "learn",
+            ])
             .args(args)
             .status()
             .context("running the release build of xtask")?;
@@ -42,7 +53,8 @@ pub fn run_cli(args: &[String]) -> Result<()> {
     }
     let mut expert = "optimal".to_string();
     let mut repeat = 3usize;
-    let mut pytorch = false;
+    let mut pytorch = true;
+    let mut wasm = true;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -54,12 +66,13 @@ pub fn run_cli(args: &[String]) -> Result<()> {
                     .filter(|&n| n > 0)
                     .context("--repeat N needs a positive number")?
             }
-            "--pytorch" => pytorch = true,
+            "--no-pytorch" => pytorch = false,
+            "--no-wasm" => wasm = false,
             _ => bail!("{USAGE}"),
         }
     }
     let method = Method::parse(&expert).with_context(|| format!("unknown expert {expert}"))?;
-    run(method, repeat, pytorch)
+    run(method, repeat, pytorch, wasm)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -67,11 +80,16 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn run(expert: Method, repeat: usize, pytorch: bool) -> Result<()> {
+fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
     let cluster = Cluster::C50;
     let params = BuildingParams::for_cluster(cluster);
     let set = ScenarioSet::new(&ScenarioConfig::default())?;
-    let weeks: Vec<u32> = HEATING_WEEKS.iter().copied().filter(|&w| w != 2).take(20).collect();
+    let weeks: Vec<u32> = HEATING_WEEKS
+        .iter()
+        .copied()
+        .filter(|&w| w != 2)
+        .take(20)
+        .collect();
     let started = Instant::now();
     let mut data = Dataset::default();
     for &w in &weeks {
@@ -92,9 +110,18 @@ fn run(expert: Method, repeat: usize, pytorch: bool) -> Result<()> {
 
     let mut rows: Vec<(String, f64)> = Vec::new();
     let configs = [
-        ("mlp 5×50, 20 epochs (burn, ndarray)", ModelConfig::Mlp(MlpConfig::default())),
-        ("random forest (smartcore)", ModelConfig::Forest(ForestConfig::default())),
-        ("gradient boosting (smartcore)", ModelConfig::Boosting(BoostingConfig::default())),
+        (
+            "mlp 5×50, 20 epochs (burn, ndarray)",
+            ModelConfig::Mlp(MlpConfig::default()),
+        ),
+        (
+            "random forest (smartcore)",
+            ModelConfig::Forest(ForestConfig::default()),
+        ),
+        (
+            "gradient boosting (smartcore)",
+            ModelConfig::Boosting(BoostingConfig::default()),
+        ),
     ];
     let mut mlp_model = None;
     for (label, config) in &configs {
@@ -126,6 +153,18 @@ fn run(expert: Method, repeat: usize, pytorch: bool) -> Result<()> {
     }
     rows.push(("control one week with PSC-ANN".into(), median(control)));
 
+    if wasm {
+        match wasm_seconds() {
+            Ok((train, control)) => {
+                rows.push((
+                    "train mlp 5×50, 20 epochs (wasm, headless Chromium)".into(),
+                    train,
+                ));
+                rows.push(("control one week with PSC-ANN (wasm)".into(), control));
+            }
+            Err(e) => println!("wasm measurement skipped: {e:#}"),
+        }
+    }
     if pytorch {
         match pytorch_seconds(&data, repeat) {
             Ok(s) => rows.push(("train mlp 5×50, 20 epochs (PyTorch CPU)".into(), s)),
@@ -139,8 +178,55 @@ fn run(expert: Method, repeat: usize, pytorch: bool) -> Result<()> {
     for (what, s) in &rows {
         println!("| {what} | {s:.4} | {:.2} |", s / burn);
     }
-    println!("\n(median of {repeat} runs; control: median of 10 weeks; machine: this one, release build)");
+    println!(
+        "\n(median of {repeat} runs; control: median of 10 weeks; machine: this one, release build)"
+    );
     Ok(())
+}
+
+/// Runs the ignored wasm benchmark test in headless Chromium and reads its `BENCH` lines.
+fn wasm_seconds() -> Result<(f64, f64)> {
+    println!(
+        "wasm: building and running the benchmark in headless Chromium (minutes the first time)"
+    );
+    let out = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .current_dir(root())
+        .env("WASM_BINDGEN_USE_BROWSER", "1")
+        .args([
+            "test",
+            "--release",
+            "--quiet",
+            "-p",
+            "psc-core",
+            "--target",
+            "wasm32-unknown-unknown",
+            "--test",
+            "wasm_learning",
+            "--",
+            "--include-ignored",
+            "--nocapture",
+            "bench_paper_training",
+        ])
+        .output()
+        .context("running cargo test for wasm32")?;
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    if !out.status.success() {
+        bail!("the wasm benchmark failed:\n{text}");
+    }
+    let find = |name: &str| -> Result<f64> {
+        text.lines()
+            .find_map(|l| {
+                let rest = l.split("BENCH ").nth(1)?;
+                let mut parts = rest.split_whitespace();
+                (parts.next()? == name).then(|| parts.next()?.parse().ok())?
+            })
+            .with_context(|| format!("no `BENCH {name}` line in the output:\n{text}"))
+    };
+    Ok((find("train_mlp")?, find("control_week")?))
 }
 
 /// Trains the same network on the same rows with PyTorch (same split, standardisation, batch,
@@ -159,6 +245,7 @@ fn pytorch_seconds(data: &Dataset, repeat: usize) -> Result<f64> {
     let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
     let has_torch = Command::new(&python)
         .args(["-c", "import torch"])
+        .stderr(std::process::Stdio::null())
         .status()
         .map(|s| s.success())
         .unwrap_or(false);

@@ -143,20 +143,21 @@ fn run_milp(args: &[String]) -> Result<()> {
             times.push(started.elapsed().as_secs_f64());
             last = Some(res);
         }
+        // The fastest of the repeats: the least disturbed by whatever else the machine does.
         times.sort_by(f64::total_cmp);
         let res = last.context("no run")?;
         eprintln!(
             "{:<14} ours {:>12.6} € in {:>7.1} ms",
             inst.name,
             res.objective,
-            times[times.len() / 2] * 1e3
+            times[0] * 1e3
         );
         ours.push(Ours {
             status: res.status,
             objective: res.objective,
             bound: res.bound,
             hp_cost: res.hp_cost_eur,
-            seconds: times[times.len() / 2],
+            seconds: times[0],
             pieces: res.max_pieces,
         });
     }
@@ -197,7 +198,7 @@ fn parse(args: &[String]) -> Result<Options> {
         end_condition: false,
         rel_gap: 1e-6,
         time_limit: 600.0,
-        repeat: 3,
+        repeat: 5,
         highs: true,
         out: None,
     };
@@ -423,9 +424,9 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> S
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "| week | ours (€) | HiGHS (€) | rel. diff | agree | ours (ms) | HiGHS (s) | ratio ours/HiGHS | HiGHS nodes | HiGHS status | pieces |"
+        "| week | ours (€) | ours status, gap | HiGHS (€) | rel. diff | agree | ours (ms) | HiGHS (s) | ratio ours/HiGHS | HiGHS nodes | HiGHS status | heat pump (€) | pieces |"
     );
-    let _ = writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut ratios = Vec::new();
     let mut ours_ms = Vec::new();
     for ((inst, o), h) in instances.iter().zip(ours).zip(highs) {
@@ -437,9 +438,11 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> S
         ours_ms.push(o.seconds * 1e3);
         let _ = writeln!(
             t,
-            "| {} | {:.6} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} |",
+            "| {} | {:.6} | {} {:.0e} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {:.6} | {} |",
             inst.name,
             o.objective,
+            o.status.name(),
+            (o.objective - o.bound).abs() / o.objective.abs().max(1e-9),
             h.objective.map_or("-".into(), |v| format!("{v:.6}")),
             diff.map_or("-".into(), |d| format!("{d:+.1e}")),
             match h.objective {
@@ -452,9 +455,9 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> S
             ratio.map_or("-".into(), |r| format!("{r:.4}")),
             h.nodes.map_or("-".into(), |n| n.to_string()),
             if h.status.is_empty() { "-" } else { &h.status },
+            o.hp_cost,
             o.pieces,
         );
-        let _ = (o.status, o.bound, o.hp_cost);
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);

@@ -159,6 +159,9 @@ pub struct LossCurve {
     pub epochs: Vec<EpochReport>,
 }
 
+/// An expert week's key and its schedule (or why there is none).
+pub type SolvedWeek = ((Cluster, usize, u32), Result<Vec<f64>, String>);
+
 /// What a task produced.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TaskOutput {
@@ -167,7 +170,7 @@ pub struct TaskOutput {
     /// Weeks that could not be used (an infeasible expert week, say), in words.
     pub notes: Vec<String>,
     /// Expert schedules solved during the task, to merge into the main cache.
-    pub solved: Vec<((Cluster, usize, u32), Result<Vec<f64>, String>)>,
+    pub solved: Vec<SolvedWeek>,
 }
 
 /// The expert's schedules per (cluster, building, week); failures are cached too, so an infeasible
@@ -384,7 +387,7 @@ impl<'s> Experiment<'s> {
         cluster: Cluster,
         building: usize,
         week: u32,
-        solved: &mut Vec<((Cluster, usize, u32), Result<Vec<f64>, String>)>,
+        solved: &mut Vec<SolvedWeek>,
     ) -> Result<Result<Vec<f64>, String>, ExperimentError> {
         let key = (cluster, building, week);
         if let Some(found) = self.cache.schedules.get(&key) {

@@ -78,8 +78,12 @@ pub enum ErrorKind {
     #[error("expected a finite number, found `{found}`")]
     NotFinite { found: String },
     /// A value that is given as missing (`-`, empty, `n/e`) where one is needed.
-    #[error("missing value in column `{column}` (found `{found}`)")]
-    MissingValue { column: String, found: String },
+    #[error("missing value in column `{column}` (found `{found}`){hint}")]
+    MissingValue {
+        column: String,
+        found: String,
+        hint: &'static str,
+    },
     /// A negative space-heating demand.
     #[error("expected a space-heating demand ≥ 0 W, found {value}")]
     NegativeDemand { value: f64 },

@@ -11,6 +11,22 @@
 //! - [`parse_smard`], [`parse_entsoe`], or [`parse_prices`] to tell them apart by the header:
 //!   day-ahead prices in €/MWh as a [`PriceSeries`]; [`PriceSeries::to_slots_ct_kwh`] gives the
 //!   30-min slot prices in ct/kWh.
+//!
+//! Decisions:
+//! - Length: a week CSV may have any number of slots ≥ 1 (the MILP fixtures hold 48-slot days);
+//!   [`WeekCsvOptions::expected_slots`] demands an exact count ([`ErrorKind::WrongLength`]).
+//!   Price-only rows at the end are look-ahead prices.
+//! - Clock changes: a week CSV without UTC offsets is wall-clock time that must advance by 30 min,
+//!   so the repeated autumn hour and the skipped spring hour are errors that say so
+//!   ([`ErrorKind::DstDuplicate`], [`ErrorKind::DstGap`]); with offsets they load. SMARD and ENTSO-E
+//!   files are CET/CEST by definition: the EU rule (computed, no tz database) tells the repeated
+//!   hour (taken in file order, or by ENTSO-E's `(CEST)`/`(CET)` labels) and the skipped one; any
+//!   other repeat or hole is an error. Series are contiguous in physical time.
+//! - Resolution: hourly files give hourly series; 15-min files (SMARD/ENTSO-E since 2025-10-01)
+//!   give 30-min means, the project's slot (a mixed file: hours split into two half-hours). The
+//!   resolution may change only at local midnight, so a lost quarter hour is still found.
+//! - Columns: `line:column` in messages is the 1-based line and *character* column of the value's
+//!   first character (inside quotes); [`ImportError::field`] is the 1-based field number.
 
 mod entsoe;
 mod error;

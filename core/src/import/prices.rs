@@ -117,12 +117,21 @@ pub(crate) fn build_series(
     if points.is_empty() {
         return Err(ctx.at(end_line, 1, None, ErrorKind::NoData));
     }
-    if let Some(p) = points.iter().find(|p| p.value.is_none()) {
+    if let Some(i) = points.iter().position(|p| p.value.is_none()) {
+        let p = &points[i];
+        // Only a run at the start or the end can be cut.
+        let at_edge = i == 0 || points[i..].iter().all(|q| q.value.is_none());
         return Err(at(
             p.value_at,
             ErrorKind::MissingValue {
                 column: p.column.clone(),
                 found: p.value_text.trim().to_owned(),
+                hint: if at_edge && !options.trim_missing_edges {
+                    "; missing values at the start or end can be cut with \
+                     PriceOptions::trim_missing_edges"
+                } else {
+                    ""
+                },
             },
         ));
     }

@@ -216,6 +216,9 @@ fn parse_offset(s: &str) -> Option<i32> {
         _ => return None,
     };
     let body = &s[1..];
+    if !body.is_ascii() {
+        return None;
+    }
     let (h, m) = match body.len() {
         2 => (digits(body, 2)?, 0),
         4 => (digits(&body[..2], 2)?, digits(&body[2..], 2)?),
@@ -328,6 +331,8 @@ mod tests {
         assert_eq!(parse_iso("2018-02-30T00:00"), None);
         assert_eq!(parse_iso("2018-01-08T24:00"), None);
         assert_eq!(parse_iso("2018-01-08T00:00:30"), None);
+        assert_eq!(parse_iso("2018-01-08T00:00+aü1"), None);
+        assert_eq!(parse_iso("2018-01-08ü00:00"), None);
         assert_eq!(parse_12h("12:00 AM"), Some((0, 0)));
         assert_eq!(parse_12h("12:15 PM"), Some((12, 15)));
         assert_eq!(parse_12h("1:00 PM"), Some((13, 0)));

@@ -164,6 +164,7 @@ pub fn parse_week_csv(
                     ErrorKind::MissingValue {
                         column: names[k].to_owned(),
                         found: String::new(),
+                        hint: "",
                     },
                 ));
             }

@@ -98,6 +98,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)] // slot t indexes several series at once
     fn recorded_features_match_the_trajectory_state() {
         let week = week();
         let p = BuildingParams::default();

@@ -534,7 +534,6 @@ impl<'m> BranchAndBound<'m> {
             lp: None,
             origin: None,
         });
-        let mut global_bound = root.objective();
         loop {
             let node = match next.take() {
                 Some(n) => n,
@@ -547,7 +546,7 @@ impl<'m> BranchAndBound<'m> {
                 self.stored = self.stored.saturating_sub(1);
             }
             // The global bound is the smallest bound among the open nodes and this one.
-            global_bound = heap
+            let global_bound = heap
                 .peek()
                 .map_or(node.bound, |top| top.bound.min(node.bound));
             if node.bound >= self.cutoff() {
@@ -580,7 +579,6 @@ impl<'m> BranchAndBound<'m> {
                 }
             }
         }
-        let _ = global_bound;
         let status = if self.incumbent.is_some() {
             Status::Optimal
         } else {

@@ -4,7 +4,7 @@
 //! The reader takes free MPS (whitespace-separated, as HiGHS, CPLEX, Gurobi and SCIP write it) and
 //! fixed MPS (fields by column, names may contain spaces): NAME, ROWS, COLUMNS with
 //! `'MARKER' 'INTORG'/'INTEND'`, RHS (including the objective constant, stored negated as by CPLEX
-//! and HiGHS), RANGES, BOUNDS (UP, LO, FX, FR, MI, PL, BV, LI, UI), OBJSENSE and OBJSENSE sections.
+//! and HiGHS), RANGES, BOUNDS (UP, LO, FX, FR, MI, PL, BV, LI, UI) and OBJSENSE (as a section or on one line).
 //! The writer produces free MPS that HiGHS reads.
 
 use super::model::{Model, Sense, VarId};

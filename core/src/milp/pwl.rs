@@ -153,6 +153,47 @@ impl Pwl {
         Self { pieces: out }
     }
 
+    /// In place: `g(x) = f(x − delta) + c0 + c1·x` on `[a, b]` only. One pass instead of three
+    /// for the hot path of the dynamic program.
+    pub fn shift_add_restrict(mut self, delta: f64, c0: f64, c1: f64, a: f64, b: f64) -> Pwl {
+        for q in &mut self.pieces {
+            q.x0 += delta;
+            q.x1 += delta;
+            q.v0 += c0 + c1 * q.x0;
+            q.slope += c1;
+        }
+        self.restrict_in_place(a, b);
+        self
+    }
+
+    /// [`Self::restricted`] without a new allocation.
+    pub fn restrict_in_place(&mut self, a: f64, b: f64) {
+        let mut keep = 0;
+        for i in 0..self.pieces.len() {
+            let q = self.pieces[i];
+            if q.x1 < a - EPS_X || q.x0 > b + EPS_X {
+                continue;
+            }
+            let lo = q.x0.max(a);
+            let hi = q.x1.min(b);
+            self.pieces[keep] = if hi < lo {
+                let x = if q.x1 < a { a } else { b };
+                Piece {
+                    x0: x,
+                    x1: x,
+                    v0: q.value(x.clamp(q.x0, q.x1)),
+                    slope: 0.0,
+                }
+            } else if lo == q.x0 && hi == q.x1 {
+                q
+            } else {
+                q.cut(lo, hi)
+            };
+            keep += 1;
+        }
+        self.pieces.truncate(keep);
+    }
+
     /// `g(x) = f(x) + c0 + c1·x`.
     pub fn plus_line(&self, c0: f64, c1: f64) -> Self {
         Self {
@@ -221,10 +262,11 @@ impl Pwl {
         let nblocks = ((hi - lo) / w).floor() as usize + 1;
         let bound = |j: usize| lo + j as f64 * w;
         let block_of = |x: f64| (((x - lo) / w).floor().max(0.0) as usize).min(nblocks - 1);
-        let mut blocks: Vec<Vec<Piece>> = vec![Vec::new(); nblocks];
+        // Pieces cut at the block boundaries, tagged with their block (in order).
+        let mut tagged: Vec<(usize, Piece)> = Vec::with_capacity(self.pieces.len() + 8);
         for q in &self.pieces {
             if q.is_point() {
-                blocks[block_of(q.x0)].push(*q);
+                tagged.push((block_of(q.x0), *q));
                 continue;
             }
             let mut a = q.x0;
@@ -237,22 +279,23 @@ impl Pwl {
                     bound(j + 1).min(q.x1)
                 };
                 if b - a > EPS_X || (j == je && b >= a) {
-                    blocks[block_of(0.5 * (a + b))].push(q.cut(a, b.max(a)));
+                    tagged.push((block_of(0.5 * (a + b)), q.cut(a, b.max(a))));
                 }
                 a = b.max(a);
             }
         }
-        let mut prefix: Vec<Piece> = Vec::with_capacity(2 * self.pieces.len() + nblocks);
-        let mut suffix: Vec<Piece> = Vec::with_capacity(2 * self.pieces.len() + nblocks);
-        for (j, block) in blocks.iter().enumerate() {
-            if block.is_empty() {
-                continue;
-            }
+        let mut prefix: Vec<Piece> = Vec::with_capacity(2 * tagged.len() + 4);
+        let mut suffix: Vec<Piece> = Vec::with_capacity(2 * tagged.len() + 4);
+        let mut block: Vec<Piece> = Vec::new();
+        for run in tagged.chunk_by(|u, v| u.0 == v.0) {
+            let j = run[0].0;
+            block.clear();
+            block.extend(run.iter().map(|e| e.1));
             let (s, e) = (bound(j), bound(j + 1));
             // Prefix minimum, left to right.
             let mut m = f64::INFINITY;
             let mut cursor = block[0].x0;
-            for q in block {
+            for q in &block {
                 if m.is_finite() && q.x0 > cursor + EPS_X {
                     prefix.push(Piece {
                         x0: cursor,
@@ -358,8 +401,12 @@ impl Pwl {
             }
             suffix[start..].reverse();
         }
-        let p = Pwl { pieces: prefix }.shifted(-w);
-        let mut out = merge_min(&suffix, &p.pieces).restricted(lo - w, hi);
+        for q in &mut prefix {
+            q.x0 -= w;
+            q.x1 -= w;
+        }
+        let mut out = merge_min(&suffix, &prefix);
+        out.restrict_in_place(lo - w, hi);
         out.simplify();
         out
     }

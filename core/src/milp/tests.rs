@@ -63,7 +63,9 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 fn week_dp_and_branch_and_bound_equal_brute_force_on_12_slots() {
     let mut feasible = 0;
     for seed in 0..12u64 {
-        let (week, params) = random_week(seed, 12);
+        let (week, mut params) = random_week(seed, 12);
+        // Also a narrow operating range and an on/off heat pump (window of width zero).
+        params.min_modulation = [0.2, 0.5, 0.95, 1.0][seed as usize % 4];
         for end_condition in [false, true] {
             let options = WeekOptions {
                 end_condition,

@@ -40,10 +40,25 @@ pub struct DpResult {
 
 type F = Rc<Pwl>;
 
-/// Solves the week exactly.
+/// Solves the week exactly. First without the start budget (one value function per slot and
+/// on/off state, about 1/29 of the work): if that optimum keeps within the budget it is the
+/// optimum. Otherwise the full recursion over the starts left.
 pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
+    let relaxed = solve_budget(coef, options, false);
+    if relaxed.status == Status::Infeasible || relaxed.starts <= coef.max_starts {
+        return relaxed;
+    }
+    let mut full = solve_budget(coef, options, true);
+    full.functions += relaxed.functions;
+    full
+}
+
+/// The recursion with (`budget`) or without the limit on starts.
+fn solve_budget(coef: &WeekCoefficients, options: &WeekOptions, budget: bool) -> DpResult {
     let n = coef.slots();
-    let k_max = coef.max_starts as usize;
+    // Without the budget every state has "starts left" 0 and starting costs nothing.
+    let k_max = if budget { coef.max_starts as usize } else { 0 };
+    let free_starts = !budget;
     let m = coef.min_modulation;
     let soft = options.soft_comfort_eur_per_kh.map(|k| k * coef.slot_hours);
     let lo = match soft {
@@ -91,7 +106,9 @@ pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
                 off.push(off[r - 1].clone());
             } else {
                 functions += 1;
-                off.push(Rc::new(a0.shifted(d).restricted(lo, hi)));
+                off.push(Rc::new(
+                    Pwl::clone(a0).shift_add_restrict(d, 0.0, 0.0, lo, hi),
+                ));
             }
             if r > 0 && Rc::ptr_eq(a1, get(r - 1, 1)) {
                 on.push(on[r - 1].clone());
@@ -103,7 +120,9 @@ pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
         let mut enter: Vec<[F; 2]> = Vec::with_capacity(rc + 1);
         for r in 0..=rc {
             // Entering off: starting uses one of the r starts.
-            let v0: F = if r == 0 {
+            let v0: F = if free_starts {
+                Rc::new(off[r].min(&on[r]))
+            } else if r == 0 {
                 off[0].clone()
             } else if r >= 2
                 && Rc::ptr_eq(&off[r], &off[r - 1])
@@ -169,8 +188,8 @@ pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
         let get = |r: usize, s: usize| -> &F { &next[r.min(next.len() - 1)][s] };
         let off_val = get(r, 0).eval(temp - d);
         let mut on_best = (f64::INFINITY, 0.0);
-        if running || r >= 1 {
-            let f = get(if running { r } else { r - 1 }, 1);
+        if running || r >= 1 || free_starts {
+            let f = get(if running || free_starts { r } else { r - 1 }, 1);
             let y_lo = (temp + m * a - d).max(lo);
             let y_hi = (temp + a - d).min(hi);
             if y_lo <= y_hi + EVAL_TOL {
@@ -196,7 +215,9 @@ pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
         }
         let x = if off_val <= on_best.0 { 0.0 } else { on_best.1 };
         if x > 0.0 && !running {
-            r -= 1;
+            if !free_starts {
+                r -= 1;
+            }
             starts += 1;
         }
         running = x > 0.0;
@@ -251,9 +272,7 @@ fn on_transform(f: &Pwl, a: f64, d: f64, c: f64, m: f64, lo: f64, hi: f64) -> Pw
     let h = f.plus_line(0.0, k);
     let win = h.window_min((1.0 - m) * a);
     // M(z) at z = T + m·a − d, then the terms in T.
-    win.shifted(d - m * a)
-        .plus_line(k * d, -k)
-        .restricted(lo, hi)
+    win.shift_add_restrict(d - m * a, k * d, -k, lo, hi)
 }
 
 fn infeasible_or_empty(coef: &WeekCoefficients, n: usize) -> DpResult {

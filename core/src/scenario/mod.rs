@@ -44,7 +44,8 @@ pub const SLOTS_PER_YEAR: usize = 2 * assets::HOURS_PER_YEAR;
 pub const LOOK_AHEAD_SLOTS: usize = SLOTS_PER_DAY - 1;
 /// The default TABULA variant: DE.N.MFH.09 (built 1995–2001) has 12 flats on 835 m², the closest
 /// to the paper's 12 flats on 900 m², and its TABULA demand (81 kWh/(m²·a)) lies in the range of
-/// the clusters, so the calibration factors stay near 1 (about 0.3–1).
+/// the clusters, so the calibration factors stay near 1 (TRY average year: 0.52, 0.76 and 1.04
+/// for 25, 50 and 80 kWh/(m²·a)).
 pub const DEFAULT_TABULA_VARIANT: &str = "DE.N.MFH.09.Gen.ReEx.001.001";
 
 /// Year of the day-ahead prices; also the calendar (weekdays, holidays) of the scenario.

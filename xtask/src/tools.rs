@@ -18,6 +18,7 @@ pub const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
 pub fn ensure_all() -> Result<()> {
     check_lockfile_wasm_bindgen()?;
     ensure_wasm_target()?;
+    ensure_rust_components()?;
     ensure_chromium()?;
     ensure_node_tools()?;
     ensure_wasm_bindgen()?;
@@ -54,6 +55,17 @@ fn ensure_wasm_target() -> Result<()> {
         return Ok(());
     }
     run(cmd("rustup").args(["target", "add", "wasm32-unknown-unknown"]))
+}
+
+/// rustfmt and clippy for the fmt and clippy steps (a minimal rustup profile lacks them).
+fn ensure_rust_components() -> Result<()> {
+    if probe("cargo", &["fmt", "--version"]).is_some()
+        && probe("cargo", &["clippy", "--version"]).is_some()
+    {
+        println!("ok: rustfmt and clippy");
+        return Ok(());
+    }
+    run(cmd("rustup").args(["component", "add", "rustfmt", "clippy"]))
 }
 
 /// Debian's chromium and its matching chromedriver (for wasm-bindgen-test-runner and playwright).

@@ -726,7 +726,8 @@ impl<'m> BranchAndBound<'m> {
         }
         // Fix-and-dive heuristic at the root and now and then while there is no incumbent.
         let dive_now = node.depth == 0
-            || (self.incumbent.is_none() && self.nodes % self.settings.dive_every.max(1) == 0);
+            || (self.incumbent.is_none()
+                && self.nodes.is_multiple_of(self.settings.dive_every.max(1)));
         if dive_now && self.settings.dive_every > 0 {
             self.dive(&sol, vars, &lb, &ub);
         }

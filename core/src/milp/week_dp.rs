@@ -44,17 +44,52 @@ type F = Rc<Pwl>;
 /// on/off state, about 1/29 of the work): if that optimum keeps within the budget it is the
 /// optimum. Otherwise the full recursion over the starts left.
 pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
-    let relaxed = solve_budget(coef, options, false);
+    let relaxed = solve_budget(coef, options, false, 0.0);
     if relaxed.status == Status::Infeasible || relaxed.starts <= coef.max_starts {
         return relaxed;
     }
-    let mut full = solve_budget(coef, options, true);
-    full.functions += relaxed.functions;
+    let mut functions = relaxed.functions;
+    // Lagrangian relaxation of the budget: with a price λ per start, an optimum that uses exactly
+    // max_starts starts is optimal for the budgeted week (for any schedule within the budget,
+    // cost ≥ cost + λ·(starts − max) ≥ the penalised optimum − λ·max = that optimum's cost).
+    let k = f64::from(coef.max_starts);
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    let mut price = 0.05;
+    for probe in 0..LAGRANGE_PROBES {
+        let res = solve_budget(coef, options, false, price);
+        functions += res.functions;
+        if res.starts == coef.max_starts {
+            let bound = res.bound - price * k;
+            return DpResult {
+                bound: bound.min(res.objective),
+                gap: (res.objective - bound).abs() / res.objective.abs().max(1e-9),
+                functions,
+                ..res
+            };
+        }
+        if res.starts > coef.max_starts {
+            lo = price;
+        } else {
+            hi = price;
+        }
+        price = if hi == 0.0 { price * 4.0 } else { 0.5 * (lo + hi) };
+        let _ = probe;
+    }
+    let mut full = solve_budget(coef, options, true, 0.0);
+    full.functions += functions;
     full
 }
 
+/// Start prices tried before the full recursion over starts left.
+const LAGRANGE_PROBES: usize = 12;
+
 /// The recursion with (`budget`) or without the limit on starts.
-fn solve_budget(coef: &WeekCoefficients, options: &WeekOptions, budget: bool) -> DpResult {
+fn solve_budget(
+    coef: &WeekCoefficients,
+    options: &WeekOptions,
+    budget: bool,
+    start_price: f64,
+) -> DpResult {
     let n = coef.slots();
     // Without the budget every state has "starts left" 0 and starting costs nothing.
     let k_max = if budget { coef.max_starts as usize } else { 0 };
@@ -120,7 +155,9 @@ fn solve_budget(coef: &WeekCoefficients, options: &WeekOptions, budget: bool) ->
         let mut enter: Vec<[F; 2]> = Vec::with_capacity(rc + 1);
         for r in 0..=rc {
             // Entering off: starting uses one of the r starts.
-            let v0: F = if free_starts {
+            let v0: F = if free_starts && start_price != 0.0 {
+                Rc::new(off[r].min(&on[r].plus_line(start_price, 0.0)))
+            } else if free_starts {
                 Rc::new(off[r].min(&on[r]))
             } else if r == 0 {
                 off[0].clone()
@@ -190,13 +227,14 @@ fn solve_budget(coef: &WeekCoefficients, options: &WeekOptions, budget: bool) ->
         let mut on_best = (f64::INFINITY, 0.0);
         if running || r >= 1 || free_starts {
             let f = get(if running || free_starts { r } else { r - 1 }, 1);
+            let extra = if running { 0.0 } else { start_price };
             let y_lo = (temp + m * a - d).max(lo);
             let y_hi = (temp + a - d).min(hi);
             if y_lo <= y_hi + EVAL_TOL {
                 let mut consider = |y: f64| {
                     let y = y.clamp(y_lo.min(y_hi), y_hi.max(y_lo));
                     let x = ((y - temp + d) / a).clamp(m, 1.0);
-                    let v = f.eval(temp + a * x - d) + c * x;
+                    let v = f.eval(temp + a * x - d) + c * x + extra;
                     if v < on_best.0 {
                         on_best = (v, x);
                     }
@@ -248,20 +286,22 @@ fn solve_budget(coef: &WeekCoefficients, options: &WeekOptions, budget: bool) ->
 /// that later steps can skip work. With one start more the value can only be lower, so the shared
 /// function is off by at most the rounding tolerance.
 fn share(f: F, previous: Option<&F>) -> F {
-    let same = |a: &Pwl, b: &Pwl| {
-        a.len() == b.len()
-            && a.pieces.iter().zip(&b.pieces).all(|(p, q)| {
-                let scale = 1.0 + p.v0.abs();
-                (p.x0 - q.x0).abs() <= 1e-12
-                    && (p.x1 - q.x1).abs() <= 1e-12
-                    && (p.v0 - q.v0).abs() <= 1e-12 * scale
-                    && (p.slope - q.slope).abs() <= 1e-12 * (1.0 + p.slope.abs())
-            })
-    };
     match previous {
-        Some(p) if same(p, &f) => p.clone(),
+        Some(p) if approx_same(p, &f) => p.clone(),
         _ => f,
     }
+}
+
+/// The same pieces up to rounding (1e-12).
+fn approx_same(a: &Pwl, b: &Pwl) -> bool {
+    a.len() == b.len()
+        && a.pieces.iter().zip(&b.pieces).all(|(p, q)| {
+            let scale = 1.0 + p.v0.abs();
+            (p.x0 - q.x0).abs() <= 1e-12
+                && (p.x1 - q.x1).abs() <= 1e-12
+                && (p.v0 - q.v0).abs() <= 1e-12 * scale
+                && (p.slope - q.slope).abs() <= 1e-12 * (1.0 + p.slope.abs())
+        })
 }
 
 /// `g(T) = min over x in [m, 1] of c·x + A(T + a·x − d)`, on `[lo, hi]`.

@@ -1,5 +1,7 @@
 //! `psclab`: the PSC-ML Lab core on the command line, for batch work and benchmarks.
 
+mod experiment;
+mod milp;
 mod output;
 
 use anyhow::{Context, Result, bail};
@@ -60,6 +62,11 @@ enum Command {
         #[command(flatten)]
         data: DataArgs,
     },
+    /// Export week MILPs as MPS and solve MPS files.
+    #[command(subcommand)]
+    Milp(milp::MilpCommand),
+    /// The paper's experiment protocol: train PSC-ML models and evaluate them on unseen weeks.
+    Experiment(experiment::ExperimentArgs),
 }
 
 #[derive(Args, Clone)]
@@ -158,6 +165,8 @@ fn run(cli: Cli) -> Result<()> {
             out,
             data,
         } => sweep(&cluster, &methods, out, &data),
+        Command::Milp(cmd) => milp::run(cmd),
+        Command::Experiment(args) => experiment::run(args),
     }
 }
 

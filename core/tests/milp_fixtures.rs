@@ -122,6 +122,23 @@ fn dynamic_program_matches_every_reference_optimum() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// The full recursion over starts left, without the shortcuts, on the weeks whose start budget
+/// binds (HiGHS needed many nodes on these).
+#[test]
+fn full_recursion_agrees_on_the_binding_weeks() {
+    for inst in instances()
+        .iter()
+        .filter(|i| ["c50_w02", "c80_w02", "c80_w48", "c80_w48_end"].contains(&i.name.as_str()))
+    {
+        let coef = WeekCoefficients::new(&inst.week, &inst.params);
+        let quick = week_dp::solve(&coef, &inst.options);
+        let full = week_dp::solve_exhaustive(&coef, &inst.options);
+        assert_eq!(full.status, Status::Optimal, "{}", inst.name);
+        assert!(rel(quick.objective, full.objective) < 1e-9, "{}", inst.name);
+        assert!(full.starts <= inst.params.max_starts);
+    }
+}
+
 fn check_branch_and_bound(inst: &Instance) {
     let wm = WeekModel::new(&inst.week, &inst.params, &inst.options);
     let res = milp::solve(&wm.model, &milp::Settings::default()).unwrap();

@@ -9,7 +9,7 @@ use psc_core::milp::week::{WeekCoefficients, WeekOptions};
 use psc_core::milp::week_dp;
 use psc_core::simulate;
 use psc_core::week::Week;
-use wasm_bindgen_test::wasm_bindgen_test;
+use wasm_bindgen_test::{console_log, wasm_bindgen_test};
 
 const INDEX: &str = include_str!("../../../shared/fixtures/milp/index.json");
 
@@ -50,8 +50,10 @@ fn reference(name: &str) -> (f64, f64) {
     )
 }
 
+/// Also logs the solve time per week (printed by the test runner; not asserted).
 #[wasm_bindgen_test]
 fn solves_every_fixture_week_exactly() {
+    let mut millis = Vec::new();
     for (name, csv) in WEEKS {
         let (p_hp, hp_ref) = reference(name);
         let params = BuildingParams {
@@ -59,10 +61,12 @@ fn solves_every_fixture_week_exactly() {
             ..BuildingParams::default()
         };
         let week = week(csv);
-        let res = week_dp::solve(
-            &WeekCoefficients::new(&week, &params),
-            &WeekOptions::default(),
-        );
+        let started = js_sys::Date::now();
+        let coef = WeekCoefficients::new(&week, &params);
+        let res = week_dp::solve(&coef, &WeekOptions::default());
+        let ms = js_sys::Date::now() - started;
+        console_log!("{name}: {ms:.0} ms");
+        millis.push(ms);
         assert_eq!(res.status, Status::Optimal, "{name}");
         assert!(res.gap < 1e-9, "{name}");
         // The CSV holds rounded inputs; see tests/milp_fixtures.rs for the tolerance.
@@ -73,6 +77,11 @@ fn solves_every_fixture_week_exactly() {
         );
         assert!(res.starts <= params.max_starts);
     }
+    millis.sort_by(f64::total_cmp);
+    console_log!(
+        "median solve time per week: {:.0} ms",
+        millis[millis.len() / 2]
+    );
 }
 
 #[wasm_bindgen_test]

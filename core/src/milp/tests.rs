@@ -73,11 +73,14 @@ fn week_dp_and_branch_and_bound_equal_brute_force_on_12_slots() {
             };
             let wm = WeekModel::new(&week, &params, &options);
             let brute = brute_force(&wm);
-            let dp = week_dp::solve(&WeekCoefficients::new(&week, &params), &options);
+            let coef = WeekCoefficients::new(&week, &params);
+            let dp = week_dp::solve(&coef, &options);
+            let full = week_dp::solve_exhaustive(&coef, &options);
             let bb = solve(&wm.model, &Settings::default()).unwrap();
             match brute {
                 None => {
                     assert_eq!(dp.status, Status::Infeasible, "seed {seed}");
+                    assert_eq!(full.status, Status::Infeasible, "seed {seed}");
                     assert_eq!(bb.status, Status::Infeasible, "seed {seed}");
                 }
                 Some(best) => {
@@ -88,6 +91,12 @@ fn week_dp_and_branch_and_bound_equal_brute_force_on_12_slots() {
                         "seed {seed}: dp {} vs {best}",
                         dp.objective
                     );
+                    assert!(
+                        close(full.objective, best, 1e-9),
+                        "seed {seed}: full recursion {} vs {best}",
+                        full.objective
+                    );
+                    assert!(dp.bound <= best + 1e-9 && full.bound <= best + 1e-9);
                     assert_eq!(bb.status, Status::Optimal, "seed {seed}");
                     let obj = bb.objective.unwrap();
                     assert!(close(obj, best, 1e-7), "seed {seed}: bnb {obj} vs {best}");

@@ -8,7 +8,7 @@
 //! recursion (off: a shift; on: a linear cost plus a sliding-window minimum over the reachable
 //! temperatures) maps such functions to such functions. The value at the start temperature is the
 //! optimum of the MILP, so it is both the objective and the proven bound (up to rounding, which the
-//! reported gap shows).
+//! reported gap shows). [`solve`] first tries two cheaper proofs (see there).
 
 use super::bnb::Status;
 use super::pwl::{EVAL_TOL, Pwl};
@@ -40,9 +40,11 @@ pub struct DpResult {
 
 type F = Rc<Pwl>;
 
-/// Solves the week exactly. First without the start budget (one value function per slot and
-/// on/off state, about 1/29 of the work): if that optimum keeps within the budget it is the
-/// optimum. Otherwise the full recursion over the starts left.
+/// Solves the week exactly, cheapest proof first: (1) without the start budget (one value function
+/// per slot and on/off state, about 1/29 of the work): if that optimum keeps within the budget it
+/// is the optimum; (2) with a price per start instead of the budget, searched until the penalised
+/// optimum uses exactly the budget (Lagrangian duality then closes the gap; a few such solves);
+/// (3) otherwise the full recursion over the starts left ([`solve_exhaustive`]).
 pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
     let relaxed = solve_budget(coef, options, false, 0.0);
     if relaxed.status == Status::Infeasible || relaxed.starts <= coef.max_starts {
@@ -53,11 +55,17 @@ pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
     // max_starts starts is optimal for the budgeted week (for any schedule within the budget,
     // cost ≥ cost + λ·(starts − max) ≥ the penalised optimum − λ·max = that optimum's cost).
     let k = f64::from(coef.max_starts);
-    let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    let mut price = 0.05;
-    for probe in 0..LAGRANGE_PROBES {
+    // Starts fall as the price rises: search the price by interpolation on the start counts
+    // (safeguarded bisection once both sides are known).
+    let (mut lo, mut lo_starts) = (0.0f64, f64::from(relaxed.starts));
+    let mut hi: Option<(f64, f64)> = None;
+    let mut price = 0.01;
+    for _ in 0..LAGRANGE_PROBES {
         let res = solve_budget(coef, options, false, price);
         functions += res.functions;
+        if res.status != Status::Optimal {
+            break;
+        }
         if res.starts == coef.max_starts {
             let bound = res.bound - price * k;
             return DpResult {
@@ -67,17 +75,30 @@ pub fn solve(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
                 ..res
             };
         }
+        let starts = f64::from(res.starts);
         if res.starts > coef.max_starts {
-            lo = price;
+            (lo, lo_starts) = (price, starts);
         } else {
-            hi = price;
+            hi = Some((price, starts));
         }
-        price = if hi == 0.0 { price * 4.0 } else { 0.5 * (lo + hi) };
-        let _ = probe;
+        price = match hi {
+            None => price * 4.0,
+            Some((h, h_starts)) => {
+                let t = ((lo_starts - k) / (lo_starts - h_starts)).clamp(0.1, 0.9);
+                lo + t * (h - lo)
+            }
+        };
     }
     let mut full = solve_budget(coef, options, true, 0.0);
     full.functions += functions;
     full
+}
+
+/// The full recursion over (slot, starts left, on/off) without the two shortcuts of [`solve`]
+/// (budget not binding; Lagrangian price that meets the budget exactly). Exact on its own; for
+/// cross-checks and the weeks where no start price meets the budget.
+pub fn solve_exhaustive(coef: &WeekCoefficients, options: &WeekOptions) -> DpResult {
+    solve_budget(coef, options, true, 0.0)
 }
 
 /// Start prices tried before the full recursion over starts left.
@@ -267,7 +288,12 @@ fn solve_budget(
     }
     let hp = coef.hp_cost(&schedule);
     let objective = hp + penalty + coef.household_eur;
-    let bound = (best + coef.household_eur).min(objective);
+    // With a start price the value includes it: the caller turns it into a bound.
+    let bound = if start_price == 0.0 {
+        (best + coef.household_eur).min(objective)
+    } else {
+        best + coef.household_eur
+    };
     DpResult {
         status: Status::Optimal,
         schedule,

@@ -84,15 +84,16 @@ struct WeekPick {
 
 #[derive(Args)]
 struct WeekSource {
-    /// Cluster 25, 50 or 80 (with --building and --week).
-    #[arg(long, requires = "week")]
+    /// Cluster 25, 50 or 80: with --building and --week picks a scenario week; with --csv it picks the
+    /// cluster's building and heat-pump defaults (50 otherwise).
+    #[arg(long)]
     cluster: Option<u32>,
     #[arg(long, default_value_t = 0)]
     building: usize,
     #[arg(long)]
     week: Option<u32>,
     /// A week CSV (the project's format, or the fixtures' `slot` variant).
-    #[arg(long, conflicts_with_all = ["cluster", "week"], required_unless_present = "cluster")]
+    #[arg(long, conflicts_with = "week", required_unless_present = "week")]
     csv: Option<PathBuf>,
 }
 
@@ -231,7 +232,8 @@ fn load_week(source: &WeekSource, data: &DataArgs) -> Result<(Week, Option<Clust
             .with_context(|| format!("cannot read {}", path.display()))?;
         let name = path.display().to_string();
         let imported = psc_core::import::parse_week_csv(&text, &name, &Default::default())?;
-        return Ok((imported.week, None, format!("week from {name}")));
+        let cluster = source.cluster.map(Cluster::from_kwh_per_m2a).transpose()?;
+        return Ok((imported.week, cluster, format!("week from {name}")));
     }
     let (Some(c), Some(w)) = (source.cluster, source.week) else {
         bail!("give --cluster, --building and --week, or --csv FILE");

@@ -184,37 +184,8 @@ fn finite_or_null(v: f64) -> Option<f64> {
 /// A week from a CSV with the named columns (the project's format with `time`, or the fixtures'
 /// with `slot`: the first column is not read).
 pub fn read_week_csv(path: &Path) -> Result<Week> {
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let headers = reader.headers()?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h.trim() == name)
-            .with_context(|| format!("{}: no column `{name}`", path.display()))
-    };
-    let idx = [
-        col("price_ct_kwh")?,
-        col("t_out_c")?,
-        col("q_heat_w")?,
-        col("p_el_w")?,
-    ];
-    let mut series: [Vec<f64>; 4] = Default::default();
-    for (line, record) in reader.records().enumerate() {
-        let record = record?;
-        for (k, &i) in idx.iter().enumerate() {
-            let field = record.get(i).unwrap_or("");
-            let value: f64 = field.trim().parse().with_context(|| {
-                format!(
-                    "{} line {}: column {} is `{field}`, expected a number",
-                    path.display(),
-                    line + 2,
-                    i + 1
-                )
-            })?;
-            series[k].push(value);
-        }
-    }
-    let [p, t, q, e] = series;
-    Ok(Week::new(p, t, q, e)?)
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let name = path.display().to_string();
+    Ok(psc_core::import::parse_week_csv(&text, &name, &Default::default())?.week)
 }

@@ -308,30 +308,10 @@ fn load_fixtures(dir: &Path, o: &Options) -> Result<Vec<Instance>> {
 }
 
 fn read_csv(path: &Path) -> Result<Week> {
-    let mut reader =
-        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
-    let headers = reader.headers()?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("{}: no column {name}", path.display()))
-    };
-    let idx = [
-        col("price_ct_kwh")?,
-        col("t_out_c")?,
-        col("q_heat_w")?,
-        col("p_el_w")?,
-    ];
-    let mut s: [Vec<f64>; 4] = Default::default();
-    for record in reader.records() {
-        let record = record?;
-        for (k, &i) in idx.iter().enumerate() {
-            s[k].push(record.get(i).unwrap_or("").trim().parse()?);
-        }
-    }
-    let [p, t, q, e] = s;
-    Ok(Week::new(p, t, q, e)?)
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let name = path.display().to_string();
+    Ok(psc_core::import::parse_week_csv(&text, &name, &Default::default())?.week)
 }
 
 /// Creates `target/bench-venv` with highspy if needed; returns its Python.

@@ -19,7 +19,9 @@ const HELP: &str = "usage: cargo xtask <command>
   test [--quick | --steps S,...]  install, fmt, clippy, native tests, wasm tests, release build, browser test
   install                         only install the missing tools (wasm target, chromium, npm tools, wasm-bindgen, trunk)
   build                           only the trunk release build (prints the wasm sizes)
-  data [--shared DIR]             regenerate core/assets from DIR/data (default ../shared)";
+  data [--shared DIR]             regenerate core/assets from DIR/data (default ../shared)
+  bench milp [...]                our week solver vs HiGHS (highspy in a venv), native; `bench milp --help`
+  bench learn [...]               MLP training natively, in headless Chromium and with PyTorch; control time";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();

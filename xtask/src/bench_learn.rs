@@ -111,15 +111,18 @@ fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
     let mut rows: Vec<(String, f64)> = Vec::new();
     let configs = [
         (
-            "mlp 5×50, 20 epochs (burn, ndarray)",
+            format!(
+                "mlp 5×50, 20 epochs (burn, {})",
+                psc_core::learning::mlp::BACKEND
+            ),
             ModelConfig::Mlp(MlpConfig::default()),
         ),
         (
-            "random forest (smartcore)",
+            "random forest (smartcore)".to_string(),
             ModelConfig::Forest(ForestConfig::default()),
         ),
         (
-            "gradient boosting (smartcore)",
+            "gradient boosting (smartcore)".to_string(),
             ModelConfig::Boosting(BoostingConfig::default()),
         ),
     ];
@@ -195,7 +198,6 @@ fn wasm_seconds() -> Result<(f64, f64)> {
         .args([
             "test",
             "--release",
-            "--quiet",
             "-p",
             "psc-core",
             "--target",

@@ -89,10 +89,25 @@ pub enum TrainControl {
     Stop,
 }
 
-/// The tensor backend of all training: the one place to switch to `Device::flex()` for a comparison.
-#[allow(deprecated)] // burn-ndarray is deprecated in favour of flex; the design card asks for ndarray
+/// The tensor backend of all training, the one place it is chosen: ndarray as the design card
+/// says, or flex with the crate feature `flex` (burn recommends flex; the benchmark compares them).
+#[cfg(not(feature = "flex"))]
+#[allow(deprecated)] // burn-ndarray is deprecated in favour of flex
 pub fn train_device() -> Device {
     Device::ndarray().autodiff()
+}
+
+/// Name of the backend [`train_device`] picks, for reports.
+pub const BACKEND: &str = if cfg!(feature = "flex") {
+    "flex"
+} else {
+    "ndarray"
+};
+
+/// The tensor backend of all training (crate feature `flex`).
+#[cfg(feature = "flex")]
+pub fn train_device() -> Device {
+    Device::flex().autodiff()
 }
 
 /// A dense layer in plain Rust: `out = in · W + b`, `weight` row-major `[inputs][outputs]`.

@@ -91,7 +91,7 @@ fn ensure_chromium() -> Result<()> {
     apt(&[
         "install",
         "-y",
-        "--no-install-recommends",
+        // With recommends: the fonts the canvas text needs come with them.
         "chromium",
         "chromium-driver",
     ])

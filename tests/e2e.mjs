@@ -1,9 +1,11 @@
 // End-to-end test of the release build: node tests/e2e.mjs URL [ARTIFACT_DIR]
 // Loads the page (served from dist/, usually under a sub-path), checks the week that runs at load,
-// picks another week in the form, runs it, and checks that the costs table and all four plots appear
-// (plot pixels in each method's colour). Saves screenshots. Exits non-zero on any failure or page error.
+// picks another week and tariff in the form, runs it, and checks that the costs table and all five
+// plots appear (plot pixels in each method's colour); follows the navigation to every page (keyboard
+// too), imports a good and a bad week CSV and a price export on the Data page, edits the building.
+// Saves a screenshot of each page. Exits non-zero on any failure or page error.
 import { chromium } from 'playwright-core';
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 
 const url = process.argv[2];
@@ -14,7 +16,21 @@ if (!url) {
 }
 mkdirSync(artifacts, { recursive: true });
 
-const CHARTS = ['chart-price', 'chart-outside', 'chart-storage', 'chart-modulation'];
+/** A week CSV in the project's format: 336 half-hours of January 2018 (no clock change). */
+const weekCsv = () => {
+  const rows = ['time,price_ct_kwh,t_out_c,q_heat_w,p_el_w'];
+  const t0 = Date.UTC(2018, 0, 8);
+  for (let i = 0; i < 336; i++) {
+    const t = new Date(t0 + i * 1800_000).toISOString().slice(0, 16);
+    const price = (30 + 12 * Math.sin((2 * Math.PI * i) / 48)).toFixed(2);
+    const tout = (1 + 4 * Math.sin((2 * Math.PI * (i - 12)) / 48)).toFixed(1);
+    const q = (9000 - 400 * Number(tout)).toFixed(0);
+    rows.push(`${t},${price},${tout},${q}.0,1500.0`);
+  }
+  return rows.join('\n') + '\n';
+};
+
+const CHARTS = ['chart-price', 'chart-outside', 'chart-storage', 'chart-modulation', 'chart-demand'];
 const problems = [];
 const check = (ok, what) => {
   console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
@@ -49,7 +65,7 @@ const readTable = () =>
   );
 
 /** Per canvas: share of non-white pixels, and pixel counts near each given colour. */
-const readCanvases = (colors) =>
+const readCanvases = (colors, ids = CHARTS) =>
   page.evaluate(
     ({ ids, colors }) => {
       const rgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
@@ -69,7 +85,7 @@ const readCanvases = (colors) =>
         return { id, ink: ink / (c.width * c.height), near };
       });
     },
-    { ids: CHARTS, colors },
+    { ids, colors },
   );
 
 const checkWeek = async (label) => {
@@ -126,12 +142,231 @@ try {
   await page.goto(link.href);
   await page.reload();
   await page.waitForFunction(
-    () => /cluster 25 .*training building, week 1$/.test(document.querySelector('#results caption')?.textContent ?? ''),
+    () => /cluster 25 .*training building, week 1 \(/.test(document.querySelector('#results caption')?.textContent ?? ''),
     null,
     { timeout: 30_000 },
   );
   const selected = await page.$eval('#cluster', (s) => s.value);
   check(selected === '25', `the form shows the linked cluster (${selected})`);
+
+  // Another tariff on the same week changes the costs, not the demand.
+  const before = await readTable();
+  await page.selectOption('#tariff', 'surcharges');
+  await page.selectOption('#prices', '2015');
+  await page.click('#run');
+  await page.waitForFunction(
+    () => /2015 prices day-ahead plus surcharges/.test(document.querySelector('#results caption')?.textContent ?? ''),
+    null,
+    { timeout: 60_000 },
+  );
+  const after = await checkWeek('surcharge tariff, 2015 prices');
+  check(cost(before, 'psc') !== cost(after, 'psc'), `the tariff changes the PSC cost (${cost(before, 'psc')} → ${cost(after, 'psc')})`);
+  check(page.url().includes('tariff=surcharges&prices=2015'), `the tariff is in the URL (${new URL(page.url()).hash})`);
+
+  // Navigation: every page by link, the current one marked, the week settings kept.
+  await page.click('#nav-about');
+  await page.waitForSelector('#eq-temperature');
+  check((await page.$eval('#nav-about', (a) => a.getAttribute('aria-current'))) === 'page', 'About is the current page');
+  check(page.url().includes('page=about'), 'the page is in the URL');
+  const aboutText = await page.$eval('main', (m) => m.textContent);
+  check(/CC BY 4\.0/.test(aboutText) && /Deutscher Wetterdienst/.test(aboutText) && /TABULA/.test(aboutText), 'About names the data sources and licences');
+  check(/PF/.test(aboutText) && /SF/.test(aboutText) && /COP/.test(aboutText), 'About shows the equations');
+  check((await page.title()).startsWith('About'), `the document title names the page (${await page.title()})`);
+  await page.screenshot({ path: join(artifacts, 'about.png'), fullPage: true });
+  await page.goBack();
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  check(true, 'the back button returns to the week explorer');
+  // Keyboard: focus the About link, press Enter; the focus moves to the new page's heading.
+  await page.focus('#nav-about');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('#eq-temperature');
+  await page.waitForFunction(() => document.activeElement?.id === 'page-title', null, { timeout: 5_000 });
+  check(true, 'keyboard navigation moves the focus to the page heading');
+  await page.click('#nav-week');
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  const kept = await page.$eval('#tariff', (s) => s.value);
+  check(kept === 'surcharges', `the week link keeps the week settings (tariff ${kept})`);
+
+  // Data page: the embedded year.
+  await page.click('#nav-data');
+  await page.waitForSelector('#year-stats tbody tr', { timeout: 60_000 });
+  const yearCaption = await page.$eval('#year-stats caption', (c) => c.textContent);
+  check(/17520 slots/.test(yearCaption), `the embedded year has 17,520 slots (${yearCaption})`);
+  const yearInk = await readCanvases([], ['year-price', 'year-outside', 'year-demand']);
+  for (const c of yearInk) check(c.ink > 0.02, `${c.id} has a plot (${(100 * c.ink).toFixed(1)} % ink)`);
+  await page.selectOption('#data-cluster', '80');
+  await page.waitForFunction(() => /kWh\/\(m²·a\)/.test(document.querySelector('#year-stats caption')?.textContent ?? ''));
+  await page.screenshot({ path: join(artifacts, 'data.png'), fullPage: true });
+
+  // Import a good week and run the methods on it.
+  const good = weekCsv();
+  await page.setInputFiles('#import-week', { name: 'good-week.csv', mimeType: 'text/csv', buffer: Buffer.from(good) });
+  await page.waitForFunction(() => /Loaded good-week\.csv: 336 slots/.test(document.querySelector('#import-status')?.textContent ?? ''), null, { timeout: 10_000 });
+  check(true, 'a good week CSV loads (336 slots)');
+  await page.click('#run-imported');
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  const imported = await checkWeek('imported week');
+  check(imported.length === 3, `every method ran on the imported week (${imported.map((r) => r.method)})`);
+  await page.screenshot({ path: join(artifacts, 'data-imported-week.png'), fullPage: true });
+
+  // A bad one: a decimal comma on data row 5 (line 6) is reported with file, line and column.
+  const lines = good.split('\n');
+  lines[5] = lines[5].replace(/,(\d+)\.(\d+),/, ',$1,$2,');
+  await page.setInputFiles('#import-week', { name: 'bad-week.csv', mimeType: 'text/csv', buffer: Buffer.from(lines.join('\n')) });
+  await page.waitForSelector('#import-error', { timeout: 10_000 });
+  const err = await page.$eval('#import-error .import-error', (e) => e.textContent);
+  check(/^bad-week\.csv:6:\d+: /.test(err), `the bad CSV's error names file:line:column (${err})`);
+  const ctx = await page.$eval('#import-error pre', (e) => e.textContent);
+  check(ctx.includes(lines[5]) && ctx.trimEnd().endsWith('^'), 'the error shows the offending line with a caret');
+  check((await page.$$('#run-imported')).length === 0 && (await page.$$('#results')).length === 0, 'nothing of the bad file is loaded or run');
+  await page.screenshot({ path: join(artifacts, 'data-import-error.png'), fullPage: true });
+
+  // A SMARD price export.
+  const smard = readFileSync(new URL('../core/tests/data/import/smard_de.csv', import.meta.url));
+  await page.setInputFiles('#import-prices', { name: 'smard_de.csv', mimeType: 'text/csv', buffer: smard });
+  await page.waitForFunction(() => /Loaded smard_de\.csv: \d+ values every 60 min/.test(document.querySelector('#import-status')?.textContent ?? ''), null, { timeout: 10_000 });
+  check(true, `a SMARD export loads (${await page.$eval('#import-status', (e) => e.textContent)})`);
+
+  // Edit the building: an invalid band is refused by the core, a valid change is used by the week explorer.
+  await page.fill('#p-tmin', '24');
+  await page.dispatchEvent('#p-tmin', 'change');
+  await page.click('#params-apply');
+  const refused = await page.$eval('#params-message', (e) => e.textContent);
+  check(/^Not applied/.test(refused), `an inverted comfort band is refused (${refused})`);
+  await page.fill('#p-tmin', '21');
+  await page.dispatchEvent('#p-tmin', 'change');
+  await page.fill('#p-hp', '15000');
+  await page.dispatchEvent('#p-hp', 'change');
+  await page.click('#params-apply');
+  const applied = await page.$eval('#params-message', (e) => e.textContent);
+  check(/^Applied/.test(applied), `valid parameters are applied (${applied})`);
+  await page.click('#nav-week');
+  await page.waitForSelector('#custom-params-note');
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  check(true, 'the week explorer says custom parameters are in use');
+  await page.click('#nav-data');
+  await page.click('#params-reset');
+  check(/^Reset/.test(await page.$eval('#params-message', (e) => e.textContent)), 'parameters reset to the defaults');
+
+  // Train: a small network in the worker, the loss curve live, then PSC-ML on a week.
+  await page.click('#nav-train');
+  await page.waitForSelector('#train-form');
+  await page.fill('#train-weeks', '1, 2');
+  await page.dispatchEvent('#train-weeks', 'change');
+  for (const [id, v] of [['#train-layers', '2'], ['#train-neurons', '16'], ['#train-epochs', '4']]) {
+    await page.fill(id, v);
+    await page.dispatchEvent(id, 'change');
+  }
+  // Record every status text: a small network trains faster than a poll would see the epochs.
+  await page.evaluate(() => {
+    const el = document.querySelector('#train-status');
+    window.__statuses = [];
+    new MutationObserver(() => window.__statuses.push(el.textContent)).observe(el, { childList: true, characterData: true, subtree: true });
+  });
+  const tTrain = Date.now();
+  await page.click('#train-start');
+  await page.waitForFunction(() => /^Trained/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 120_000 });
+  const statuses = await page.evaluate(() => window.__statuses);
+  const epochMsgs = statuses.filter((t) => /^epoch \d+ of 4: training loss/.test(t));
+  check(epochMsgs.length >= 1 && statuses.some((t) => /solving training week/.test(t)), `live progress arrives (${statuses.length} updates, last epoch: ${epochMsgs.at(-1)})`);
+  console.log(`training (2 weeks solved + 4 epochs) took ${Date.now() - tTrain} ms in the worker`);
+  check(page.url().includes('page=train&cluster=') && page.url().includes('weeks=1,2') && page.url().includes('epochs=4'), `the training settings are in the URL (${new URL(page.url()).hash})`);
+  check(true, `the model is trained (${await page.$eval('#train-status', (e) => e.textContent)})`);
+  const [loss] = await readCanvases(['#0072b2', '#d55e00'], ['loss-chart']);
+  check(loss.ink > 0.02 && loss.near[0] > 50 && loss.near[1] > 50, `the loss chart shows training and validation loss (${loss.near})`);
+  await page.click('#apply-run');
+  await page.waitForSelector('#results tbody tr[data-method="psc-ml"]', { timeout: 60_000 });
+  const withModel = await checkWeek('PSC-ML applied');
+  check(withModel.some((r) => r.method === 'psc-ml' && r.cost > 0), `PSC-ML controls the week (${withModel.find((r) => r.method === 'psc-ml')?.cost} €)`);
+  const [modelDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#model-download')]);
+  const modelJson = JSON.parse(readFileSync(await modelDownload.path(), 'utf8'));
+  check(modelJson.kind === 'mlp', `the model downloads as JSON (kind ${modelJson.kind})`);
+  await page.setInputFiles('#train-load', await modelDownload.path());
+  await page.waitForFunction(() => /^Loaded the mlp model/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 10_000 });
+  check(true, 'a downloaded model loads again');
+  await page.setInputFiles('#train-load', { name: 'junk.json', mimeType: 'application/json', buffer: Buffer.from('{"kind":"tree"}') });
+  await page.waitForFunction(() => /junk\.json is no model/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 10_000 });
+  check(true, `a bad model file is refused (${await page.$eval('#train-status', (e) => e.textContent)})`);
+  await page.click('#apply-run');
+  await page.waitForSelector('#results tbody tr[data-method="psc-ml"]', { timeout: 60_000 });
+  check(true, 'the loaded model controls a week');
+  await page.screenshot({ path: join(artifacts, 'train.png'), fullPage: true });
+
+  // Experiments: a small custom run to the end on the worker pool, downloads, then cancel another.
+  await page.click('#nav-experiments');
+  await page.waitForSelector('#exp-form');
+  await page.selectOption('#exp-preset', 'smoke');
+  for (const [id, v] of [['#exp-weeks', '2'], ['#exp-buildings', '1'], ['#exp-training-weeks', '2'], ['#exp-runs', '1'], ['#exp-epochs', '2']]) {
+    await page.fill(id, v);
+    await page.dispatchEvent(id, 'change');
+  }
+  await page.evaluate(() => {
+    const el = document.querySelector('#exp-status');
+    window.__expStatuses = [];
+    new MutationObserver(() => window.__expStatuses.push(el.textContent)).observe(el, { childList: true, characterData: true, subtree: true });
+  });
+  const tExp = Date.now();
+  await page.click('#exp-start');
+  await page.waitForSelector('#exp-results tbody tr', { timeout: 240_000 });
+  const expStatuses = await page.evaluate(() => window.__expStatuses);
+  const inWords = expStatuses.filter((t) => /^\d+ % — .*\(\d+ of \d+ tasks done/.test(t));
+  check(inWords.length >= 1, `progress in words (${inWords.at(-1)})`);
+  console.log(`small experiment took ${Date.now() - tExp} ms`);
+  const methods = await page.$$eval('#exp-results tbody tr', (rows) => rows.map((r) => r.dataset.method));
+  check(methods.includes('conventional') && methods.includes('psc') && methods.includes('psc-ann'), `the results table has the methods (${methods})`);
+  const t2 = await page.$$eval('#exp-table2 tbody tr', (rows) => rows.length);
+  check(t2 === 1, `Table 2 has a row per test week (${t2})`);
+  const [csvDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#exp-csv')]);
+  const csv = readFileSync(await csvDownload.path(), 'utf8');
+  check(csvDownload.suggestedFilename() === 'records.csv' && csv.startsWith('cluster,building,week,run,method') && csv.trim().split('\n').length > methods.length, `records.csv downloads (${csv.trim().split('\n').length} lines)`);
+  const [jsonDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#exp-json')]);
+  const json = JSON.parse(readFileSync(await jsonDownload.path(), 'utf8'));
+  check(json.summary?.methods?.length === methods.length && json.records.length > 0, `experiment.json downloads (${json.records.length} records)`);
+  const [bar] = await readCanvases([], ['exp-chart']);
+  check(bar.ink > 0.02, `the bar chart is drawn (${(100 * bar.ink).toFixed(1)} % ink)`);
+  const [lossFig] = await readCanvases([], ['exp-loss']);
+  check(lossFig.ink > 0.02, `Figure 4 (loss per epoch) is drawn (${(100 * lossFig.ink).toFixed(1)} % ink)`);
+  await page.screenshot({ path: join(artifacts, 'experiments.png'), fullPage: true });
+  await page.reload();
+  await page.waitForSelector('#exp-results tbody tr', { timeout: 30_000 });
+  check(true, 'the last results survive a reload');
+  // The full Figure 1 preset takes minutes: cancel it once it runs.
+  await page.selectOption('#exp-preset', 'figure1');
+  await page.click('#exp-start');
+  await page.waitForFunction(() => /tasks done/.test(document.querySelector('#exp-status')?.textContent ?? ''), null, { timeout: 60_000 });
+  await page.click('#exp-cancel');
+  const cancelled = await page.$eval('#exp-status', (e) => e.textContent);
+  check(page.url().includes('page=experiments&preset=figure1'), `the experiment's settings are in the URL (${new URL(page.url()).hash})`);
+  check(cancelled === 'Cancelled.' && (await page.$eval('#exp-start', (b) => !b.disabled)), `an experiment can be cancelled (${cancelled})`);
+  await page.click('#exp-clear');
+  check((await page.$$('#exp-results')).length === 0, 'the clear button removes the stored results');
+
+  // A figure downloads as PNG.
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#nav-week').then(() => page.waitForSelector('#results tbody tr', { timeout: 60_000 })).then(() => page.click('#chart-storage-png'))]);
+  check(download.suggestedFilename() === 'chart-storage.png', `a figure downloads as PNG (${download.suggestedFilename()})`);
+
+  // Offline after the first load: the service worker answers a reload without network.
+  await page.evaluate(() => navigator.serviceWorker.ready.then(() => true));
+  await page.reload();
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  await page.context().setOffline(true);
+  await page.reload();
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  check(true, 'the app loads and runs a week offline after the first visit');
+  await page.context().setOffline(false);
+
+  // A tablet-sized window, and an edited link on the week explorer itself runs what it names.
+  await page.setViewportSize({ width: 820, height: 1180 });
+  const edited = new URL(page.url());
+  edited.hash = 'page=week&cluster=50&building=2&week=45';
+  await page.evaluate((h) => { location.hash = h; }, edited.hash);
+  await page.waitForFunction(
+    () => /cluster 50 .*building 2, week 45/.test(document.querySelector('#results caption')?.textContent ?? ''),
+    null,
+    { timeout: 60_000 },
+  );
+  check(true, 'an edited link on the week explorer runs the week it names');
+  await page.screenshot({ path: join(artifacts, 'week-tablet.png'), fullPage: true });
 } catch (e) {
   problems.push(`exception: ${e.message}`);
   console.log(`FAIL ${e.stack}`);

@@ -1,5 +1,6 @@
-//! The week's figure: price, outside temperature, storage temperature with the comfort band and the
-//! modulation of each method, one canvas per panel, drawn with plotters-canvas.
+//! The week's figure (the paper's appendix figure): price, outside temperature, storage temperature
+//! with the comfort band, the modulation of each method and the heat demand, one canvas per panel,
+//! drawn with plotters-canvas. The same panels draw the Data page's year series.
 
 use leptos::html;
 use leptos::prelude::*;
@@ -51,7 +52,13 @@ pub struct Panel {
     pub band: Option<(f64, f64)>,
     /// Fixed y range; otherwise from the data with a margin.
     pub y_range: Option<(f64, f64)>,
+    /// Days per value on the x axis (1/48 for 30-min slots, 1 for daily values).
+    pub x_step_days: f64,
+    pub x_label: &'static str,
 }
+
+/// Days per 30-min slot.
+pub const SLOT_DAYS: f64 = 1.0 / 48.0;
 
 impl Panel {
     /// The y range to draw: fixed, or the data (and band) padded by 5 %.
@@ -104,6 +111,8 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             series: vec![input("price", &run.week.price_ct_kwh, true)],
             band: None,
             y_range: None,
+            x_step_days: SLOT_DAYS,
+            x_label: "day of the week",
         },
         Panel {
             id: "chart-outside",
@@ -112,6 +121,8 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             series: vec![input("outside", &run.week.t_out_c, false)],
             band: None,
             y_range: None,
+            x_step_days: SLOT_DAYS,
+            x_label: "day of the week",
         },
         Panel {
             id: "chart-storage",
@@ -123,6 +134,8 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             series: per_method(&|t| t.temperature_c.clone(), false),
             band: Some((run.params.t_min_c, run.params.t_max_c)),
             y_range: None,
+            x_step_days: SLOT_DAYS,
+            x_label: "day of the week",
         },
         Panel {
             id: "chart-modulation",
@@ -131,13 +144,30 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             series: per_method(&|t| t.modulation.iter().map(|x| 100.0 * x).collect(), true),
             band: None,
             y_range: Some((0.0, 105.0)),
+            x_step_days: SLOT_DAYS,
+            x_label: "day of the week",
+        },
+        Panel {
+            id: "chart-demand",
+            title: "Space-heating demand of the building".into(),
+            unit: "kW",
+            series: vec![Series {
+                name: "heat demand".into(),
+                color: INPUT_COLOR,
+                values: run.week.q_heat_w[..n].iter().map(|q| q / 1000.0).collect(),
+                steps: true,
+            }],
+            band: None,
+            y_range: None,
+            x_step_days: SLOT_DAYS,
+            x_label: "day of the week",
         },
     ]
 }
 
 /// Points of a series on an x axis in days; steps hold each value for its whole slot.
-fn points(values: &[f64], steps: bool) -> Vec<(f64, f64)> {
-    let x = |t: usize| t as f64 / 48.0;
+fn points(values: &[f64], steps: bool, x_step_days: f64) -> Vec<(f64, f64)> {
+    let x = |t: usize| t as f64 * x_step_days;
     if steps {
         values
             .iter()
@@ -154,6 +184,16 @@ fn points(values: &[f64], steps: bool) -> Vec<(f64, f64)> {
     }
 }
 
+/// Decimals for axis labels over a range of `span`.
+pub fn label_decimals(span: f64) -> usize {
+    match span {
+        s if s >= 20.0 => 0,
+        s if s >= 2.0 => 1,
+        s if s >= 0.2 => 2,
+        _ => 3,
+    }
+}
+
 /// Draws `panel` onto the canvas, replacing what was there.
 pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", panel.id);
@@ -167,8 +207,10 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
         .map(|s| s.values.len())
         .max()
         .unwrap_or(0) as f64
-        / 48.0;
+        * panel.x_step_days;
     let (y0, y1) = panel.y_bounds();
+    // Enough decimals that neighbouring labels differ (losses span tenths, prices tens).
+    let decimals = label_decimals(y1 - y0);
     let mut chart = ChartBuilder::on(&root)
         .caption(&panel.title, ("sans-serif", 16))
         .margin(8)
@@ -178,12 +220,12 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
-        .x_desc("day of the week")
+        .x_desc(panel.x_label)
         .y_desc(panel.unit)
         .x_labels(8)
         .x_label_formatter(&|d| format!("{d:.0}"))
         .y_labels(6)
-        .y_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.decimals$}"))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| err(&e))?;
@@ -200,7 +242,7 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
         let color = s.color;
         let drawn = chart
             .draw_series(LineSeries::new(
-                points(&s.values, s.steps),
+                points(&s.values, s.steps, panel.x_step_days),
                 color.stroke_width(2),
             ))
             .map_err(|e| err(&e))?;
@@ -240,6 +282,11 @@ pub fn PanelCanvas(panel: Signal<Option<Panel>>, id: &'static str, label: String
             <canvas id=id node_ref=canvas_ref width="960" height="220" role="img" aria-label=label.clone()>
                 {label.clone()}
             </canvas>
+            <button type="button" class="png" id=format!("{id}-png")
+                aria-label=format!("Download {label} as PNG")
+                on:click=move |_| set_error.set(crate::workers::download_canvas(id, &format!("{id}.png")).err())>
+                "PNG"
+            </button>
             <Show when=move || error.get().is_some()>
                 <p class="error" role="alert">{move || error.get()}</p>
             </Show>
@@ -247,11 +294,28 @@ pub fn PanelCanvas(panel: Signal<Option<Panel>>, id: &'static str, label: String
     }
 }
 
+/// A column of panels: the `i`-th canvas gets `slots[i]` (id and accessible description) and draws
+/// the `i`-th panel of `panels`.
+#[component]
+pub fn Figure(
+    panels: Signal<Option<Vec<Panel>>>,
+    slots: Vec<(&'static str, String)>,
+) -> impl IntoView {
+    slots
+        .into_iter()
+        .enumerate()
+        .map(|(i, (id, label))| {
+            let panel = Signal::derive(move || panels.get().and_then(|p| p.get(i).cloned()));
+            view! { <PanelCanvas panel id label/> }
+        })
+        .collect_view()
+}
+
 /// The whole figure of a run.
 #[component]
 pub fn WeekChart(run: Signal<Option<std::sync::Arc<WeekRun>>>) -> impl IntoView {
     let all = Memo::new(move |_| run.get().map(|r| panels(&r)));
-    let descriptions = [
+    let slots = vec![
         (
             "chart-price",
             "Electricity price of the week in ct/kWh".to_string(),
@@ -268,15 +332,12 @@ pub fn WeekChart(run: Signal<Option<std::sync::Arc<WeekRun>>>) -> impl IntoView 
             "chart-modulation",
             "Modulation of the heat pump of each method in percent".to_string(),
         ),
+        (
+            "chart-demand",
+            "Space-heating demand of the building in kW".to_string(),
+        ),
     ];
-    descriptions
-        .into_iter()
-        .enumerate()
-        .map(|(i, (id, label))| {
-            let panel = Signal::derive(move || all.get().and_then(|p| p.get(i).cloned()));
-            view! { <PanelCanvas panel id label/> }
-        })
-        .collect_view()
+    view! { <Figure panels=Signal::derive(move || all.get()) slots/> }
 }
 
 #[cfg(test)]
@@ -287,7 +348,7 @@ mod tests {
 
     #[test]
     fn panels_cover_inputs_and_every_method() {
-        let run = run_week(&Settings::default()).unwrap();
+        let run = run_week(&Settings::default(), None).unwrap();
         let p = panels(&run);
         assert_eq!(
             p.iter().map(|p| p.id).collect::<Vec<_>>(),
@@ -295,7 +356,8 @@ mod tests {
                 "chart-price",
                 "chart-outside",
                 "chart-storage",
-                "chart-modulation"
+                "chart-modulation",
+                "chart-demand"
             ]
         );
         assert_eq!(p[0].series[0].values.len(), run.week.slots());
@@ -306,9 +368,17 @@ mod tests {
     }
 
     #[test]
+    fn labels_get_decimals_on_small_ranges() {
+        assert_eq!(label_decimals(60.0), 0);
+        assert_eq!(label_decimals(3.0), 1);
+        assert_eq!(label_decimals(0.5), 2);
+        assert_eq!(label_decimals(0.05), 3);
+    }
+
+    #[test]
     fn step_points_hold_each_slot() {
         assert_eq!(
-            points(&[1.0, 2.0], true),
+            points(&[1.0, 2.0], true, SLOT_DAYS),
             vec![
                 (0.0, 1.0),
                 (1.0 / 48.0, 1.0),
@@ -316,6 +386,7 @@ mod tests {
                 (2.0 / 48.0, 2.0)
             ]
         );
-        assert_eq!(points(&[5.0], false), vec![(1.0 / 48.0, 5.0)]);
+        assert_eq!(points(&[5.0], false, SLOT_DAYS), vec![(1.0 / 48.0, 5.0)]);
+        assert_eq!(points(&[5.0], false, 1.0), vec![(1.0, 5.0)]);
     }
 }

@@ -1,10 +1,13 @@
-//! The form that chooses cluster, building and week and starts the run.
+//! The form that chooses cluster, building, week, tariff, price year and weather and starts the run.
 
 use leptos::prelude::*;
 use psc_core::Cluster;
 
 use crate::data;
-use crate::settings::{Settings, building_label};
+use crate::settings::{
+    PRICE_YEARS, Settings, TARIFFS, WEATHERS, building_label, tariff_key, tariff_label,
+    weather_key, weather_label,
+};
 
 /// Selects for the scenario and a run button; `on_run` fires on submit (button or Enter).
 #[component]
@@ -43,30 +46,87 @@ pub fn Controls(
             }
         })
         .collect_view();
+    let tariff_options = TARIFFS
+        .into_iter()
+        .map(|t| {
+            view! {
+                <option value=tariff_key(t) prop:selected=move || settings.get().tariff == t>
+                    {tariff_label(t)}
+                </option>
+            }
+        })
+        .collect_view();
+    let year_options = PRICE_YEARS
+        .into_iter()
+        .map(|y| {
+            view! {
+                <option value=y.year().to_string() prop:selected=move || settings.get().price_year == y>
+                    {y.year().to_string()}
+                </option>
+            }
+        })
+        .collect_view();
+    let weather_options = WEATHERS
+        .into_iter()
+        .map(|w| {
+            view! {
+                <option value=weather_key(w) prop:selected=move || settings.get().weather == w>
+                    {weather_label(w)}
+                </option>
+            }
+        })
+        .collect_view();
     view! {
         <form class="controls" aria-label="Scenario" on:submit=move |ev| {
             ev.prevent_default();
             on_run.run(());
         }>
+            <span class="field">
             <label for="cluster">"Cluster"</label>
             <select id="cluster" name="cluster" on:change=move |ev| {
                 let value = event_target_value(&ev);
                 if let Some(c) = value.parse().ok().and_then(|v| Cluster::from_kwh_per_m2a(v).ok()) {
                     settings.update(|s| s.cluster = c);
                 }
-            }>{cluster_options}</select>
+            }>{cluster_options}</select></span>
+            <span class="field">
             <label for="building">"Building"</label>
             <select id="building" name="building" on:change=move |ev| {
                 if let Ok(b) = event_target_value(&ev).parse() {
                     settings.update(|s| s.building = b);
                 }
-            }>{building_options}</select>
+            }>{building_options}</select></span>
+            <span class="field">
             <label for="week">"Heating week"</label>
             <select id="week" name="week" on:change=move |ev| {
                 if let Ok(w) = event_target_value(&ev).parse() {
                     settings.update(|s| s.week = w);
                 }
-            }>{week_options}</select>
+            }>{week_options}</select></span>
+            <span class="field">
+            <label for="tariff">"Tariff"</label>
+            <select id="tariff" name="tariff" on:change=move |ev| {
+                let v = event_target_value(&ev);
+                if let Some(t) = TARIFFS.into_iter().find(|t| tariff_key(*t) == v) {
+                    settings.update(|s| s.tariff = t);
+                }
+            }>{tariff_options}</select></span>
+            <span class="field">
+            <label for="prices">"Price year"</label>
+            <select id="prices" name="prices" on:change=move |ev| {
+                let v = event_target_value(&ev);
+                if let Some(y) = PRICE_YEARS.into_iter().find(|y| y.year().to_string() == v) {
+                    settings.update(|s| s.price_year = y);
+                }
+            }>{year_options}</select></span>
+            <span class="field">
+            <label for="weather">"Weather"</label>
+            <select id="weather" name="weather" on:change=move |ev| {
+                let v = event_target_value(&ev);
+                if let Some(w) = WEATHERS.into_iter().find(|w| weather_key(*w) == v) {
+                    settings.update(|s| s.weather = w);
+                }
+            }>{weather_options}</select></span>
             <button id="run" type="submit" prop:disabled=move || busy.get()>"Run week"</button>
         </form>
     }

@@ -1,7 +1,7 @@
 //! Where the page gets its weeks from (the core's embedded real-data scenarios), and the runs of every
 //! method on them.
 
-use std::cell::OnceCell;
+use std::cell::RefCell;
 use std::rc::Rc;
 
 use psc_core::controller::Method;
@@ -21,25 +21,31 @@ pub fn evaluation_buildings() -> usize {
 }
 
 thread_local! {
-    /// Building the set parses the embedded assets and calibrates the clusters: do it once per page.
-    static SCENARIOS: OnceCell<Result<Rc<ScenarioSet>, String>> = const { OnceCell::new() };
+    /// Building a set parses the embedded assets and calibrates the clusters: do it once per
+    /// scenario configuration and page (at most 2 × 2 × 2 of them).
+    static SCENARIOS: RefCell<Vec<(ScenarioConfig, Rc<ScenarioSet>)>> = const { RefCell::new(Vec::new()) };
 }
 
-/// The default scenario set, built on first use.
+/// The scenario set of a configuration, built on first use.
+pub fn scenarios_for(config: &ScenarioConfig) -> Result<Rc<ScenarioSet>, String> {
+    if let Some(set) =
+        SCENARIOS.with_borrow(|v| v.iter().find(|(c, _)| c == config).map(|(_, s)| s.clone()))
+    {
+        return Ok(set);
+    }
+    let set = Rc::new(ScenarioSet::new(config).map_err(|e| e.to_string())?);
+    SCENARIOS.with_borrow_mut(|v| v.push((config.clone(), set.clone())));
+    Ok(set)
+}
+
+/// The scenario set of the core's default configuration.
 pub fn scenarios() -> Result<Rc<ScenarioSet>, String> {
-    SCENARIOS.with(|cell| {
-        cell.get_or_init(|| {
-            ScenarioSet::new(&ScenarioConfig::default())
-                .map(Rc::new)
-                .map_err(|e| e.to_string())
-        })
-        .clone()
-    })
+    scenarios_for(&ScenarioConfig::default())
 }
 
 /// The week the settings name.
 pub fn load_week(settings: &Settings) -> Result<Week, String> {
-    scenarios()?
+    scenarios_for(&settings.scenario_config())?
         .week(settings.cluster, settings.building, settings.week)
         .map_err(|e| e.to_string())
 }
@@ -47,7 +53,8 @@ pub fn load_week(settings: &Settings) -> Result<Week, String> {
 /// One week simulated by every method the core knows.
 #[derive(Clone, Debug)]
 pub struct WeekRun {
-    pub settings: Settings,
+    /// What was run, for captions ("cluster 50 kWh/(m²·a), building 1, week 2 (…)").
+    pub title: String,
     pub week: Week,
     pub params: BuildingParams,
     /// In the order of [`Method::ALL`], without the methods that failed.
@@ -56,10 +63,18 @@ pub struct WeekRun {
     pub failures: Vec<(String, String)>,
 }
 
-/// Loads the week and runs all of [`Method::ALL`] on it in the one closed loop of the core.
-pub fn run_week(settings: &Settings) -> Result<WeekRun, String> {
+/// Loads the week and runs all of [`Method::ALL`] on it in the one closed loop of the core, with the
+/// cluster's default parameters or the user's `custom` ones (edited on the Data page).
+pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<WeekRun, String> {
     let week = load_week(settings)?;
-    let params = BuildingParams::for_cluster(settings.cluster);
+    let params = custom
+        .cloned()
+        .unwrap_or_else(|| BuildingParams::for_cluster(settings.cluster));
+    Ok(run_methods(settings.describe(), week, params))
+}
+
+/// Runs all of [`Method::ALL`] on any week (embedded or imported).
+pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun {
     let mut trajectories = Vec::new();
     let mut failures = Vec::new();
     for method in Method::ALL {
@@ -68,13 +83,13 @@ pub fn run_week(settings: &Settings) -> Result<WeekRun, String> {
             Err(e) => failures.push((method.name().to_string(), e.to_string())),
         }
     }
-    Ok(WeekRun {
-        settings: *settings,
+    WeekRun {
+        title,
         week,
         params,
         trajectories,
         failures,
-    })
+    }
 }
 
 /// A readable name for a method's machine name.
@@ -91,6 +106,25 @@ pub fn method_label(name: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use psc_core::scenario::TariffKind;
+
+    #[test]
+    fn tariff_changes_prices_and_sets_are_cached() {
+        let a = Settings::default();
+        let b = Settings {
+            tariff: TariffKind::DayAheadPlusSurcharges,
+            ..a
+        };
+        let (wa, wb) = (load_week(&a).unwrap(), load_week(&b).unwrap());
+        assert_ne!(wa.price_ct_kwh, wb.price_ct_kwh);
+        assert_eq!(
+            wa.q_heat_w, wb.q_heat_w,
+            "the tariff does not change demand"
+        );
+        let s1 = scenarios_for(&b.scenario_config()).unwrap();
+        let s2 = scenarios_for(&b.scenario_config()).unwrap();
+        assert!(Rc::ptr_eq(&s1, &s2));
+    }
 
     #[test]
     fn every_method_runs_on_every_cluster() {
@@ -99,7 +133,7 @@ mod tests {
                 cluster,
                 ..Settings::default()
             };
-            let run = run_week(&s).expect("week loads");
+            let run = run_week(&s, None).expect("week loads");
             assert_eq!(run.failures, vec![]);
             assert_eq!(run.trajectories.len(), Method::ALL.len());
             for t in &run.trajectories {

@@ -1,91 +1,120 @@
-//! PSC-ML Lab in the browser: the week explorer of issue 2. One component per concept:
+//! PSC-ML Lab in the browser (issue 5). One component per page: [`week_page::WeekPage`],
+//! [`train_page::TrainPage`], [`experiments_page::ExperimentsPage`], [`data_page::DataPage`],
+//! [`about_page::AboutPage`], chosen by the URL hash ([`route`]). Parts:
 //! [`controls::Controls`], [`chart::WeekChart`], [`results::ResultsTable`]; the data and runs in
-//! [`data`], the URL state in [`settings`].
+//! [`data`], the week explorer's URL state in [`settings`].
 
+pub mod about_page;
 pub mod chart;
 pub mod controls;
 pub mod data;
+pub mod data_page;
+pub mod experiments_page;
+pub mod protocol;
 pub mod results;
+pub mod route;
 pub mod settings;
-
-use std::sync::Arc;
-use std::time::Duration;
+pub mod train_page;
+pub mod week_page;
+pub mod workers;
 
 use leptos::prelude::*;
+use psc_core::BuildingParams;
 
-use crate::chart::WeekChart;
-use crate::controls::Controls;
-use crate::data::{WeekRun, run_week};
-use crate::results::ResultsTable;
+use crate::about_page::AboutPage;
+use crate::data_page::DataPage;
+use crate::experiments_page::ExperimentsPage;
+use crate::route::{Nav, Page, location_hash};
 use crate::settings::Settings;
+use crate::train_page::TrainPage;
+use crate::week_page::WeekPage;
 
-/// The URL hash of the page, empty outside a browser.
-fn location_hash() -> String {
-    web_sys::window()
-        .and_then(|w| w.location().hash().ok())
-        .unwrap_or_default()
+/// What the pages share: the week explorer's settings (so the navigation link keeps them) and the
+/// building parameters edited on the Data page.
+#[derive(Clone, Copy)]
+pub struct AppState {
+    pub settings: RwSignal<Settings>,
+    /// `None`: the cluster's defaults.
+    pub params: RwSignal<Option<BuildingParams>>,
 }
 
-/// Puts the settings into the URL without adding a history entry, so the link reproduces the run.
-fn store_in_url(settings: Settings) {
-    if let Some(w) = web_sys::window()
-        && let Ok(history) = w.history()
+/// Moves the keyboard focus to the new page's heading, so screen readers announce the page.
+fn focus_page_title() {
+    use wasm_bindgen::JsCast;
+    if let Some(el) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id("page-title"))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
     {
-        let hash = format!("#{}", settings.to_query());
-        // Failing to update the address bar must not stop the run.
-        let _ = history.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&hash));
+        let _ = el.focus();
     }
 }
 
-/// The page: controls, status line, results table and the figure. Runs the week from the URL at load.
+/// The app: header, navigation and the page the hash names.
 #[component]
 pub fn App() -> impl IntoView {
-    let settings = RwSignal::new(Settings::from_query(&location_hash()));
-    let result = RwSignal::new(None::<Result<Arc<WeekRun>, String>>);
-    let busy = RwSignal::new(false);
-    let run = move || {
-        let s = settings.get_untracked();
-        store_in_url(s);
-        busy.set(true);
-        // Yield to the browser first so the status line and the disabled button show while the
-        // methods (the optimiser can take a moment) run on this thread.
-        set_timeout(
-            move || {
-                result.set(Some(run_week(&s).map(Arc::new)));
-                busy.set(false);
-            },
-            Duration::from_millis(15),
-        );
+    let hash = location_hash();
+    let page = RwSignal::new(Page::from_hash(&hash));
+    // Bumped to mount the current page afresh.
+    let visit = RwSignal::new(0u32);
+    let state = AppState {
+        settings: RwSignal::new(Settings::from_query(&hash)),
+        params: RwSignal::new(None),
     };
-    run();
-    let on_run = Callback::new(move |()| run());
-    let week_run = Signal::derive(move || result.get().and_then(|r| r.ok()));
-    let status = move || match (busy.get(), result.get()) {
-        (true, _) => format!("Running {} …", settings.get().describe()),
-        (false, None) => "Choose a week and press “Run week”.".to_string(),
-        (false, Some(Ok(r))) => format!(
-            "Simulated {} with {} method(s).",
-            r.settings.describe(),
-            r.trajectories.len()
-        ),
-        (false, Some(Err(e))) => format!("The week could not be loaded: {e}"),
-    };
+    provide_context(state);
+    // Links and the back button change the hash: follow them.
+    let handle = window_event_listener(leptos::ev::hashchange, move |_| {
+        let hash = location_hash();
+        let next = Page::from_hash(&hash);
+        if next == Page::Week {
+            let linked = Settings::from_query(&hash);
+            if linked != state.settings.get_untracked() && page.get_untracked() == Page::Week {
+                // An edited link on the week explorer itself: show (and run) what it names.
+                visit.update(|v| *v += 1);
+            }
+            state.settings.set(linked);
+        }
+        if next != page.get_untracked() {
+            page.set(next);
+            request_animation_frame(focus_page_title);
+        }
+    });
+    on_cleanup(move || handle.remove());
+    Effect::new(move |_| {
+        let p = page.get();
+        if let Some(d) = web_sys::window().and_then(|w| w.document()) {
+            d.set_title(&format!("{} · PSC-ML Lab", p.title()));
+        }
+    });
+    let href = Callback::new(move |p: Page| match p {
+        Page::Week => format!("#page=week&{}", state.settings.get().to_query()),
+        other => format!("#page={}", other.key()),
+    });
     view! {
+        <a class="skip" href="#main" on:click=move |ev| {
+            ev.prevent_default();
+            focus_page_title();
+        }>"Skip to content"</a>
         <header>
             <h1>"PSC-ML Lab"</h1>
             <p class="lead">
                 "Demand response of a heat pump in a multi-family house: conventional control and "
-                "Price-Storage-Control (PSC), with optimal control as the bound, on one week of the "
+                "Price-Storage-Control (PSC), with optimal control as the bound, on real weeks of the "
                 "heating period."
             </p>
+            <Nav page=page.into() href/>
         </header>
-        <main>
-            <Controls settings on_run busy=busy.into()/>
-            <p id="status" role="status" aria-live="polite">{status}</p>
-            <ResultsTable run=week_run/>
-            <section class="figure" aria-label="Week figure">
-                <WeekChart run=week_run/>
-            </section>
+        <main id="main">
+            {move || {
+                visit.track();
+                match page.get() {
+                Page::Week => view! { <WeekPage/> }.into_any(),
+                Page::Train => view! { <TrainPage/> }.into_any(),
+                Page::Experiments => view! { <ExperimentsPage/> }.into_any(),
+                Page::Data => view! { <DataPage/> }.into_any(),
+                Page::About => view! { <AboutPage/> }.into_any(),
+                }
+            }}
         </main>
     }
 }

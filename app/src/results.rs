@@ -63,7 +63,7 @@ pub fn ResultsTable(run: Signal<Option<Arc<WeekRun>>>) -> impl IntoView {
     let failures = move || run.get().map(|r| r.failures.clone()).unwrap_or_default();
     let caption = move || {
         run.get()
-            .map(|r| format!("Weekly results, {}", r.settings.describe()))
+            .map(|r| format!("Weekly results, {}", r.title))
             .unwrap_or_else(|| "Weekly results".to_string())
     };
     view! {
@@ -112,7 +112,7 @@ mod tests {
 
     #[test]
     fn rows_compare_with_conventional() {
-        let run = run_week(&Settings::default()).unwrap();
+        let run = run_week(&Settings::default(), None).unwrap();
         let r = rows(&run);
         assert_eq!(r.len(), run.trajectories.len());
         assert_eq!(r[0].method, "conventional");

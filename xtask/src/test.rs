@@ -75,16 +75,31 @@ fn run_step(step: &str) -> Result<()> {
         ])),
         "native" => run(cmd("cargo").args(["test", "--workspace"])),
         // The same test files run in Node without the variable; the browser is what ships.
-        "wasm" => run(cmd("cargo")
-            .args([
-                "test",
-                "-p",
-                "psc-core",
-                "--target",
-                "wasm32-unknown-unknown",
-            ])
-            .env("WASM_BINDGEN_USE_BROWSER", "1")
-            .env("CHROMEDRIVER", tools::CHROMEDRIVER)),
+        "wasm" => {
+            run(cmd("cargo")
+                .args([
+                    "test",
+                    "-p",
+                    "psc-core",
+                    "--target",
+                    "wasm32-unknown-unknown",
+                ])
+                .env("WASM_BINDGEN_USE_BROWSER", "1")
+                .env("CHROMEDRIVER", tools::CHROMEDRIVER))?;
+            // The app's worker protocol, in a dedicated worker like the real one.
+            run(cmd("cargo")
+                .args([
+                    "test",
+                    "-p",
+                    "psc-app",
+                    "--target",
+                    "wasm32-unknown-unknown",
+                    "--test",
+                    "wasm_protocol",
+                ])
+                .env("WASM_BINDGEN_USE_DEDICATED_WORKER", "1")
+                .env("CHROMEDRIVER", tools::CHROMEDRIVER))
+        }
         "build" => web::build_release(),
         "e2e" => e2e(),
         other => bail!("no step `{other}`"),

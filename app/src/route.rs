@@ -1,0 +1,143 @@
+//! Hash routing: `#page=data&…`. The page is one more key of the URL hash, beside the page's own
+//! settings, so every link names a page and what it shows; a hash without `page` is the week
+//! explorer (old links keep working).
+
+use leptos::prelude::*;
+
+/// The pages of the app, one component each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Page {
+    Week,
+    Train,
+    Experiments,
+    Data,
+    About,
+}
+
+impl Page {
+    pub const ALL: [Page; 5] = [
+        Page::Week,
+        Page::Train,
+        Page::Experiments,
+        Page::Data,
+        Page::About,
+    ];
+
+    /// The value of `page=` in the hash.
+    pub fn key(self) -> &'static str {
+        match self {
+            Page::Week => "week",
+            Page::Train => "train",
+            Page::Experiments => "experiments",
+            Page::Data => "data",
+            Page::About => "about",
+        }
+    }
+
+    /// The name in the navigation and the document title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Page::Week => "Week explorer",
+            Page::Train => "Train",
+            Page::Experiments => "Experiments",
+            Page::Data => "Data",
+            Page::About => "About",
+        }
+    }
+
+    /// The page a hash names; unknown or missing `page` is the week explorer.
+    pub fn from_hash(hash: &str) -> Page {
+        hash.trim_start_matches(['#', '?'])
+            .split('&')
+            .filter_map(|pair| pair.strip_prefix("page="))
+            .find_map(|v| Page::ALL.into_iter().find(|p| p.key() == v))
+            .unwrap_or(Page::Week)
+    }
+}
+
+/// The value of `key` in a hash or query (`#page=train&epochs=4`), if given.
+pub fn hash_value(hash: &str, key: &str) -> Option<String> {
+    hash.trim_start_matches(['#', '?'])
+        .split('&')
+        .filter_map(|pair| pair.split_once('='))
+        .find(|(k, _)| *k == key)
+        .map(|(_, v)| v.replace("%20", " "))
+}
+
+/// A list for the URL: `1, 2, 40` → `1,2,40`.
+pub fn compact_list(text: &str) -> String {
+    text.split([',', ' ', ';'])
+        .filter(|p| !p.trim().is_empty())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// The URL hash of the page, empty outside a browser.
+pub fn location_hash() -> String {
+    web_sys::window()
+        .and_then(|w| w.location().hash().ok())
+        .unwrap_or_default()
+}
+
+/// Replaces the URL hash without a history entry and without a `hashchange` (the page already shows
+/// what the hash says), so the link reproduces the run.
+pub fn replace_hash(hash: &str) {
+    if let Some(w) = web_sys::window()
+        && let Ok(history) = w.history()
+    {
+        // Failing to update the address bar must not stop the page.
+        let _ = history.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(hash));
+    }
+}
+
+/// The site navigation: a list of links, the current one marked with `aria-current="page"`.
+#[component]
+pub fn Nav(
+    page: Signal<Page>,
+    /// The link of each page (the week explorer's carries its settings).
+    href: Callback<Page, String>,
+) -> impl IntoView {
+    let items = Page::ALL
+        .into_iter()
+        .map(|p| {
+            view! {
+                <li>
+                    <a id=format!("nav-{}", p.key()) href=move || href.run(p)
+                        aria-current=move || (page.get() == p).then_some("page")>
+                        {p.title()}
+                    </a>
+                </li>
+            }
+        })
+        .collect_view();
+    view! {
+        <nav aria-label="Pages"><ul class="nav">{items}</ul></nav>
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_from_hash() {
+        assert_eq!(
+            hash_value("#page=train&epochs=4", "epochs").as_deref(),
+            Some("4")
+        );
+        assert_eq!(hash_value("#page=train", "epochs"), None);
+        assert_eq!(compact_list("1, 2 ;40"), "1,2,40");
+    }
+
+    #[test]
+    fn page_from_hash() {
+        assert_eq!(Page::from_hash(""), Page::Week);
+        assert_eq!(Page::from_hash("#cluster=25&week=1"), Page::Week);
+        assert_eq!(Page::from_hash("#page=data"), Page::Data);
+        assert_eq!(Page::from_hash("#cluster=25&page=about"), Page::About);
+        assert_eq!(Page::from_hash("#page=nope"), Page::Week);
+        for p in Page::ALL {
+            assert_eq!(Page::from_hash(&format!("page={}", p.key())), p);
+        }
+    }
+}

@@ -1,0 +1,66 @@
+//! The week explorer: one week of one building under one tariff, every method on it, the paper's
+//! appendix figure and the weekly table.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use leptos::prelude::*;
+
+use crate::AppState;
+use crate::chart::WeekChart;
+use crate::controls::Controls;
+use crate::data::{WeekRun, run_week};
+use crate::results::ResultsTable;
+use crate::route::replace_hash;
+
+/// Controls, status line, results table and the figure. Runs the week from the URL at mount.
+#[component]
+pub fn WeekPage() -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let settings = state.settings;
+    let result = RwSignal::new(None::<Result<Arc<WeekRun>, String>>);
+    let busy = RwSignal::new(false);
+    let run = move || {
+        let s = settings.get_untracked();
+        replace_hash(&format!("#page=week&{}", s.to_query()));
+        busy.set(true);
+        // Yield to the browser first so the status line and the disabled button show while the
+        // methods (the optimiser can take a moment) run on this thread.
+        set_timeout(
+            move || {
+                let custom = state.params.get_untracked();
+                result.set(Some(run_week(&s, custom.as_ref()).map(Arc::new)));
+                busy.set(false);
+            },
+            Duration::from_millis(15),
+        );
+    };
+    run();
+    let on_run = Callback::new(move |()| run());
+    let week_run = Signal::derive(move || result.get().and_then(|r| r.ok()));
+    let status = move || match (busy.get(), result.get()) {
+        (true, _) => format!("Running {} …", settings.get().describe()),
+        (false, None) => "Choose a week and press “Run week”.".to_string(),
+        (false, Some(Ok(r))) => format!(
+            "Simulated {} with {} method(s).",
+            r.title,
+            r.trajectories.len()
+        ),
+        (false, Some(Err(e))) => format!("The week could not be loaded: {e}"),
+    };
+    view! {
+        <h2 id="page-title" tabindex="-1">"Week explorer"</h2>
+        <Controls settings on_run busy=busy.into()/>
+        <Show when=move || state.params.get().is_some()>
+            <p class="note" id="custom-params-note">
+                "Custom building and heat-pump parameters from the "
+                <a href="#page=data">"Data page"</a>" are in use for every cluster."
+            </p>
+        </Show>
+        <p id="status" role="status" aria-live="polite">{status}</p>
+        <ResultsTable run=week_run/>
+        <section class="figure" aria-label="Week figure">
+            <WeekChart run=week_run/>
+        </section>
+    }
+}

@@ -29,26 +29,7 @@ fn root() -> PathBuf {
 }
 
 pub fn run_cli(args: &[String]) -> Result<()> {
-    if cfg!(debug_assertions) {
-        // Timings of a debug build are meaningless: re-run optimised.
-        let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-            .current_dir(root())
-            .args([
-                "run",
-                "--release",
-                "--quiet",
-                "--package",
-                "xtask",
-                "--",
-                "bench",
-                "learn",
-            ])
-            .args(args)
-            .status()
-            .context("running the release build of xtask")?;
-        if !status.success() {
-            bail!("the release benchmark failed");
-        }
+    if crate::cmd::rerun_optimised(&["bench", "learn"], args)? {
         return Ok(());
     }
     let mut expert = "optimal".to_string();

@@ -99,26 +99,7 @@ pub fn run_cli(args: &[String]) -> Result<()> {
 }
 
 fn run_milp(args: &[String]) -> Result<()> {
-    if cfg!(debug_assertions) {
-        // Re-run as an optimised build: timings of a debug build are meaningless.
-        let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-            .current_dir(root())
-            .args([
-                "run",
-                "--release",
-                "--quiet",
-                "--package",
-                "xtask",
-                "--",
-                "bench",
-                "milp",
-            ])
-            .args(args)
-            .status()
-            .context("running the release build of xtask")?;
-        if !status.success() {
-            bail!("bench milp failed ({status})");
-        }
+    if crate::cmd::rerun_optimised(&["bench", "milp"], args)? {
         return Ok(());
     }
     let opts = parse(args)?;

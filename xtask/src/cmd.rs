@@ -63,3 +63,22 @@ fn describe(c: &Command) -> String {
     parts.extend(c.get_args().map(|a| a.to_string_lossy().into_owned()));
     parts.join(" ")
 }
+
+/// Benchmarks time code, so a debug xtask re-runs itself as a release build with the same command.
+/// Returns whether it did (the caller is then done).
+pub fn rerun_optimised(command: &[&str], args: &[String]) -> Result<bool> {
+    if !cfg!(debug_assertions) {
+        return Ok(false);
+    }
+    let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .current_dir(root())
+        .args(["run", "--release", "--quiet", "--package", "xtask", "--"])
+        .args(command)
+        .args(args)
+        .status()
+        .context("running the release build of xtask")?;
+    if !status.success() {
+        bail!("{} failed ({status})", command.join(" "));
+    }
+    Ok(true)
+}

@@ -123,6 +123,18 @@ impl BoostingConfig {
     }
 }
 
+/// One prediction per row. Only an unfitted model fails to predict; "off" (0) is then handed to the
+/// overrule rules, and the result always has one value per row.
+fn predict_rows<E: std::fmt::Display>(
+    xs: &[Features],
+    predict: impl Fn(&DenseMatrix<f64>) -> Result<Vec<f64>, E>,
+) -> Vec<f64> {
+    match matrix(xs).and_then(|m| predict(&m).map_err(|e| LearnError::Training(e.to_string()))) {
+        Ok(y) if y.len() == xs.len() => y,
+        _ => vec![0.0; xs.len()],
+    }
+}
+
 fn matrix(rows: &[Features]) -> Result<DenseMatrix<f64>, LearnError> {
     let rows: Vec<Vec<f64>> = rows.iter().map(|r| r.to_vec()).collect();
     DenseMatrix::from_2d_vec(&rows).map_err(|e| LearnError::Training(e.to_string()))
@@ -148,22 +160,11 @@ impl Regressor for ForestModel {
     }
 
     fn predict(&self, x: &Features) -> f64 {
-        self.predict_many(std::slice::from_ref(x))
-            .first()
-            .copied()
-            .unwrap_or(0.0)
+        self.predict_many(std::slice::from_ref(x))[0]
     }
 
     fn predict_many(&self, xs: &[Features]) -> Vec<f64> {
-        match matrix(xs).and_then(|m| {
-            self.forest
-                .predict(&m)
-                .map_err(|e| LearnError::Training(e.to_string()))
-        }) {
-            Ok(y) => y,
-            // Only an unfitted model fails to predict; "off" is then handed to the overrule rules.
-            Err(_) => vec![0.0; xs.len()],
-        }
+        predict_rows(xs, |m| self.forest.predict(m))
     }
 }
 
@@ -173,21 +174,11 @@ impl Regressor for BoostingModel {
     }
 
     fn predict(&self, x: &Features) -> f64 {
-        self.predict_many(std::slice::from_ref(x))
-            .first()
-            .copied()
-            .unwrap_or(0.0)
+        self.predict_many(std::slice::from_ref(x))[0]
     }
 
     fn predict_many(&self, xs: &[Features]) -> Vec<f64> {
-        match matrix(xs).and_then(|m| {
-            self.boosted
-                .predict(&m)
-                .map_err(|e| LearnError::Training(e.to_string()))
-        }) {
-            Ok(y) => y,
-            Err(_) => vec![0.0; xs.len()],
-        }
+        predict_rows(xs, |m| self.boosted.predict(m))
     }
 }
 

@@ -2,6 +2,7 @@
 //! machine with rustup, cargo, Python and Node needs nothing else. Add a command with a `mod` line and
 //! one arm in [`main`]'s match.
 
+mod bench_app;
 mod bench_learn;
 mod bench_milp;
 mod cmd;
@@ -21,7 +22,8 @@ const HELP: &str = "usage: cargo xtask <command>
   build                           only the trunk release build (prints the wasm sizes)
   data [--shared DIR]             regenerate core/assets from DIR/data (default ../shared)
   bench milp [...]                our week solver vs HiGHS (highspy in a venv), native; `bench milp --help`
-  bench learn [...]               MLP training natively, in headless Chromium and with PyTorch; control time";
+  bench learn [...]               MLP training natively, in headless Chromium and with PyTorch; control time
+  bench app [--figure1] [--no-build]  first paint, interactive, wasm sizes; Figure 1 at full scale in the worker pool";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
     let result = match command {
         "serve" => serve_cli(rest),
         "bench" if rest.first().is_some_and(|w| w == "learn") => bench_learn::run_cli(&rest[1..]),
+        "bench" if rest.first().is_some_and(|w| w == "app") => bench_app::run_cli(&rest[1..]),
         "bench" => bench_milp::run_cli(rest),
         "test" => test::run_cli(rest),
         "install" => tools::ensure_all(),

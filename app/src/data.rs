@@ -103,6 +103,30 @@ pub fn method_label(name: &str) -> String {
     }
 }
 
+/// Reads the file chosen in an `<input type=file>` and calls `done(name, text)`, with `None` when the
+/// browser could not read it as text. The input is reset so that choosing the same file again fires.
+pub fn read_chosen_file(
+    ev: leptos::ev::Event,
+    done: impl FnOnce(String, Option<String>) + 'static,
+) {
+    use wasm_bindgen::JsCast;
+    let Some(input) = ev
+        .target()
+        .and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
+    else {
+        return;
+    };
+    let Some(file) = input.files().and_then(|f| f.get(0)) else {
+        return;
+    };
+    input.set_value("");
+    let name = file.name();
+    leptos::task::spawn_local(async move {
+        let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+        done(name, text.ok().and_then(|t| t.as_string()));
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

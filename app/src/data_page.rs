@@ -11,11 +11,10 @@ use psc_core::import::{
 };
 use psc_core::scenario::YearSeries;
 use psc_core::{BuildingParams, Cluster};
-use wasm_bindgen::JsCast;
 
 use crate::AppState;
 use crate::chart::{Figure, Panel, SLOT_DAYS, Series, WeekChart};
-use crate::data::{WeekRun, evaluation_buildings, run_methods, scenarios_for};
+use crate::data::{WeekRun, evaluation_buildings, read_chosen_file, run_methods, scenarios_for};
 use crate::results::ResultsTable;
 use crate::settings::building_label;
 
@@ -274,21 +273,8 @@ fn EmbeddedData() -> impl IntoView {
 
 /// Reads the chosen file of an `<input type=file>` and hands its text to the importer.
 fn read_file(ev: leptos::ev::Event, kind: ImportKind, out: RwSignal<Option<Imported>>) {
-    let Some(input) = ev
-        .target()
-        .and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
-    else {
-        return;
-    };
-    let Some(file) = input.files().and_then(|f| f.get(0)) else {
-        return;
-    };
-    // Choosing the same file again must fire `change` again.
-    input.set_value("");
-    let name = file.name();
-    leptos::task::spawn_local(async move {
-        let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
-        let imported = match text.ok().and_then(|t| t.as_string()) {
+    read_chosen_file(ev, move |name, text| {
+        let imported = match text {
             Some(text) => import_text(kind, &name, text),
             None => Imported::Failed {
                 error: ImportError {

@@ -15,7 +15,9 @@ use web_sys::Worker;
 
 use crate::AppState;
 use crate::chart::{Figure, Panel, Series, WeekChart};
-use crate::data::{WeekRun, evaluation_buildings, heating_weeks, load_week, run_methods};
+use crate::data::{
+    WeekRun, evaluation_buildings, heating_weeks, load_week, read_chosen_file, run_methods,
+};
 use crate::protocol::{Request, Response, TrainJob};
 use crate::results::ResultsTable;
 use crate::route::{compact_list, hash_value, location_hash, replace_hash};
@@ -322,24 +324,8 @@ pub fn TrainPage() -> impl IntoView {
     };
     // A model saved earlier (its JSON): checked by loading it, then usable like a trained one.
     let load_model = move |ev: leptos::ev::Event| {
-        use wasm_bindgen::JsCast;
-        let Some(input) = ev
-            .target()
-            .and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
-        else {
-            return;
-        };
-        let Some(file) = input.files().and_then(|f| f.get(0)) else {
-            return;
-        };
-        input.set_value("");
-        let name = file.name();
-        leptos::task::spawn_local(async move {
-            let text = wasm_bindgen_futures::JsFuture::from(file.text())
-                .await
-                .ok()
-                .and_then(|t| t.as_string())
-                .unwrap_or_default();
+        read_chosen_file(ev, move |name, text| {
+            let text = text.unwrap_or_default();
             match TrainedModel::from_json(&text) {
                 Ok(model) => {
                     status.set(format!(

@@ -2,7 +2,9 @@
 // Loads the page (served from dist/, usually under a sub-path), checks the week that runs at load,
 // picks another week and tariff in the form, runs it, and checks that the costs table and all five
 // plots appear (plot pixels in each method's colour); follows the navigation to every page (keyboard
-// too), imports a good and a bad week CSV and a price export on the Data page, edits the building.
+// too), imports a good and a bad week CSV and price exports on the Data page (a week of them priced
+// by the week explorer's tariff, a too short one refused), edits the building (both kept across a
+// reload, then reset).
 // Saves a screenshot of each page. Exits non-zero on any failure or page error.
 import { chromium } from 'playwright-core';
 import { mkdirSync, readFileSync } from 'node:fs';
@@ -26,6 +28,23 @@ const weekCsv = () => {
     const tout = (1 + 4 * Math.sin((2 * Math.PI * (i - 12)) / 48)).toFixed(1);
     const q = (9000 - 400 * Number(tout)).toFixed(0);
     rows.push(`${t},${price},${tout},${q}.0,1500.0`);
+  }
+  return rows.join('\n') + '\n';
+};
+
+/** An ENTSO-E day-ahead export: 8 days of hourly prices from Monday 4 January 2021 (CET, no clock change). */
+const entsoeCsv = () => {
+  const rows = ['"MTU (CET/CEST)","Day-ahead Price [EUR/MWh]","Currency"'];
+  const fmt = (ms) => {
+    const d = new Date(ms);
+    const p = (n) => String(n).padStart(2, '0');
+    return `${p(d.getUTCDate())}.${p(d.getUTCMonth() + 1)}.${d.getUTCFullYear()} ${p(d.getUTCHours())}:00`;
+  };
+  const t0 = Date.UTC(2021, 0, 4);
+  for (let h = 0; h < 8 * 24; h++) {
+    // Cheap nights, dear evenings: 10–130 €/MWh.
+    const price = (70 - 60 * Math.cos((2 * Math.PI * (h - 6)) / 24)).toFixed(2);
+    rows.push(`"${fmt(t0 + h * 3600_000)} - ${fmt(t0 + (h + 1) * 3600_000)}","${price}",""`);
   }
   return rows.join('\n') + '\n';
 };
@@ -226,6 +245,34 @@ try {
   await page.setInputFiles('#import-prices', { name: 'smard_de.csv', mimeType: 'text/csv', buffer: smard });
   await page.waitForFunction(() => /Loaded smard_de\.csv: \d+ values every 60 min/.test(document.querySelector('#import-status')?.textContent ?? ''), null, { timeout: 10_000 });
   check(true, `a SMARD export loads (${await page.$eval('#import-status', (e) => e.textContent)})`);
+  const tooShort = await page.$eval('#use-prices-error', (e) => e.textContent);
+  check(/6 hours|12 half-hours/.test(tooShort) && (await page.$$('#use-prices')).length === 0, `prices shorter than a week cannot be used (${tooShort})`);
+
+  // A week of ENTSO-E prices priced by the week explorer's tariff, kept across a reload, then dropped.
+  await page.setInputFiles('#import-prices', { name: 'entsoe-week.csv', mimeType: 'text/csv', buffer: Buffer.from(entsoeCsv()) });
+  await page.waitForFunction(() => /Loaded entsoe-week\.csv: 192 values every 60 min/.test(document.querySelector('#import-status')?.textContent ?? ''), null, { timeout: 10_000 });
+  await page.click('#use-prices');
+  await page.waitForSelector('#use-prices-status');
+  check((await page.$$('#data-prices-note')).length === 1, 'the Data page says the imported prices are in use');
+  await page.screenshot({ path: join(artifacts, 'data-imported-prices.png'), fullPage: true });
+  await page.click('#use-prices-week');
+  await page.waitForSelector('#imported-prices-note', { timeout: 10_000 });
+  const importedCaption = () => /imported prices from entsoe-week\.csv/.test(document.querySelector('#results caption')?.textContent ?? '');
+  await page.waitForFunction(importedCaption, null, { timeout: 60_000 });
+  const note = await page.$eval('#imported-prices-note', (e) => e.textContent);
+  check(/Prices imported from entsoe-week\.csv are in use/.test(note), `the week explorer says the imported prices are in use (${note})`);
+  const withImported = await checkWeek('imported prices');
+  await page.screenshot({ path: join(artifacts, 'week-imported-prices.png'), fullPage: true });
+  await page.reload();
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  check(await page.evaluate(importedCaption), 'the imported prices survive a reload');
+  await page.click('#embedded-prices');
+  await page.waitForFunction(() => !/imported prices/.test(document.querySelector('#results caption')?.textContent ?? 'imported prices'), null, { timeout: 60_000 });
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  const embedded = await readTable();
+  check((await page.$$('#imported-prices-note')).length === 0 && cost(embedded, 'psc') !== cost(withImported, 'psc'), `back to the embedded prices: other costs (${cost(withImported, 'psc')} → ${cost(embedded, 'psc')} €)`);
+  await page.click('#nav-data');
+  await page.waitForSelector('#params-form');
 
   // Edit the building: an invalid band is refused by the core, a valid change is used by the week explorer.
   await page.fill('#p-tmin', '24');
@@ -244,9 +291,19 @@ try {
   await page.waitForSelector('#custom-params-note');
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   check(true, 'the week explorer says custom parameters are in use');
+  await page.reload();
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  check((await page.$$('#custom-params-note')).length === 1, 'custom parameters survive a reload');
   await page.click('#nav-data');
+  await page.waitForSelector('#params-form');
+  const hp = await page.$eval('#p-hp', (e) => e.value);
+  const inUse = await page.$eval('#params-in-use', (e) => e.textContent);
+  check(hp === '15000' && /^Custom parameters are in use/.test(inUse), `the Data page shows the restored parameters (${hp} W; ${inUse})`);
   await page.click('#params-reset');
   check(/^Reset/.test(await page.$eval('#params-message', (e) => e.textContent)), 'parameters reset to the defaults');
+  await page.reload();
+  await page.waitForSelector('#params-form');
+  check(/defaults are in use/.test(await page.$eval('#params-in-use', (e) => e.textContent)), 'after a reset, a reload keeps the defaults');
 
   // Train: a small network in the worker, the loss curve live, then PSC-ML on a week.
   await page.click('#nav-train');

@@ -5,10 +5,15 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use psc_core::controller::Method;
-use psc_core::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig, ScenarioSet};
+use psc_core::import::PriceSeries;
+use psc_core::scenario::prices::imported_week_prices;
+use psc_core::scenario::{
+    EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig, ScenarioSet, TariffKind,
+};
 use psc_core::{BuildingParams, Trajectory, Week, simulate};
+use serde::{Deserialize, Serialize};
 
-use crate::settings::Settings;
+use crate::settings::{Settings, building_label, tariff_label, weather_label};
 
 /// The paper's heating weeks, in calendar order.
 pub fn heating_weeks() -> &'static [u32] {
@@ -50,6 +55,61 @@ pub fn load_week(settings: &Settings) -> Result<Week, String> {
         .map_err(|e| e.to_string())
 }
 
+/// A day-ahead price export imported on the Data page, which the week explorer then uses instead
+/// of the embedded prices (kept in local storage: a year of hourly values is about 60 kB of JSON).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ImportedPrices {
+    pub file: String,
+    pub series: PriceSeries,
+}
+
+impl ImportedPrices {
+    /// The household prices of a week under the settings' tariff (the core's
+    /// [`imported_week_prices`]), with the file name in the error.
+    pub fn week_prices(&self, settings: &Settings) -> Result<Vec<f64>, String> {
+        imported_week_prices(&self.series, &settings.scenario_config())
+            .map_err(|e| format!("{}: {e}", self.file))
+    }
+
+    /// Stored JSON back, or `None` when it no longer parses or cannot price a week (a stale
+    /// format, an edited entry): the caller then forgets it.
+    pub fn from_stored(text: &str) -> Option<Self> {
+        let p: Self = serde_json::from_str(text).ok()?;
+        // The surcharge tariff fails only on the series itself (not on a negative mean).
+        let check = Settings {
+            tariff: TariffKind::DayAheadPlusSurcharges,
+            ..Settings::default()
+        };
+        let usable = matches!(p.series.step_minutes, 30 | 60)
+            && p.series.eur_per_mwh.iter().all(|v| v.is_finite())
+            && p.week_prices(&check).is_ok();
+        usable.then_some(p)
+    }
+}
+
+/// Stored building parameters back, or `None` when they no longer parse or validate.
+pub fn params_from_stored(text: &str) -> Option<BuildingParams> {
+    serde_json::from_str::<BuildingParams>(text)
+        .ok()
+        .filter(|p| p.validate().is_ok())
+}
+
+/// What a run shows as its title: the settings, with the imported file instead of the price year.
+pub fn run_title(settings: &Settings, prices: Option<&ImportedPrices>) -> String {
+    match prices {
+        None => settings.describe(),
+        Some(p) => format!(
+            "cluster {} kWh/(m²·a), {}, week {} (imported prices from {}, {}, {})",
+            settings.cluster,
+            building_label(settings.building),
+            settings.week,
+            p.file,
+            tariff_label(settings.tariff),
+            weather_label(settings.weather)
+        ),
+    }
+}
+
 /// One week simulated by every method the core knows.
 #[derive(Clone, Debug)]
 pub struct WeekRun {
@@ -63,14 +123,42 @@ pub struct WeekRun {
     pub failures: Vec<(String, String)>,
 }
 
+/// The week the settings name, priced by the imported series when there is one (weather, demand
+/// and household electricity stay those of the chosen week).
+pub fn load_week_with(
+    settings: &Settings,
+    prices: Option<&ImportedPrices>,
+) -> Result<Week, String> {
+    let week = load_week(settings)?;
+    match prices {
+        None => Ok(week),
+        Some(p) => Week::new(
+            p.week_prices(settings)?,
+            week.t_out_c,
+            week.q_heat_w,
+            week.p_el_w,
+        )
+        .map_err(|e| format!("{}: {e}", p.file)),
+    }
+}
+
 /// Loads the week and runs all of [`Method::ALL`] on it in the one closed loop of the core, with the
 /// cluster's default parameters or the user's `custom` ones (edited on the Data page).
 pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<WeekRun, String> {
-    let week = load_week(settings)?;
+    run_week_with(settings, custom, None)
+}
+
+/// [`run_week`], with the week priced by the imported `prices` when given.
+pub fn run_week_with(
+    settings: &Settings,
+    custom: Option<&BuildingParams>,
+    prices: Option<&ImportedPrices>,
+) -> Result<WeekRun, String> {
+    let week = load_week_with(settings, prices)?;
     let params = custom
         .cloned()
         .unwrap_or_else(|| BuildingParams::for_cluster(settings.cluster));
-    Ok(run_methods(settings.describe(), week, params))
+    Ok(run_methods(run_title(settings, prices), week, params))
 }
 
 /// Runs all of [`Method::ALL`] on any week (embedded or imported).
@@ -148,6 +236,81 @@ mod tests {
         let s1 = scenarios_for(&b.scenario_config()).unwrap();
         let s2 = scenarios_for(&b.scenario_config()).unwrap();
         assert!(Rc::ptr_eq(&s1, &s2));
+    }
+
+    fn imported(hours: usize) -> ImportedPrices {
+        ImportedPrices {
+            file: "da.csv".into(),
+            series: PriceSeries {
+                start: "2021-01-04T00:00+01:00".into(),
+                step_minutes: 60,
+                // A day of cheap nights and dear evenings, 0–100 €/MWh.
+                eur_per_mwh: (0..hours)
+                    .map(|h| 50.0 - 50.0 * (std::f64::consts::TAU * h as f64 / 24.0).cos())
+                    .collect(),
+            },
+        }
+    }
+
+    #[test]
+    fn imported_prices_price_the_chosen_week() {
+        let s = Settings::default();
+        let prices = imported(8 * 24);
+        let embedded = run_week(&s, None).unwrap();
+        let run = run_week_with(&s, None, Some(&prices)).unwrap();
+        assert!(
+            run.title.contains("imported prices from da.csv"),
+            "{}",
+            run.title
+        );
+        assert_eq!(run.week.price_ct_kwh.len(), 336 + 47);
+        assert_eq!(run.week.price_ct_kwh, prices.week_prices(&s).unwrap());
+        assert_eq!(
+            run.week.q_heat_w, embedded.week.q_heat_w,
+            "demand of the chosen week"
+        );
+        assert_ne!(
+            run.trajectories[0].total_cost_eur,
+            embedded.trajectories[0].total_cost_eur
+        );
+        // The other tariff changes the imported week's prices too.
+        let other = Settings {
+            tariff: TariffKind::DayAheadPlusSurcharges,
+            ..s
+        };
+        assert_ne!(prices.week_prices(&other), prices.week_prices(&s));
+        let short = run_week_with(&s, None, Some(&imported(100))).unwrap_err();
+        assert!(
+            short.starts_with("da.csv: ") && short.contains("200 half-hours"),
+            "{short}"
+        );
+    }
+
+    #[test]
+    fn stored_prices_and_params_come_back_or_are_refused() {
+        let p = imported(200);
+        let text = serde_json::to_string(&p).unwrap();
+        assert_eq!(ImportedPrices::from_stored(&text), Some(p.clone()));
+        assert_eq!(ImportedPrices::from_stored("{\"file\": 3}"), None);
+        let short = serde_json::to_string(&imported(10)).unwrap();
+        assert_eq!(ImportedPrices::from_stored(&short), None);
+        let mut odd = p.clone();
+        odd.series.step_minutes = 15;
+        assert_eq!(
+            ImportedPrices::from_stored(&serde_json::to_string(&odd).unwrap()),
+            None
+        );
+
+        let mut params = BuildingParams::for_cluster(psc_core::Cluster::C80);
+        params.p_hp_max_w = 15_000.0;
+        let text = serde_json::to_string(&params).unwrap();
+        assert_eq!(params_from_stored(&text), Some(params.clone()));
+        params.t_min_c = 30.0; // above t_max: no longer valid
+        assert_eq!(
+            params_from_stored(&serde_json::to_string(&params).unwrap()),
+            None
+        );
+        assert_eq!(params_from_stored("not json"), None);
     }
 
     #[test]

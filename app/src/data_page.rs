@@ -14,7 +14,9 @@ use psc_core::{BuildingParams, Cluster};
 
 use crate::AppState;
 use crate::chart::{Figure, Panel, SLOT_DAYS, Series, WeekChart};
-use crate::data::{WeekRun, evaluation_buildings, read_chosen_file, run_methods, scenarios_for};
+use crate::data::{
+    ImportedPrices, WeekRun, evaluation_buildings, read_chosen_file, run_methods, scenarios_for,
+};
 use crate::results::ResultsTable;
 use crate::settings::building_label;
 
@@ -298,6 +300,20 @@ fn ImportData() -> impl IntoView {
     let imported = RwSignal::new(None::<Imported>);
     let run = RwSignal::new(None::<Arc<WeekRun>>);
     let cluster = RwSignal::new(state.settings.get_untracked().cluster);
+    // Set by "Use these prices": whether local storage kept them.
+    let used = RwSignal::new(None::<bool>);
+    let use_prices = move |_| {
+        if let Some(Imported::Prices { file, series }) = imported.get_untracked() {
+            let prices = ImportedPrices {
+                file,
+                series: (*series).clone(),
+            };
+            // Checked when shown; the settings cannot change on this page.
+            if prices.week_prices(&state.settings.get_untracked()).is_ok() {
+                used.set(Some(state.set_prices(Some(Arc::new(prices)))));
+            }
+        }
+    };
     let run_imported = move |_| {
         if let Some(Imported::Week { file, week }) = imported.get_untracked() {
             let params = state
@@ -348,12 +364,35 @@ fn ImportData() -> impl IntoView {
         Some(Imported::Prices { file, series }) => {
             let (mean, lo, hi) = stats(&series.eur_per_mwh);
             let slots = series.to_slots_ct_kwh();
+            let usable = ImportedPrices { file: file.clone(), series: (*series).clone() }
+                .week_prices(&state.settings.get_untracked());
+            let use_view = match usable {
+                Ok(_) => view! {
+                    <div class="controls">
+                        <button id="use-prices" class="btn" type="button" on:click=use_prices>"Use these prices in the week explorer"</button>
+                    </div>
+                    {move || used.get().map(|stored| view! {
+                        <p id="use-prices-status" role="status" class="ok">
+                            "In use: the "<a id="use-prices-week" href=move || format!("#page=week&{}", state.settings.get().to_query())>"week explorer"</a>" now prices its weeks with the first 7 days of this file (and up to 47 half-hours after them for PSC's window), with its tariff."
+                            {(!stored).then_some(" The file is too large for the browser's storage: it is used until the page is reloaded.")}
+                        </p>
+                    })}
+                }
+                .into_any(),
+                Err(e) => view! {
+                    <p id="use-prices-error" class="import-error" role="alert">
+                        {format!("These prices cannot be used in the week explorer: {e}")}
+                    </p>
+                }
+                .into_any(),
+            };
             let panel = single("import-price-chart", format!("Imported day-ahead prices ({file})"), "ct/kWh", slots, SLOT_DAYS, "day from the start");
             view! {
                 <p id="import-status" role="status" class="ok">
                     {format!("Loaded {file}: {} values every {} min from {}; mean {mean:.2} €/MWh, min {lo:.2}, max {hi:.2}.",
                         series.len(), series.step_minutes, series.start)}
                 </p>
+                {use_view}
                 <div class="figure">
                     <Figure panels=Signal::derive(move || Some(vec![panel.clone()])) slots=vec![("import-price-chart", "Imported day-ahead prices".to_string())]/>
                 </div>
@@ -373,11 +412,19 @@ fn ImportData() -> impl IntoView {
             <div class="controls">
                 <label for="import-week">"Week CSV"</label>
                 <input id="import-week" type="file" accept=".csv,text/csv,text/plain"
-                    on:change=move |ev| { run.set(None); read_file(ev, ImportKind::WeekCsv, imported) }/>
+                    on:change=move |ev| { run.set(None); used.set(None); read_file(ev, ImportKind::WeekCsv, imported) }/>
                 <label for="import-prices">"Price export (SMARD / ENTSO-E)"</label>
                 <input id="import-prices" type="file" accept=".csv,text/csv,text/plain"
-                    on:change=move |ev| { run.set(None); read_file(ev, ImportKind::Prices, imported) }/>
+                    on:change=move |ev| { run.set(None); used.set(None); read_file(ev, ImportKind::Prices, imported) }/>
             </div>
+            <Show when=move || state.prices.get().is_some()>
+                <p class="note" id="data-prices-note">
+                    {move || format!("The week explorer uses the prices imported from {}.", state.prices.get().map(|p| p.file.clone()).unwrap_or_default())}
+                    " "
+                    <button id="data-embedded-prices" class="btn secondary" type="button"
+                        on:click=move |_| { state.set_prices(None); used.set(None); }>"Use the embedded prices"</button>
+                </p>
+            </Show>
             <div aria-live="polite">{result}</div>
             <Show when=move || run.get().is_some()>
                 <ResultsTable run=run.into()/>
@@ -516,17 +563,21 @@ fn ParamsEditor() -> impl IntoView {
         let p = draft.get_untracked();
         match p.validate() {
             Ok(()) => {
-                state.params.set(Some(p));
-                message.set(Some(Ok(
-                    "Applied: the week explorer and imported weeks now use these parameters."
-                        .into(),
-                )));
+                let stored = state.set_params(Some(p));
+                message.set(Some(Ok(format!(
+                    "Applied: the week explorer and imported weeks now use these parameters{}.",
+                    if stored {
+                        " (kept in this browser across reloads)"
+                    } else {
+                        " (the browser's storage is off: until the page is reloaded)"
+                    }
+                ))));
             }
             Err(e) => message.set(Some(Err(format!("Not applied: {e}")))),
         }
     };
     let reset = move |_| {
-        state.params.set(None);
+        state.set_params(None);
         unparsed.set(Vec::new());
         draft.set(BuildingParams::for_cluster(
             state.settings.get_untracked().cluster,
@@ -538,7 +589,7 @@ fn ParamsEditor() -> impl IntoView {
     view! {
         <section class="card" aria-labelledby="params-title">
             <h3 id="params-title">"Building and heat-pump parameters"</h3>
-            <p>
+            <p id="params-in-use">
                 {move || if state.params.get().is_some() { "Custom parameters are in use." } else { "The cluster's defaults are in use (the heat pump's power follows the cluster)." }}
             </p>
             <form id="params-form" on:submit=apply>
@@ -586,6 +637,38 @@ mod tests {
             }
             other => panic!("expected an error, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn an_imported_price_export_can_price_a_week_or_says_why_not() {
+        // ENTSO-E hourly rows from Monday 4 January 2021 (CET), `days` days long.
+        let export = |days: u32| {
+            let mut text =
+                String::from("\"MTU (CET/CEST)\",\"Day-ahead Price [EUR/MWh]\",\"Currency\"\n");
+            for h in 0..days * 24 {
+                let at = |h: u32| format!("{:02}.01.2021 {:02}:00", 4 + h / 24, h % 24);
+                text.push_str(&format!(
+                    "\"{} - {}\",\"{}.5\",\"\"\n",
+                    at(h),
+                    at(h + 1),
+                    40 + h % 24
+                ));
+            }
+            text
+        };
+        let settings = crate::settings::Settings::default();
+        let usable = |text: String| match import_text(ImportKind::Prices, "da.csv", text) {
+            Imported::Prices { file, series } => ImportedPrices {
+                file,
+                series: (*series).clone(),
+            }
+            .week_prices(&settings),
+            other => panic!("expected prices, got {other:?}"),
+        };
+        assert_eq!(usable(export(8)).unwrap().len(), 336 + 47);
+        assert_eq!(usable(export(7)).unwrap().len(), 336);
+        let err = usable(export(6)).unwrap_err();
+        assert!(err.contains("288 half-hours"), "{err}");
     }
 
     #[test]

@@ -9,7 +9,7 @@ use leptos::prelude::*;
 use crate::AppState;
 use crate::chart::WeekChart;
 use crate::controls::Controls;
-use crate::data::{WeekRun, run_week};
+use crate::data::{WeekRun, run_week_with};
 use crate::results::ResultsTable;
 use crate::route::replace_hash;
 
@@ -29,7 +29,10 @@ pub fn WeekPage() -> impl IntoView {
         set_timeout(
             move || {
                 let custom = state.params.get_untracked();
-                result.set(Some(run_week(&s, custom.as_ref()).map(Arc::new)));
+                let prices = state.prices.get_untracked();
+                result.set(Some(
+                    run_week_with(&s, custom.as_ref(), prices.as_deref()).map(Arc::new),
+                ));
                 busy.set(false);
             },
             Duration::from_millis(15),
@@ -37,6 +40,17 @@ pub fn WeekPage() -> impl IntoView {
     };
     run();
     let on_run = Callback::new(move |()| run());
+    let embedded_prices = move |_| {
+        state.set_prices(None);
+        run();
+    };
+    let prices_file = move || {
+        state
+            .prices
+            .get()
+            .map(|p| p.file.clone())
+            .unwrap_or_default()
+    };
     let week_run = Signal::derive(move || result.get().and_then(|r| r.ok()));
     let status = move || match (busy.get(), result.get()) {
         (true, _) => format!("Running {} …", settings.get().describe()),
@@ -55,6 +69,15 @@ pub fn WeekPage() -> impl IntoView {
             <p class="note" id="custom-params-note">
                 "Custom building and heat-pump parameters from the "
                 <a href="#page=data">"Data page"</a>" are in use for every cluster."
+            </p>
+        </Show>
+        <Show when=move || state.prices.get().is_some()>
+            <p class="note" id="imported-prices-note">
+                "Prices imported from "<strong>{prices_file}</strong>" are in use (from the "
+                <a href="#page=data">"Data page"</a>"; the tariff below applies to them). "
+                <button id="embedded-prices" class="btn secondary" type="button" on:click=embedded_prices>
+                    "Use the embedded prices"
+                </button>
             </p>
         </Show>
         <p id="status" role="status" aria-live="polite">{status}</p>

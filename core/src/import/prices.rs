@@ -25,10 +25,19 @@ impl PriceSeries {
     /// The prices per 30-min slot in ct/kWh (1 €/MWh = 0.1 ct/kWh): an hourly price holds for both
     /// half-hours. Only the unit changes here; scaling to a retail level is the caller's business.
     pub fn to_slots_ct_kwh(&self) -> Vec<f64> {
+        self.to_slots_eur_per_mwh()
+            .into_iter()
+            .map(|p| p / 10.0)
+            .collect()
+    }
+
+    /// The prices per 30-min slot in €/MWh, as the file had them: an hourly price holds for both
+    /// half-hours (the unit the scenario's tariffs start from).
+    pub fn to_slots_eur_per_mwh(&self) -> Vec<f64> {
         let repeat = (self.step_minutes / 30).max(1) as usize;
         self.eur_per_mwh
             .iter()
-            .flat_map(|&p| std::iter::repeat_n(p / 10.0, repeat))
+            .flat_map(|&p| std::iter::repeat_n(p, repeat))
             .collect()
     }
 

@@ -1,6 +1,11 @@
 //! Electricity prices of a scenario: SMARD day-ahead prices turned into a residential tariff.
 
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::{LOOK_AHEAD_SLOTS, ScenarioConfig, ScenarioError};
+use crate::import::PriceSeries;
+use crate::week::SLOTS_PER_WEEK;
 
 /// How the day-ahead price becomes the price the household pays.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -58,9 +63,146 @@ pub(crate) fn tariff_ct_kwh(
     }
 }
 
+/// Why an imported price series cannot price a week.
+#[derive(Debug, Error, PartialEq)]
+pub enum ImportedPricesError {
+    #[error(
+        "the imported prices cover {slots} half-hours ({days:.1} days); a week needs at least \
+         {SLOTS_PER_WEEK} (7 days)"
+    )]
+    TooShort { slots: usize, days: f64 },
+    #[error(
+        "the imported day-ahead mean is {mean_eur_mwh:.2} €/MWh, not positive: it cannot be scaled \
+         to a residential mean (the tariff with surcharges works)"
+    )]
+    NotScalable { mean_eur_mwh: f64 },
+    #[error(transparent)]
+    Config(#[from] ScenarioError),
+}
+
+/// The household price of one week from an imported day-ahead series (SMARD / ENTSO-E, see
+/// [`crate::import::parse_prices`]), by the same tariff as the embedded prices, with `config`'s
+/// `tariff`, `mean_price_ct_kwh`, `surcharges_ct_kwh` and `vat`.
+///
+/// The week starts at the first slot of the series: 336 slots of 30 min, followed by as many
+/// look-ahead slots as the series has, at most [`LOOK_AHEAD_SLOTS`] (PSC's 24-h window); the rest
+/// of a longer series is not used. [`TariffKind::ScaledDayAhead`] scales so that the mean over the
+/// *whole imported series* is `mean_price_ct_kwh` (the embedded prices are scaled over their year):
+/// a longer import gives a week's prices relative to its own level, not to a calendar year's.
+/// Errors: fewer than 336 slots, a non-positive mean to scale, or a config out of range.
+pub fn imported_week_prices(
+    series: &PriceSeries,
+    config: &ScenarioConfig,
+) -> Result<Vec<f64>, ImportedPricesError> {
+    config.validate()?;
+    let slots = series.to_slots_eur_per_mwh();
+    if slots.len() < SLOTS_PER_WEEK {
+        return Err(ImportedPricesError::TooShort {
+            slots: slots.len(),
+            days: slots.len() as f64 / 48.0,
+        });
+    }
+    // Every value repeats the same number of times, so the slot mean is the series' mean.
+    let mut prices = tariff_ct_kwh(
+        &slots,
+        config.tariff,
+        config.mean_price_ct_kwh,
+        config.surcharges_ct_kwh,
+        config.vat,
+    )
+    .ok_or_else(|| ImportedPricesError::NotScalable {
+        mean_eur_mwh: slots.iter().sum::<f64>() / slots.len() as f64,
+    })?;
+    prices.truncate(SLOTS_PER_WEEK + LOOK_AHEAD_SLOTS);
+    Ok(prices)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn hourly(values: Vec<f64>) -> PriceSeries {
+        PriceSeries {
+            start: "2021-01-01T00:00+01:00".into(),
+            step_minutes: 60,
+            eur_per_mwh: values,
+        }
+    }
+
+    #[test]
+    fn imported_prices_get_the_configured_tariff() {
+        // 8 days hourly, mean 50 €/MWh: 336 slots of the week and 47 of look-ahead are used.
+        let values: Vec<f64> = (0..192)
+            .map(|h| if h % 2 == 0 { 20.0 } else { 80.0 })
+            .collect();
+        let series = hourly(values);
+        let scaled = ScenarioConfig {
+            tariff: TariffKind::ScaledDayAhead,
+            mean_price_ct_kwh: 30.0,
+            ..ScenarioConfig::default()
+        };
+        let p = imported_week_prices(&series, &scaled).unwrap();
+        assert_eq!(p.len(), SLOTS_PER_WEEK + LOOK_AHEAD_SLOTS);
+        // 20 €/MWh = 2 ct/kWh, scaled by 30 / 5: 12 ct/kWh for both half-hours, then 48.
+        assert_eq!(&p[..4], &[12.0, 12.0, 48.0, 48.0]);
+        let surcharges = ScenarioConfig {
+            tariff: TariffKind::DayAheadPlusSurcharges,
+            surcharges_ct_kwh: 10.0,
+            vat: 0.5,
+            ..ScenarioConfig::default()
+        };
+        let p = imported_week_prices(&series, &surcharges).unwrap();
+        assert!(
+            (p[0] - 18.0).abs() < 1e-12 && (p[2] - 27.0).abs() < 1e-12,
+            "{:?}",
+            &p[..4]
+        );
+        // The scale comes from the whole series: a dear second week lowers the first one's prices.
+        let two_weeks = hourly(
+            (0..336)
+                .map(|h| if h < 168 { 20.0 } else { 60.0 })
+                .collect(),
+        );
+        let p = imported_week_prices(&two_weeks, &ScenarioConfig::default()).unwrap();
+        assert_eq!(p[0], 16.0, "2 ct/kWh × 32 / 4");
+        assert_eq!(p[SLOTS_PER_WEEK], 48.0, "look-ahead from the second week");
+        // Exactly a week: no look-ahead. Half-hourly values are taken as they are.
+        let week = PriceSeries {
+            step_minutes: 30,
+            eur_per_mwh: vec![100.0; SLOTS_PER_WEEK],
+            ..series.clone()
+        };
+        let p = imported_week_prices(&week, &surcharges).unwrap();
+        assert_eq!(p.len(), SLOTS_PER_WEEK);
+        assert!((p[0] - 30.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn imported_prices_shorter_than_a_week_or_unscalable_are_refused() {
+        let short = hourly(vec![50.0; 167]);
+        let err = imported_week_prices(&short, &ScenarioConfig::default()).unwrap_err();
+        assert_eq!(
+            err,
+            ImportedPricesError::TooShort {
+                slots: 334,
+                days: 334.0 / 48.0
+            }
+        );
+        assert!(err.to_string().contains("334 half-hours"), "{err}");
+        let negative = hourly(vec![-5.0; 168]);
+        assert!(matches!(
+            imported_week_prices(&negative, &ScenarioConfig::default()),
+            Err(ImportedPricesError::NotScalable { mean_eur_mwh }) if mean_eur_mwh == -5.0
+        ));
+        let bad = ScenarioConfig {
+            vat: 2.0,
+            ..ScenarioConfig::default()
+        };
+        assert!(matches!(
+            imported_week_prices(&hourly(vec![50.0; 168]), &bad),
+            Err(ImportedPricesError::Config(_))
+        ));
+    }
 
     #[test]
     fn gaps_take_the_same_hour_a_week_later() {

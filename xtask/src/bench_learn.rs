@@ -168,48 +168,10 @@ fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
     Ok(())
 }
 
-/// Runs the ignored wasm benchmark test in headless Chromium and reads its `BENCH` lines.
+/// The ignored wasm test `bench_paper_training` in headless Chromium: (train, control) seconds.
 fn wasm_seconds() -> Result<(f64, f64)> {
-    println!(
-        "wasm: building and running the benchmark in headless Chromium (minutes the first time)"
-    );
-    let out = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-        .current_dir(root())
-        .env("WASM_BINDGEN_USE_BROWSER", "1")
-        .args([
-            "test",
-            "--release",
-            "-p",
-            "psc-core",
-            "--target",
-            "wasm32-unknown-unknown",
-            "--test",
-            "wasm_learning",
-            "--",
-            "--include-ignored",
-            "--nocapture",
-            "bench_paper_training",
-        ])
-        .output()
-        .context("running cargo test for wasm32")?;
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    if !out.status.success() {
-        bail!("the wasm benchmark failed:\n{text}");
-    }
-    let find = |name: &str| -> Result<f64> {
-        text.lines()
-            .find_map(|l| {
-                let rest = l.split("BENCH ").nth(1)?;
-                let mut parts = rest.split_whitespace();
-                (parts.next()? == name).then(|| parts.next()?.parse().ok())?
-            })
-            .with_context(|| format!("no `BENCH {name}` line in the output:\n{text}"))
-    };
-    Ok((find("train_mlp")?, find("control_week")?))
+    let lines = crate::wasm_bench::run_ignored("wasm_learning", "bench_paper_training", &[])?;
+    Ok((lines.first("train_mlp")?, lines.first("control_week")?))
 }
 
 /// Trains the same network on the same rows with PyTorch (same split, standardisation, batch,

@@ -1,6 +1,8 @@
 //! `cargo xtask bench milp`: every chosen week as MPS, solved natively by our exact solver and by
 //! HiGHS (`highspy` in a venv the bench creates, one thread, the same relative gap); checks that the
-//! objectives agree and prints a table with both times and their ratio.
+//! objectives agree and prints a table with both times and their ratio, beside the time of the
+//! same solve in headless Chromium (the ignored wasm test `core/tests/wasm_bench_milp.rs`, whose
+//! objectives must equal the native ones).
 //!
 //! Weeks come from the scenario module (default: the 26 heating weeks of building 0 of every
 //! cluster) or from `shared/fixtures/milp` (`--fixtures`). The bench re-runs itself as a release
@@ -19,7 +21,16 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 const USAGE: &str = "usage: cargo xtask bench milp [--fixtures [DIR]] [--clusters 25,50,80] [--weeks 1,2,...]
-       [--building N] [--end-condition] [--rel-gap G] [--time-limit S] [--repeat N] [--no-highs] [--out FILE]";
+       [--building N] [--end-condition] [--rel-gap G] [--time-limit S] [--repeat N] [--no-highs] [--no-wasm] [--out FILE]
+  --fixtures      the weeks of ../shared/fixtures/milp instead of the scenario's (no wasm column)
+  --repeat N      native and wasm times are the fastest of N solves (default 5)
+  --no-highs      skip HiGHS (no venv, no Python)
+  --no-wasm       skip the headless-Chromium run (it builds psc-core for wasm32 in release)";
+
+/// The wasm target per week (issue 3).
+const WASM_TARGET_MS: f64 = 100.0;
+/// How far the browser's objective may be from the native one (relative).
+const WASM_REL_TOL: f64 = 1e-6;
 
 /// The HiGHS side: one Python process for all files, one JSON line per file.
 const HIGHS_SCRIPT: &str = r#"
@@ -57,6 +68,7 @@ struct Options {
     time_limit: f64,
     repeat: usize,
     highs: bool,
+    wasm: bool,
     out: Option<PathBuf>,
 }
 
@@ -74,6 +86,21 @@ struct Ours {
     hp_cost: f64,
     seconds: f64,
     pieces: usize,
+}
+
+/// The browser side: per instance (seconds, objective), or why it was not measured.
+enum Wasm {
+    Measured(Vec<Option<(f64, f64)>>),
+    Skipped(String),
+}
+
+impl Wasm {
+    fn get(&self, i: usize) -> Option<(f64, f64)> {
+        match self {
+            Wasm::Measured(v) => v.get(i).copied().flatten(),
+            Wasm::Skipped(_) => None,
+        }
+    }
 }
 
 #[derive(Default, Clone)]
@@ -99,6 +126,10 @@ pub fn run_cli(args: &[String]) -> Result<()> {
 }
 
 fn run_milp(args: &[String]) -> Result<()> {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return Ok(());
+    }
     if crate::cmd::rerun_optimised(&["bench", "milp"], args)? {
         return Ok(());
     }
@@ -147,7 +178,43 @@ fn run_milp(args: &[String]) -> Result<()> {
     } else {
         vec![Highs::default(); files.len()]
     };
-    let table = report(&instances, &ours, &highs, opts.rel_gap);
+    let wasm = if !opts.wasm {
+        Wasm::Skipped("skipped (--no-wasm)".into())
+    } else if opts.fixtures.is_some() {
+        Wasm::Skipped("only for scenario weeks, not --fixtures".into())
+    } else {
+        match run_wasm(&opts, &instances) {
+            Ok(w) => w,
+            Err(e) => {
+                eprintln!("wasm: the headless-Chromium run failed: {e:#}");
+                Wasm::Skipped("the headless-Chromium run failed (error above)".into())
+            }
+        }
+    };
+    let wasm_mismatches: Vec<String> = instances
+        .iter()
+        .zip(&ours)
+        .enumerate()
+        .filter_map(|(i, (inst, o))| match (&wasm, wasm.get(i)) {
+            (Wasm::Skipped(_), _) => None,
+            (_, None) => Some(format!("{}: no wasm result", inst.name)),
+            (_, Some((_, wo))) if !same_objective(o.objective, wo) => Some(format!(
+                "{}: wasm {wo:.9} vs native {:.9}",
+                inst.name, o.objective
+            )),
+            _ => None,
+        })
+        .collect();
+    let mut table = report(&instances, &ours, &highs, &wasm, opts.rel_gap);
+    if !wasm_mismatches.is_empty() {
+        let _ = writeln!(
+            table,
+            "\nWASM MISMATCH (objective differs from native by more than {WASM_REL_TOL:e} relative):"
+        );
+        for m in &wasm_mismatches {
+            let _ = writeln!(table, "- {m}");
+        }
+    }
     println!("{table}");
     if let Some(out) = &opts.out {
         std::fs::write(out, &table)?;
@@ -163,7 +230,48 @@ fn run_milp(args: &[String]) -> Result<()> {
     if mismatches > 0 {
         bail!("{mismatches} week(s) where our objective and HiGHS's disagree");
     }
+    if !wasm_mismatches.is_empty() {
+        bail!(
+            "{} week(s) where the wasm objective differs from the native one",
+            wasm_mismatches.len()
+        );
+    }
     Ok(())
+}
+
+/// The browser's objective equals the native one (same code, same inputs; only float
+/// differences between the two builds are allowed).
+fn same_objective(native: f64, wasm: f64) -> bool {
+    (native - wasm).abs() <= WASM_REL_TOL * native.abs().max(1.0)
+}
+
+/// Solves the same weeks in headless Chromium (the selection reaches the test at compile time)
+/// and joins its `BENCH <instance> <seconds> <objective>` lines with `instances` by name.
+fn run_wasm(o: &Options, instances: &[Instance]) -> Result<Wasm> {
+    let join = |v: &[u32]| v.iter().map(u32::to_string).collect::<Vec<_>>().join(",");
+    let clusters: Vec<u32> = o.clusters.iter().map(|c| c.kwh_per_m2a()).collect();
+    let spec = format!(
+        "clusters={} weeks={} building={} end={} repeat={}",
+        join(&clusters),
+        join(&o.weeks),
+        o.building,
+        u8::from(o.end_condition),
+        o.repeat.max(1)
+    );
+    let lines = crate::wasm_bench::run_ignored(
+        "wasm_bench_milp",
+        "bench_milp_weeks",
+        &[("PSC_BENCH_MILP", spec)],
+    )?;
+    Ok(Wasm::Measured(
+        instances
+            .iter()
+            .map(|inst| match lines.get(&inst.name) {
+                Some(&[seconds, objective, ..]) => Some((seconds, objective)),
+                _ => None,
+            })
+            .collect(),
+    ))
 }
 
 fn agree(ours: f64, highs: f64, gap: f64) -> bool {
@@ -181,6 +289,7 @@ fn parse(args: &[String]) -> Result<Options> {
         time_limit: 600.0,
         repeat: 5,
         highs: true,
+        wasm: true,
         out: None,
     };
     let mut it = args.iter().peekable();
@@ -213,6 +322,7 @@ fn parse(args: &[String]) -> Result<Options> {
             "--time-limit" => o.time_limit = value(a)?.parse()?,
             "--repeat" => o.repeat = value(a)?.parse()?,
             "--no-highs" => o.highs = false,
+            "--no-wasm" => o.wasm = false,
             "--out" => o.out = Some(PathBuf::from(value(a)?)),
             other => bail!("unexpected argument `{other}`\n{USAGE}"),
         }
@@ -381,16 +491,26 @@ fn run_highs(dir: &Path, files: &[PathBuf], gap: f64, limit: f64) -> Result<Vec<
         .collect())
 }
 
-fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> String {
+fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], wasm: &Wasm, gap: f64) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "| week | ours (€) | ours status, gap | HiGHS (€) | rel. diff | agree | ours (ms) | HiGHS (s) | ratio ours/HiGHS | HiGHS nodes | HiGHS status | heat pump (€) | pieces |"
+        "| week | ours (€) | ours status, gap | HiGHS (€) | rel. diff | agree | ours (ms) | wasm (ms) | wasm obj = ours | HiGHS (s) | ratio ours/HiGHS | HiGHS nodes | HiGHS status | heat pump (€) | pieces |"
     );
-    let _ = writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        t,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     let mut ratios = Vec::new();
     let mut ours_ms = Vec::new();
-    for ((inst, o), h) in instances.iter().zip(ours).zip(highs) {
+    let mut wasm_ms = Vec::new();
+    let mut wasm_vs_native = Vec::new();
+    for (i, ((inst, o), h)) in instances.iter().zip(ours).zip(highs).enumerate() {
+        let w = wasm.get(i);
+        if let Some((ws, _)) = w {
+            wasm_ms.push((ws * 1e3, inst.name.as_str()));
+            wasm_vs_native.push(ws / o.seconds.max(1e-9));
+        }
         let diff = h.objective.map(|ho| (o.objective - ho) / ho.abs().max(1.0));
         let ratio = h.seconds.map(|hs| o.seconds / hs);
         if let Some(r) = ratio {
@@ -399,7 +519,7 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> S
         ours_ms.push(o.seconds * 1e3);
         let _ = writeln!(
             t,
-            "| {} | {:.6} | {} {:.0e} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {:.6} | {} |",
+            "| {} | {:.6} | {} {:.0e} | {} | {} | {} | {:.1} | {} | {} | {} | {} | {} | {} | {:.6} | {} |",
             inst.name,
             o.objective,
             o.status.name(),
@@ -412,6 +532,12 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> S
                 None => "-",
             },
             o.seconds * 1e3,
+            w.map_or("-".into(), |(ws, _)| format!("{:.1}", ws * 1e3)),
+            match (wasm, w) {
+                (Wasm::Skipped(_), _) => "-",
+                (_, Some((_, wo))) if same_objective(o.objective, wo) => "yes",
+                _ => "NO",
+            },
             h.seconds.map_or("-".into(), |s| format!("{s:.2}")),
             ratio.map_or("-".into(), |r| format!("{r:.4}")),
             h.nodes.map_or("-".into(), |n| n.to_string()),
@@ -436,5 +562,31 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], gap: f64) -> S
             .fold(None, |a: Option<f64>, r| Some(a.map_or(r, |a| a.max(r))))
             .map_or("-".into(), |m| format!("{m:.4}")),
     );
+    match wasm {
+        Wasm::Skipped(why) => {
+            let _ = writeln!(t, "wasm (headless Chromium): not measured: {why}");
+        }
+        Wasm::Measured(_) if wasm_ms.is_empty() => {
+            let _ = writeln!(t, "wasm (headless Chromium): no week reported a time");
+        }
+        Wasm::Measured(_) => {
+            wasm_ms.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let (med, _) = wasm_ms[wasm_ms.len() / 2];
+            let (worst, worst_name) = wasm_ms[wasm_ms.len() - 1];
+            let _ = writeln!(
+                t,
+                "wasm (headless Chromium, release): {} weeks; median {med:.1} ms per week \
+                 (target ≤ {WASM_TARGET_MS:.0} ms: {}); worst {worst:.1} ms ({worst_name}); \
+                 median wasm/native {}",
+                wasm_ms.len(),
+                if med <= WASM_TARGET_MS {
+                    "met"
+                } else {
+                    "NOT met"
+                },
+                median(&mut wasm_vs_native).map_or("-".into(), |m| format!("{m:.2}")),
+            );
+        }
+    }
     t
 }

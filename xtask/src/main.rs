@@ -10,6 +10,7 @@ mod data;
 mod serve;
 mod test;
 mod tools;
+mod wasm_bench;
 mod web;
 
 use anyhow::{Result, bail};
@@ -21,7 +22,7 @@ const HELP: &str = "usage: cargo xtask <command>
   install                         only install the missing tools (wasm target, chromium, npm tools, wasm-bindgen, trunk)
   build                           only the trunk release build (prints the wasm sizes)
   data [--shared DIR]             regenerate core/assets from DIR/data (default ../shared)
-  bench milp [...]                our week solver vs HiGHS (highspy in a venv), native; `bench milp --help`
+  bench milp [...]                our week solver vs HiGHS (highspy in a venv), native and in headless Chromium; `bench milp --help`
   bench learn [...]               MLP training natively, in headless Chromium and with PyTorch; control time
   bench app [--figure1] [--no-build]  first paint, interactive, wasm sizes; Figure 1 at full scale in the worker pool";
 

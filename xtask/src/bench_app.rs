@@ -1,5 +1,6 @@
 //! `cargo xtask bench app`: the release build's weight (raw and gzip), its first paint and time to
-//! interactive on loopback, and optionally the Figure 1 preset at full scale in headless Chromium.
+//! interactive on loopback, and optionally an experiment preset (Figure 1 at full scale with
+//! `--figure1`) on the app's worker pool in headless Chromium.
 
 use anyhow::{Result, bail};
 
@@ -8,12 +9,21 @@ use crate::serve::StaticServer;
 use crate::{tools, web};
 
 pub fn run_cli(args: &[String]) -> Result<()> {
-    let (mut build, mut figure1) = (true, false);
-    for arg in args {
+    const USAGE: &str = "bench app [--figure1 | --preset NAME] [--no-build]";
+    let (mut build, mut preset) = (true, None::<String>);
+    let mut args = args.iter();
+    while let Some(arg) = args.next() {
         match arg.as_str() {
             "--no-build" => build = false,
-            "--figure1" => figure1 = true,
-            other => bail!("unexpected argument `{other}` (bench app [--figure1] [--no-build])"),
+            "--figure1" => preset = Some("figure1".into()),
+            "--preset" => match args.next() {
+                Some(name) if psc_core::experiment::preset(name).is_some() => {
+                    preset = Some(name.clone())
+                }
+                Some(name) => bail!("unknown preset `{name}` ({USAGE})"),
+                None => bail!("--preset needs a name ({USAGE})"),
+            },
+            other => bail!("unexpected argument `{other}` ({USAGE})"),
         }
     }
     tools::ensure_all()?;
@@ -28,8 +38,8 @@ pub fn run_cli(args: &[String]) -> Result<()> {
         .arg(&url)
         .env("CHROMIUM", tools::CHROMIUM)
         .env("PATH", path_with_node_bin());
-    if figure1 {
-        node.arg("--figure1");
+    if let Some(name) = preset {
+        node.arg(format!("--preset={name}"));
     }
     run(&mut node)
 }

@@ -43,7 +43,7 @@ pub const PRESETS: [(&str, &str); 13] = [
     ("figure3-small", "Figure 3 in small: 3 variants × 2 weeks"),
     (
         "figure4",
-        "Figure 4: training and validation loss per epoch for three weeks",
+        "Figure 4: training and validation loss per epoch for three weeks of a 25 kWh building",
     ),
     (
         "figure4-small",
@@ -216,6 +216,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             ..base
         },
         "figure4" => ExperimentConfig {
+            clusters: vec![Cluster::C25],
             evaluation_buildings: vec![1],
             test_weeks: vec![2, 8, 44],
             runs: 1,
@@ -223,6 +224,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             ..base
         },
         "figure4-small" => ExperimentConfig {
+            clusters: vec![Cluster::C25],
             evaluation_buildings: vec![1],
             test_weeks: vec![2, 8, 44],
             training_weeks: 5,

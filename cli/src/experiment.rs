@@ -1,5 +1,5 @@
-//! `psclab experiment`: runs an experiment preset or config natively and writes `records.csv` and
-//! JSON summaries into a directory.
+//! `psclab experiment`: runs an experiment preset or config natively and writes `records.csv`,
+//! `table2.csv` (mean weekly cost per week and method) and JSON summaries into a directory.
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -19,7 +19,7 @@ pub struct ExperimentArgs {
     /// An experiment configuration in JSON (fields not given take the paper's defaults).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Output directory for records.csv, summary.json, config.json.
+    /// Output directory for records.csv, table2.csv, summary.json, loss_curves.json, config.json.
     #[arg(long, required_unless_present_any = ["list", "print_config"])]
     pub out: Option<PathBuf>,
     /// List the presets and exit.
@@ -95,14 +95,9 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     };
     experiment.run(&mut progress)?;
 
-    let records_path = out.join("records.csv");
-    let mut writer = csv::Writer::from_path(&records_path)
-        .with_context(|| format!("writing {}", records_path.display()))?;
-    for r in experiment.records() {
-        writer.serialize(r)?;
-    }
-    writer.flush()?;
+    write_csv(&out.join("records.csv"), experiment.records())?;
     let summary = experiment.summary();
+    write_csv(&out.join("table2.csv"), &summary.table2)?;
     write_json(&out.join("summary.json"), &summary)?;
     write_json(&out.join("config.json"), &config)?;
     write_json(&out.join("loss_curves.json"), &summary.loss_curves)?;
@@ -142,6 +137,17 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     for note in experiment.notes() {
         writeln!(stdout, "note: {note}")?;
     }
+    Ok(())
+}
+
+/// One row per item, with a header from the field names.
+fn write_csv<T: serde::Serialize>(path: &std::path::Path, rows: &[T]) -> Result<()> {
+    let mut writer =
+        csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    for row in rows {
+        writer.serialize(row)?;
+    }
+    writer.flush()?;
     Ok(())
 }
 

@@ -126,3 +126,98 @@ fn sweep_writes_one_row_per_building_week_and_method() {
     let summary = String::from_utf8(out.stderr).unwrap();
     assert!(summary.contains("mean cost"));
 }
+
+/// A tiny experiment from a config file: every output file, one record per (building, week, method),
+/// Table 2 rows per method, and a bad config refused with the field named.
+#[test]
+fn experiment_writes_records_table2_and_summaries() {
+    let dir = std::env::temp_dir().join(format!("psclab-exp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("tiny.json");
+    std::fs::write(
+        &config,
+        r#"{"name": "tiny", "clusters": ["25"], "evaluation_buildings": [1, 2], "test_weeks": [3],
+            "training_weeks": 2, "runs": 1, "methods": ["conventional", "psc", "psc-ann"],
+            "mlp": {"hidden_layers": 1, "neurons": 8, "epochs": 2}}"#,
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let out = psclab(&[
+        "experiment",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("tiny: 2 tasks, 6 records"), "{stdout}");
+
+    let records = std::fs::read_to_string(out_dir.join("records.csv")).unwrap();
+    let mut lines = records.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for column in [
+        "cluster",
+        "building",
+        "week",
+        "run",
+        "method",
+        "cost_eur",
+        "comfort_kh",
+        "starts",
+    ] {
+        assert!(
+            header.contains(&column),
+            "records.csv lacks {column}: {header:?}"
+        );
+    }
+    let method = header.iter().position(|c| *c == "method").unwrap();
+    let mut methods: Vec<String> = lines
+        .map(|l| l.split(',').nth(method).unwrap().to_string())
+        .collect();
+    methods.sort();
+    assert_eq!(
+        methods,
+        [
+            "conventional",
+            "conventional",
+            "psc",
+            "psc",
+            "psc-ann",
+            "psc-ann"
+        ]
+    );
+
+    let table2 = std::fs::read_to_string(out_dir.join("table2.csv")).unwrap();
+    assert!(
+        table2.starts_with("cluster,week,method,variant,weeks,mean_cost_eur"),
+        "{table2}"
+    );
+    assert_eq!(table2.lines().count(), 1 + 3, "{table2}");
+    assert!(
+        table2.lines().skip(1).all(|l| l.starts_with("25,3,")),
+        "{table2}"
+    );
+    for file in ["summary.json", "config.json", "loss_curves.json"] {
+        let text = std::fs::read_to_string(out_dir.join(file)).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap();
+    }
+
+    std::fs::write(&config, r#"{"test_weeks": [13]}"#).unwrap();
+    let bad = psclab(&[
+        "experiment",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(!bad.status.success());
+    let message = String::from_utf8(bad.stderr).unwrap();
+    assert!(message.contains("test_weeks"), "{message}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,11 +4,18 @@
 // plots appear (plot pixels in each method's colour); follows the navigation to every page (keyboard
 // too), imports a good and a bad week CSV and price exports on the Data page (a week of them priced
 // by the week explorer's tariff, a too short one refused), edits the building (both kept across a
-// reload, then reset).
-// Saves a screenshot of each page. Exits non-zero on any failure or page error.
+// reload, then reset). Runs axe-core on every page (and the week explorer at a tablet size), and
+// works the navigation and the Run/Start/Cancel buttons with the keyboard.
+// Saves a screenshot of each page and axe's results. Exits non-zero on any failure or page error.
 import { chromium } from 'playwright-core';
-import { mkdirSync, readFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import { join } from 'node:path';
+
+/** axe-core from node_modules (package.json pins its version). */
+const AXE_PATH = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
+/** The WCAG 2.0–2.2 level A and AA rules; best practices run too but only inform. */
+const WCAG_TAGS = ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa', 'wcag22aa'];
 
 const url = process.argv[2];
 const artifacts = process.argv[3] ?? 'tests/artifacts';
@@ -107,6 +114,51 @@ const readCanvases = (colors, ids = CHARTS) =>
     { ids, colors },
   );
 
+/**
+ * Runs axe-core on the page as it is; fails on a serious or critical violation of a WCAG 2 A/AA rule
+ * (printing rule, impact, targets and help), lists the rest; writes the full results to
+ * ARTIFACT_DIR/axe-NAME.json.
+ */
+const axeCheck = async (name) => {
+  if (!(await page.evaluate(() => typeof window.axe === 'object'))) await page.addScriptTag({ path: AXE_PATH });
+  const results = await page.evaluate(
+    (tags) => window.axe.run(document, { runOnly: { type: 'tag', values: [...tags, 'best-practice'] } }),
+    WCAG_TAGS,
+  );
+  writeFileSync(join(artifacts, `axe-${name}.json`), JSON.stringify(results, null, 2));
+  const wcag = (v) => v.tags.some((t) => WCAG_TAGS.includes(t));
+  const blocking = results.violations.filter((v) => wcag(v) && (v.impact === 'serious' || v.impact === 'critical'));
+  for (const v of results.violations) {
+    const level = blocking.includes(v) ? 'FAIL' : 'note';
+    for (const n of v.nodes) console.log(`  axe ${level} ${name}: ${v.id} (${v.impact}) at ${n.target.join(' ')}: ${v.help} <${v.helpUrl}>`);
+  }
+  check(
+    blocking.length === 0,
+    `axe, ${name}: no serious or critical WCAG 2 A/AA violation (${blocking.map((v) => v.id).join(', ') || 'none'}; ${results.violations.length - blocking.length} other, ${results.passes.length} rules passed)`,
+  );
+};
+
+/** The page fits the window's width (no sideways scrolling of the whole page). */
+const fitsWidth = async (label) => {
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+  check(overflow <= 0, `${label}: no horizontal scrolling at ${page.viewportSize().width} px (${Math.max(overflow, 0)} px too wide)`);
+};
+
+/** Presses Tab until `selector` has the focus (at most `max` times); the ids passed on the way. */
+const tabTo = async (selector, max = 80) => {
+  const passed = [];
+  for (let i = 0; i < max; i++) {
+    await page.keyboard.press('Tab');
+    const here = await page.evaluate((sel) => {
+      const a = document.activeElement;
+      return { id: a?.id ?? '', hit: !!a && a.matches(sel) };
+    }, selector);
+    passed.push(here.id);
+    if (here.hit) return passed;
+  }
+  throw new Error(`${selector} not reached with ${max} presses of Tab (passed ${passed.join(' ')})`);
+};
+
 const checkWeek = async (label) => {
   const rows = await readTable();
   check(rows.length >= 2, `${label}: results table has a row per method (${rows.map((r) => r.method)})`);
@@ -154,6 +206,7 @@ try {
     `settings are in the URL (${new URL(page.url()).hash})`,
   );
   await page.screenshot({ path: join(artifacts, 'week.png'), fullPage: true });
+  await axeCheck('week');
 
   // A link with settings reproduces them.
   const link = new URL(url);
@@ -192,6 +245,7 @@ try {
   check(/PF/.test(aboutText) && /SF/.test(aboutText) && /COP/.test(aboutText), 'About shows the equations');
   check((await page.title()).startsWith('About'), `the document title names the page (${await page.title()})`);
   await page.screenshot({ path: join(artifacts, 'about.png'), fullPage: true });
+  await axeCheck('about');
   await page.goBack();
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   check(true, 'the back button returns to the week explorer');
@@ -205,6 +259,26 @@ try {
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   const kept = await page.$eval('#tariff', (s) => s.value);
   check(kept === 'surcharges', `the week link keeps the week settings (tariff ${kept})`);
+
+  // Keyboard only, from the top of a freshly loaded page: Tab through the skip link and the
+  // navigation to the form, choose the next week with the arrow key, Tab to "Run week", press Enter.
+  await page.reload();
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  const walk = await tabTo('#week');
+  const navIds = ['nav-week', 'nav-train', 'nav-experiments', 'nav-data', 'nav-about'];
+  check(walk[0] === 'skip-link' && navIds.every((id, k) => walk.indexOf(id) === k + 1), `Tab reaches the skip link, then every page link in order (${walk.join(' → ')})`);
+  const weekBefore = await page.$eval('#week', (s) => s.value);
+  await page.keyboard.press('ArrowDown');
+  const weekAfter = await page.$eval('#week', (s) => s.value);
+  check(weekAfter !== weekBefore, `the arrow key picks another week (${weekBefore} → ${weekAfter})`);
+  await tabTo('#run');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(
+    (w) => new RegExp(`, week ${w}\\b`).test(document.querySelector('#results caption')?.textContent ?? ''),
+    weekAfter,
+    { timeout: 60_000 },
+  );
+  check(true, `Enter on "Run week" runs week ${weekAfter}`);
 
   // Data page: the embedded year.
   await page.click('#nav-data');
@@ -239,6 +313,7 @@ try {
   check(ctx.includes(lines[5]) && ctx.trimEnd().endsWith('^'), 'the error shows the offending line with a caret');
   check((await page.$$('#run-imported')).length === 0 && (await page.$$('#results')).length === 0, 'nothing of the bad file is loaded or run');
   await page.screenshot({ path: join(artifacts, 'data-import-error.png'), fullPage: true });
+  await axeCheck('data-import-error');
 
   // A SMARD price export.
   const smard = readFileSync(new URL('../core/tests/data/import/smard_de.csv', import.meta.url));
@@ -262,7 +337,10 @@ try {
   const note = await page.$eval('#imported-prices-note', (e) => e.textContent);
   check(/Prices imported from entsoe-week\.csv are in use/.test(note), `the week explorer says the imported prices are in use (${note})`);
   const withImported = await checkWeek('imported prices');
+  const yearSelect = await page.$eval('#prices', (s) => ({ disabled: s.disabled, title: s.title, described: document.getElementById(s.getAttribute('aria-describedby') ?? '')?.textContent ?? '' }));
+  check(yearSelect.disabled && /imported/i.test(yearSelect.title) && /entsoe-week\.csv/.test(yearSelect.described), `the price year is disabled while imported prices are in use (title “${yearSelect.title}”; described by “${yearSelect.described}”)`);
   await page.screenshot({ path: join(artifacts, 'week-imported-prices.png'), fullPage: true });
+  await axeCheck('week-imported-prices');
   await page.reload();
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   check(await page.evaluate(importedCaption), 'the imported prices survive a reload');
@@ -271,6 +349,7 @@ try {
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   const embedded = await readTable();
   check((await page.$$('#imported-prices-note')).length === 0 && cost(embedded, 'psc') !== cost(withImported, 'psc'), `back to the embedded prices: other costs (${cost(withImported, 'psc')} → ${cost(embedded, 'psc')} €)`);
+  check(await page.$eval('#prices', (s) => !s.disabled && !s.title), 'with the embedded prices the price year can be chosen again');
   await page.click('#nav-data');
   await page.waitForSelector('#params-form');
 
@@ -348,6 +427,7 @@ try {
   await page.waitForSelector('#results tbody tr[data-method="psc-ml"]', { timeout: 60_000 });
   check(true, 'the loaded model controls a week');
   await page.screenshot({ path: join(artifacts, 'train.png'), fullPage: true });
+  await axeCheck('train');
 
   // Experiments: a small custom run to the end on the worker pool, downloads, then cancel another.
   await page.click('#nav-experiments');
@@ -384,14 +464,25 @@ try {
   const [lossFig] = await readCanvases([], ['exp-loss']);
   check(lossFig.ink > 0.02, `Figure 4 (loss per epoch) is drawn (${(100 * lossFig.ink).toFixed(1)} % ink)`);
   await page.screenshot({ path: join(artifacts, 'experiments.png'), fullPage: true });
+  await axeCheck('experiments');
+  // On a tablet the wide tables scroll inside their own region, not the page.
+  await page.setViewportSize({ width: 820, height: 1180 });
+  await fitsWidth('experiments on a tablet');
+  await page.setViewportSize({ width: 1100, height: 1400 });
   await page.reload();
   await page.waitForSelector('#exp-results tbody tr', { timeout: 30_000 });
   check(true, 'the last results survive a reload');
-  // The full Figure 1 preset takes minutes: cancel it once it runs.
+  // The full Figure 1 preset takes minutes: started and cancelled with the keyboard once it runs
+  // (Tab from the top of the reloaded page, past the navigation, to the preset, Start and Cancel).
+  const expWalk = await tabTo('#exp-preset');
+  check(navIds.every((id) => expWalk.includes(id)), `Tab passes the navigation on the way to the form (${expWalk.join(' → ')})`);
   await page.selectOption('#exp-preset', 'figure1');
-  await page.click('#exp-start');
+  await tabTo('#exp-start');
+  await page.keyboard.press('Enter');
   await page.waitForFunction(() => /tasks done/.test(document.querySelector('#exp-status')?.textContent ?? ''), null, { timeout: 60_000 });
-  await page.click('#exp-cancel');
+  check(true, 'Enter on "Run experiment" starts it');
+  await tabTo('#exp-cancel');
+  await page.keyboard.press('Enter');
   const cancelled = await page.$eval('#exp-status', (e) => e.textContent);
   check(page.url().includes('page=experiments&preset=figure1'), `the experiment's settings are in the URL (${new URL(page.url()).hash})`);
   check(cancelled === 'Cancelled.' && (await page.$eval('#exp-start', (b) => !b.disabled)), `an experiment can be cancelled (${cancelled})`);
@@ -424,6 +515,8 @@ try {
   );
   check(true, 'an edited link on the week explorer runs the week it names');
   await page.screenshot({ path: join(artifacts, 'week-tablet.png'), fullPage: true });
+  await axeCheck('week-tablet');
+  await fitsWidth('week explorer on a tablet');
 } catch (e) {
   problems.push(`exception: ${e.message}`);
   console.log(`FAIL ${e.stack}`);

@@ -9,14 +9,15 @@ use plotters_canvas::CanvasBackend;
 
 use crate::data::{WeekRun, method_label};
 
-/// Line colours of the methods, in the order of `Method::ALL` (colour-blind-safe Okabe–Ito set).
+/// Line colours of the methods, in the order of `Method::ALL` (colour-blind-safe Okabe–Ito set; its
+/// orange and sky blue darkened so every line has at least 3:1 contrast on white, WCAG 1.4.11).
 pub const METHOD_COLORS: [RGBColor; 6] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
+    RGBColor(184, 120, 0),
+    RGBColor(43, 140, 196),
 ];
 const INPUT_COLOR: RGBColor = RGBColor(60, 60, 60);
 const BAND_COLOR: RGBColor = RGBColor(0, 128, 0);
@@ -194,6 +195,45 @@ pub fn label_decimals(span: f64) -> usize {
     }
 }
 
+/// A text version of a panel for screen readers (a canvas is only pixels): its title, the number of
+/// points, and the range and mean of each line, with the band if any.
+pub fn describe(panel: &Panel) -> String {
+    let (y0, y1) = panel.y_bounds();
+    let d = label_decimals(y1 - y0);
+    let unit = panel.unit;
+    let points = panel
+        .series
+        .iter()
+        .map(|s| s.values.len())
+        .max()
+        .unwrap_or(0);
+    let mut out = format!(
+        "{}: {points} points along the {}.",
+        panel.title, panel.x_label
+    );
+    for s in &panel.series {
+        let finite: Vec<f64> = s.values.iter().copied().filter(|v| v.is_finite()).collect();
+        if finite.is_empty() {
+            out.push_str(&format!(" {}: no values.", s.name));
+            continue;
+        }
+        let (lo, hi) = finite
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        let mean = finite.iter().sum::<f64>() / finite.len() as f64;
+        out.push_str(&format!(
+            " {}: from {lo:.d$} to {hi:.d$} {unit}, mean {mean:.d$} {unit}.",
+            s.name
+        ));
+    }
+    if let Some((lo, hi)) = panel.band {
+        out.push_str(&format!(" Shaded band from {lo:.d$} to {hi:.d$} {unit}."));
+    }
+    out
+}
+
 /// Draws `panel` onto the canvas, replacing what was there.
 pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", panel.id);
@@ -223,7 +263,14 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
         .x_desc(panel.x_label)
         .y_desc(panel.unit)
         .x_labels(8)
-        .x_label_formatter(&|d| format!("{d:.0}"))
+        // Whole numbers only: two epochs would otherwise read 0, 0, 1, 2, 2.
+        .x_label_formatter(&|d| {
+            if (d - d.round()).abs() < 1e-9 {
+                format!("{d:.0}")
+            } else {
+                String::new()
+            }
+        })
         .y_labels(6)
         .y_label_formatter(&|v| format!("{v:.decimals$}"))
         .light_line_style(RGBColor(235, 235, 235))
@@ -277,11 +324,16 @@ pub fn PanelCanvas(panel: Signal<Option<Panel>>, id: &'static str, label: String
         };
         set_error.set(draw(canvas, &p).err());
     });
+    let desc_id = format!("{id}-desc");
     view! {
         <figure class="panel">
-            <canvas id=id node_ref=canvas_ref width="960" height="220" role="img" aria-label=label.clone()>
+            <canvas id=id node_ref=canvas_ref width="960" height="220" role="img" aria-label=label.clone()
+                aria-describedby=desc_id.clone()>
                 {label.clone()}
             </canvas>
+            <figcaption id=desc_id class="sr-only">
+                {move || panel.get().map(|p| describe(&p)).unwrap_or_else(|| "No data yet.".to_string())}
+            </figcaption>
             <button type="button" class="png" id=format!("{id}-png")
                 aria-label=format!("Download {label} as PNG")
                 on:click=move |_| set_error.set(crate::workers::download_canvas(id, &format!("{id}.png")).err())>
@@ -365,6 +417,59 @@ mod tests {
         assert_eq!(p[3].series.len(), run.trajectories.len());
         let (lo, hi) = p[2].y_bounds();
         assert!(lo < run.params.t_min_c && hi > run.params.t_max_c);
+    }
+
+    #[test]
+    fn descriptions_give_each_line_its_range() {
+        let run = run_week(&Settings::default(), None).unwrap();
+        let p = panels(&run);
+        let storage = describe(&p[2]);
+        assert!(storage.starts_with("Storage temperature"), "{storage}");
+        assert!(
+            storage.contains("336 points along the day of the week"),
+            "{storage}"
+        );
+        for t in &run.trajectories {
+            assert!(storage.contains(&method_label(&t.method)), "{storage}");
+        }
+        assert!(storage.contains("Shaded band from"), "{storage}");
+        let price = describe(&p[0]);
+        let lo = run.week.price_ct_kwh[..run.week.slots()]
+            .iter()
+            .fold(f64::INFINITY, |a, &b| a.min(b));
+        let d = label_decimals(p[0].y_bounds().1 - p[0].y_bounds().0);
+        assert!(price.contains(&format!("from {lo:.d$} to")), "{price}");
+        let empty = Panel {
+            series: vec![Series {
+                name: "x".into(),
+                color: INPUT_COLOR,
+                values: vec![f64::NAN],
+                steps: false,
+            }],
+            ..p[0].clone()
+        };
+        assert!(describe(&empty).ends_with("x: no values."));
+    }
+
+    #[test]
+    fn method_lines_contrast_with_white() {
+        // WCAG relative luminance; graphics need 3:1 (1.4.11).
+        let lin = |c: u8| {
+            let v = f64::from(c) / 255.0;
+            if v <= 0.03928 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        for c in METHOD_COLORS {
+            let l = 0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2);
+            assert!(
+                1.05 / (l + 0.05) >= 3.0,
+                "{} has too little contrast",
+                css_color(c)
+            );
+        }
     }
 
     #[test]

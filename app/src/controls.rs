@@ -16,7 +16,14 @@ pub fn Controls(
     on_run: Callback<()>,
     /// A run is in progress: the button waits.
     busy: Signal<bool>,
+    /// The file of the imported prices in use, if any: the price year then has no effect, so its
+    /// select is disabled and says why.
+    #[prop(optional)]
+    imported_prices: Option<Signal<Option<String>>>,
 ) -> impl IntoView {
+    let imported = move || imported_prices.and_then(|p| p.get());
+    let year_note =
+        move || imported().map(|f| format!("Not used: the prices imported from {f} are in use."));
     let cluster_options = Cluster::ALL
         .into_iter()
         .map(|c| {
@@ -113,12 +120,17 @@ pub fn Controls(
             }>{tariff_options}</select></span>
             <span class="field">
             <label for="prices">"Price year"</label>
-            <select id="prices" name="prices" on:change=move |ev| {
+            <select id="prices" name="prices" prop:disabled=move || imported().is_some()
+                title=year_note aria-describedby=move || imported().map(|_| "prices-hint")
+                on:change=move |ev| {
                 let v = event_target_value(&ev);
                 if let Some(y) = PRICE_YEARS.into_iter().find(|y| y.year().to_string() == v) {
                     settings.update(|s| s.price_year = y);
                 }
-            }>{year_options}</select></span>
+            }>{year_options}</select>
+            <Show when=move || imported().is_some()>
+                <span id="prices-hint" class="hint">{year_note}</span>
+            </Show></span>
             <span class="field">
             <label for="weather">"Weather"</label>
             <select id="weather" name="weather" on:change=move |ev| {

@@ -333,7 +333,8 @@ fn ImportData() -> impl IntoView {
         Some(Imported::Failed { error, text }) => view! {
             <div id="import-error" role="alert">
                 <p class="import-error">{error.to_string()}</p>
-                <pre class="import-context" aria-label="Where the problem is">{error_context(&text, error.line, error.column)}</pre>
+                // A named region that takes the focus, so a keyboard can scroll a long line.
+                <pre class="import-context" role="region" aria-label="Where the problem is" tabindex="0">{error_context(&text, error.line, error.column)}</pre>
                 <p>"Nothing of this file was loaded."</p>
             </div>
         }

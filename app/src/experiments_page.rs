@@ -191,6 +191,21 @@ pub fn bars(summary: &Summary) -> Vec<(String, f64, RGBColor)> {
         .collect()
 }
 
+/// The bar chart in words, for screen readers: every bar's name and value.
+pub fn describe_bars(bars: &[(String, f64, RGBColor)]) -> String {
+    if bars.is_empty() {
+        return "No method to compare with conventional control.".into();
+    }
+    let items: Vec<String> = bars
+        .iter()
+        .map(|(name, v, _)| format!("{name} {v:+.1} %"))
+        .collect();
+    format!(
+        "Cost improvement over conventional control: {}.",
+        items.join("; ")
+    )
+}
+
 /// Figure 4: the validation loss per epoch of every trained network (at most 6 curves).
 pub fn loss_figure(summary: &Summary) -> Option<Panel> {
     let series: Vec<Series> = summary
@@ -616,13 +631,17 @@ pub fn ExperimentsPage() -> impl IntoView {
                 })
                 .collect_view();
             view! {
+                // Wide tables scroll sideways in a region that takes the focus (keyboard scrolling).
+                <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-table2-caption">
                 <table class="results" id="exp-table2">
-                    <caption>"Mean weekly cost per test week and method (€), as in the paper's Table 2"</caption>
+                    <caption id="exp-table2-caption">"Mean weekly cost per test week and method (€), as in the paper's Table 2"</caption>
                     <thead><tr><th scope="col">"Week"</th>{head}</tr></thead>
                     <tbody>{body}</tbody>
                 </table>
+                </div>
+                <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
                 <table class="results" id="exp-results">
-                    <caption>{format!("{}: mean weekly results ({} records, {} with {} worker(s))", o.config.name, o.records.len(), format_seconds(o.seconds), o.workers)}</caption>
+                    <caption id="exp-results-caption">{format!("{}: mean weekly results ({} records, {} with {} worker(s))", o.config.name, o.records.len(), format_seconds(o.seconds), o.workers)}</caption>
                     <thead><tr>
                         <th scope="col">"Cluster"</th><th scope="col">"Method"</th><th scope="col">"Weeks"</th>
                         <th scope="col">"Mean cost (€)"</th><th scope="col">"Comfort (K·h)"</th><th scope="col">"Starts"</th>
@@ -631,6 +650,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                     </tr></thead>
                     <tbody>{rows}</tbody>
                 </table>
+                </div>
                 <p>
                     <button id="exp-csv" class="btn" type="button" on:click=move |_| {
                         if let Err(e) = workers::download_text("records.csv", "text/csv", &records_csv(&for_csv)) { status.set(e) }
@@ -680,8 +700,13 @@ pub fn ExperimentsPage() -> impl IntoView {
         <Show when=move || outcome.get().is_some()>
             <figure class="panel">
                 <canvas id="exp-chart" node_ref=canvas width="960" height="320" role="img"
-                    aria-label="Bar chart of the cost improvement of each method over conventional control"></canvas>
+                    aria-label="Bar chart of the cost improvement of each method over conventional control"
+                    aria-describedby="exp-chart-desc"></canvas>
+                <figcaption id="exp-chart-desc" class="sr-only">
+                    {move || outcome.get().map(|o| describe_bars(&bars(&o.summary)))}
+                </figcaption>
                 <button type="button" class="png" id="exp-chart-png"
+                    aria-label="Download the bar chart of the cost improvement as PNG"
                     on:click=move |_| { let _ = workers::download_canvas("exp-chart", "improvement.png"); }>"PNG"</button>
             </figure>
         </Show>
@@ -726,6 +751,19 @@ mod tests {
         assert_eq!(cols, ["conventional", "psc"]);
         assert_eq!(rows[0].1, vec![Some(10.0), Some(9.0)]);
         assert_eq!(rows[1].1, vec![None, Some(8.0)]);
+    }
+
+    #[test]
+    fn bars_in_words() {
+        let b = vec![
+            ("25 psc".to_string(), 3.27, method_color(1)),
+            ("25 psc-ann".to_string(), -1.0, method_color(3)),
+        ];
+        assert_eq!(
+            describe_bars(&b),
+            "Cost improvement over conventional control: 25 psc +3.3 %; 25 psc-ann -1.0 %."
+        );
+        assert!(describe_bars(&[]).starts_with("No method"));
     }
 
     #[test]

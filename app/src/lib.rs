@@ -147,7 +147,7 @@ pub fn App() -> impl IntoView {
         other => format!("#page={}", other.key()),
     });
     view! {
-        <a class="skip" href="#main" on:click=move |ev| {
+        <a class="skip" id="skip-link" href="#main" on:click=move |ev| {
             ev.prevent_default();
             focus_page_title();
         }>"Skip to content"</a>

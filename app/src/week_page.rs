@@ -64,7 +64,8 @@ pub fn WeekPage() -> impl IntoView {
     };
     view! {
         <h2 id="page-title" tabindex="-1">"Week explorer"</h2>
-        <Controls settings on_run busy=busy.into()/>
+        <Controls settings on_run busy=busy.into()
+            imported_prices=Signal::derive(move || state.prices.get().map(|p| p.file.clone()))/>
         <Show when=move || state.params.get().is_some()>
             <p class="note" id="custom-params-note">
                 "Custom building and heat-pump parameters from the "
@@ -74,7 +75,7 @@ pub fn WeekPage() -> impl IntoView {
         <Show when=move || state.prices.get().is_some()>
             <p class="note" id="imported-prices-note">
                 "Prices imported from "<strong>{prices_file}</strong>" are in use (from the "
-                <a href="#page=data">"Data page"</a>"; the tariff below applies to them). "
+                <a href="#page=data">"Data page"</a>"; the tariff above applies to them). "
                 <button id="embedded-prices" class="btn secondary" type="button" on:click=embedded_prices>
                     "Use the embedded prices"
                 </button>

@@ -98,13 +98,33 @@ fn ensure_chromium() -> Result<()> {
     .context("installing chromium (needs root or passwordless sudo)")
 }
 
-/// npm's binaryen 132 (wasm-opt) and playwright-core, exactly as package-lock.json says.
+/// The npm tools of package.json (binaryen 132's wasm-opt, playwright-core, axe-core), each at the
+/// exact version it pins; `npm ci` installs them from package-lock.json when one is missing or stale.
 fn ensure_node_tools() -> Result<()> {
+    let manifest = std::fs::read_to_string(root().join("package.json"))?;
+    let manifest: serde_json::Value = serde_json::from_str(&manifest)?;
+    let wanted = manifest["devDependencies"]
+        .as_object()
+        .context("package.json has no devDependencies")?;
+    let installed = |name: &str| -> Option<String> {
+        let path = root().join("node_modules").join(name).join("package.json");
+        let text = std::fs::read_to_string(path).ok()?;
+        let package: serde_json::Value = serde_json::from_str(&text).ok()?;
+        package["version"].as_str().map(str::to_string)
+    };
+    let stale: Vec<&String> = wanted
+        .iter()
+        .filter(|(name, version)| installed(name).as_deref() != version.as_str())
+        .map(|(name, _)| name)
+        .collect();
     let wasm_opt = root().join("node_modules/.bin/wasm-opt");
-    let playwright = root().join("node_modules/playwright-core/package.json");
     let version = probe(&wasm_opt.to_string_lossy(), &["--version"]).unwrap_or_default();
-    if version.contains("version_132") && playwright.exists() {
-        println!("ok: node_modules (wasm-opt {version}, playwright-core)");
+    if stale.is_empty() && version.contains("version_132") {
+        let names: Vec<&str> = wanted.keys().map(String::as_str).collect();
+        println!(
+            "ok: node_modules ({}; wasm-opt {version})",
+            names.join(", ")
+        );
         return Ok(());
     }
     run(cmd("npm").args(["ci", "--no-fund", "--no-audit"]))

@@ -98,6 +98,21 @@ fn run_step(step: &str) -> Result<()> {
                     "wasm_protocol",
                 ])
                 .env("WASM_BINDGEN_USE_DEDICATED_WORKER", "1")
+                .env("CHROMEDRIVER", tools::CHROMEDRIVER))?;
+            // The components, mounted into the page's document (they need a DOM). The runner's
+            // 20 s limit is for the whole file, which runs every method on a week three times.
+            run(cmd("cargo")
+                .args([
+                    "test",
+                    "-p",
+                    "psc-app",
+                    "--target",
+                    "wasm32-unknown-unknown",
+                    "--test",
+                    "wasm_components",
+                ])
+                .env("WASM_BINDGEN_USE_BROWSER", "1")
+                .env("WASM_BINDGEN_TEST_TIMEOUT", "120")
                 .env("CHROMEDRIVER", tools::CHROMEDRIVER))
         }
         "build" => web::build_release(),

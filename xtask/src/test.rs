@@ -74,51 +74,42 @@ fn run_step(step: &str) -> Result<()> {
             "warnings",
         ])),
         "native" => run(cmd("cargo").args(["test", "--workspace"])),
-        // The same test files run in Node without the variable; the browser is what ships.
         "wasm" => {
-            run(cmd("cargo")
-                .args([
-                    "test",
-                    "-p",
-                    "psc-core",
-                    "--target",
-                    "wasm32-unknown-unknown",
-                ])
-                .env("WASM_BINDGEN_USE_BROWSER", "1")
-                .env("CHROMEDRIVER", tools::CHROMEDRIVER))?;
-            // The app's worker protocol, in a dedicated worker like the real one.
-            run(cmd("cargo")
-                .args([
-                    "test",
-                    "-p",
-                    "psc-app",
-                    "--target",
-                    "wasm32-unknown-unknown",
-                    "--test",
-                    "wasm_protocol",
-                ])
-                .env("WASM_BINDGEN_USE_DEDICATED_WORKER", "1")
-                .env("CHROMEDRIVER", tools::CHROMEDRIVER))?;
-            // The components, mounted into the page's document (they need a DOM). The runner's
-            // 20 s limit is for the whole file, which runs every method on a week three times.
-            run(cmd("cargo")
-                .args([
-                    "test",
-                    "-p",
-                    "psc-app",
-                    "--target",
-                    "wasm32-unknown-unknown",
-                    "--test",
-                    "wasm_components",
-                ])
-                .env("WASM_BINDGEN_USE_BROWSER", "1")
-                .env("WASM_BINDGEN_TEST_TIMEOUT", "120")
-                .env("CHROMEDRIVER", tools::CHROMEDRIVER))
+            // In headless Chromium (without the variables the files run in Node; the browser is
+            // what ships): core in the page, the app's worker protocol in a dedicated worker like the real one,
+            // the components mounted into the page's document (they need a DOM; the runner's 20 s
+            // limit is for a whole file, which runs every method on a week three times).
+            wasm_tests("psc-core", None, &[("WASM_BINDGEN_USE_BROWSER", "1")])?;
+            wasm_tests(
+                "psc-app",
+                Some("wasm_protocol"),
+                &[("WASM_BINDGEN_USE_DEDICATED_WORKER", "1")],
+            )?;
+            wasm_tests(
+                "psc-app",
+                Some("wasm_components"),
+                &[
+                    ("WASM_BINDGEN_USE_BROWSER", "1"),
+                    ("WASM_BINDGEN_TEST_TIMEOUT", "120"),
+                ],
+            )
         }
         "build" => web::build_release(),
         "e2e" => e2e(),
         other => bail!("no step `{other}`"),
     }
+}
+
+/// `cargo test` of a package (or one of its test files) for wasm32 in headless Chromium.
+fn wasm_tests(package: &str, test: Option<&str>, env: &[(&str, &str)]) -> Result<()> {
+    let mut c = cmd("cargo");
+    c.args(["test", "-p", package, "--target", "wasm32-unknown-unknown"]);
+    if let Some(test) = test {
+        c.args(["--test", test]);
+    }
+    c.envs(env.iter().copied())
+        .env("CHROMEDRIVER", tools::CHROMEDRIVER);
+    run(&mut c)
 }
 
 /// Serves dist/ under a sub-path (proving relative asset paths) and runs tests/e2e.mjs against it.

@@ -80,10 +80,7 @@ impl ImportedPrices {
             tariff: TariffKind::DayAheadPlusSurcharges,
             ..Settings::default()
         };
-        let usable = matches!(p.series.step_minutes, 30 | 60)
-            && p.series.eur_per_mwh.iter().all(|v| v.is_finite())
-            && p.week_prices(&check).is_ok();
-        usable.then_some(p)
+        p.week_prices(&check).is_ok().then_some(p)
     }
 }
 

@@ -76,6 +76,10 @@ pub enum ImportedPricesError {
          to a residential mean (the tariff with surcharges works)"
     )]
     NotScalable { mean_eur_mwh: f64 },
+    /// A series the importers never make (edited or stale stored data): a step other than 30 or
+    /// 60 min, or a value that is not a number.
+    #[error("the imported prices are unusable: {0}")]
+    Malformed(String),
     #[error(transparent)]
     Config(#[from] ScenarioError),
 }
@@ -89,12 +93,26 @@ pub enum ImportedPricesError {
 /// of a longer series is not used. [`TariffKind::ScaledDayAhead`] scales so that the mean over the
 /// *whole imported series* is `mean_price_ct_kwh` (the embedded prices are scaled over their year):
 /// a longer import gives a week's prices relative to its own level, not to a calendar year's.
-/// Errors: fewer than 336 slots, a non-positive mean to scale, or a config out of range.
+/// Errors: a malformed series, fewer than 336 slots, a non-positive mean to scale, or a config out
+/// of range.
 pub fn imported_week_prices(
     series: &PriceSeries,
     config: &ScenarioConfig,
 ) -> Result<Vec<f64>, ImportedPricesError> {
     config.validate()?;
+    if !matches!(series.step_minutes, 30 | 60) {
+        return Err(ImportedPricesError::Malformed(format!(
+            "a step of {} min (30 or 60 expected)",
+            series.step_minutes
+        )));
+    }
+    if let Some(i) = series.eur_per_mwh.iter().position(|v| !v.is_finite()) {
+        return Err(ImportedPricesError::Malformed(format!(
+            "value {} is {}",
+            i + 1,
+            series.eur_per_mwh[i]
+        )));
+    }
     let slots = series.to_slots_eur_per_mwh();
     if slots.len() < SLOTS_PER_WEEK {
         return Err(ImportedPricesError::TooShort {
@@ -202,6 +220,18 @@ mod tests {
             imported_week_prices(&hourly(vec![50.0; 168]), &bad),
             Err(ImportedPricesError::Config(_))
         ));
+        // Series the importers never make, e.g. edited stored data.
+        let mut quarter = hourly(vec![50.0; 168]);
+        quarter.step_minutes = 15;
+        let err = imported_week_prices(&quarter, &ScenarioConfig::default()).unwrap_err();
+        assert!(err.to_string().contains("a step of 15 min"), "{err}");
+        let mut nan = hourly(vec![50.0; 168]);
+        nan.eur_per_mwh[9] = f64::NAN;
+        let err = imported_week_prices(&nan, &ScenarioConfig::default()).unwrap_err();
+        assert_eq!(
+            err,
+            ImportedPricesError::Malformed("value 10 is NaN".into())
+        );
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! PyTorch on one CPU thread (installed from PyPI into `target/bench-learn/venv` if missing).
 //! Printed as a Markdown table with ratios. `--no-wasm` / `--no-pytorch` skip those parts.
 
+use crate::cmd::{median, python_with};
 use anyhow::{Context, Result, bail};
 use psc_core::controller::psc_ml::PscMl;
 use psc_core::controller::{Controller, Method};
@@ -54,11 +55,6 @@ pub fn run_cli(args: &[String]) -> Result<()> {
     }
     let method = Method::parse(&expert).with_context(|| format!("unknown expert {expert}"))?;
     run(method, repeat, pytorch, wasm)
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
@@ -122,7 +118,7 @@ fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
                 mlp_model = Some(out.model);
             }
         }
-        rows.push((format!("train {label}"), median(times)));
+        rows.push((format!("train {label}"), median(&times).unwrap_or(f64::NAN)));
     }
     let model = mlp_model.context("no MLP trained")?;
 
@@ -135,7 +131,10 @@ fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
         simulate(&week, &params, &mut c)?;
         control.push(t.elapsed().as_secs_f64());
     }
-    rows.push(("control one week with PSC-ANN".into(), median(control)));
+    rows.push((
+        "control one week with PSC-ANN".into(),
+        median(&control).unwrap_or(f64::NAN),
+    ));
 
     if wasm {
         match wasm_seconds() {
@@ -187,36 +186,8 @@ fn pytorch_seconds(data: &Dataset, repeat: usize) -> Result<f64> {
         w.write_record(&rec)?;
     }
     w.flush()?;
-    let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
-    let has_torch = Command::new(&python)
-        .args(["-c", "import torch"])
-        .stderr(std::process::Stdio::null())
-        .status()
-        .map(|s| s.success())
-        .unwrap_or(false);
-    if !has_torch {
-        let venv = dir.join("venv");
-        if !venv.join("bin/python").exists() {
-            let ok = Command::new(&python)
-                .args(["-m", "venv"])
-                .arg(&venv)
-                .status()?
-                .success();
-            if !ok {
-                bail!("could not create a virtual environment");
-            }
-        }
-        let pip = venv.join("bin/pip");
-        let ok = Command::new(&pip)
-            .args(["install", "--quiet", "torch"])
-            .status()?
-            .success();
-        if !ok {
-            bail!("pip install torch failed");
-        }
-        return run_torch(&venv.join("bin/python").to_string_lossy(), &dir, repeat);
-    }
-    run_torch(&python, &dir, repeat)
+    let python = python_with("torch", "torch", &dir.join("venv"))?;
+    run_torch(&python.to_string_lossy(), &dir, repeat)
 }
 
 fn run_torch(python: &str, dir: &Path, repeat: usize) -> Result<f64> {

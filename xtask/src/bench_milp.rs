@@ -8,6 +8,7 @@
 //! cluster) or from `shared/fixtures/milp` (`--fixtures`). The bench re-runs itself as a release
 //! build, because timing a debug build of the solver would mean nothing.
 
+use crate::cmd::{median, python_with};
 use anyhow::{Context, Result, bail};
 use psc_core::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
 use psc_core::milp::{Status, mps, week_dp};
@@ -405,40 +406,8 @@ fn read_csv(path: &Path) -> Result<Week> {
     Ok(psc_core::import::parse_week_csv(&text, &name, &Default::default())?.week)
 }
 
-/// Creates `target/bench-venv` with highspy if needed; returns its Python.
-fn venv_python() -> Result<PathBuf> {
-    let venv = root().join("target/bench-venv");
-    let python = venv.join("bin/python");
-    let ok = python.exists()
-        && Command::new(&python)
-            .args(["-c", "import highspy"])
-            .stderr(Stdio::null())
-            .status()
-            .is_ok_and(|s| s.success());
-    if ok {
-        return Ok(python);
-    }
-    eprintln!("creating {} with highspy …", venv.display());
-    let status = Command::new("python3")
-        .args(["-m", "venv"])
-        .arg(&venv)
-        .status()
-        .context("python3 -m venv")?;
-    if !status.success() {
-        bail!("could not create the venv");
-    }
-    let status = Command::new(venv.join("bin/pip"))
-        .args(["install", "--quiet", "highspy"])
-        .status()
-        .context("pip install highspy")?;
-    if !status.success() {
-        bail!("pip install highspy failed");
-    }
-    Ok(python)
-}
-
 fn run_highs(dir: &Path, files: &[PathBuf], gap: f64, limit: f64) -> Result<Vec<Highs>> {
-    let python = venv_python()?;
+    let python = python_with("highspy", "highspy", &root().join("target/bench-venv"))?;
     let script = dir.join("highs_solve.py");
     std::fs::write(&script, HIGHS_SCRIPT)?;
     let mut child = Command::new(python)
@@ -546,16 +515,12 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], wasm: &Wasm, g
             o.pieces,
         );
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied()
-    };
     let _ = writeln!(
         t,
         "\nweeks: {}; median ours: {} ms; median ratio ours/HiGHS: {}; worst ratio: {}",
         instances.len(),
-        median(&mut ours_ms).map_or("-".into(), |m| format!("{m:.1}")),
-        median(&mut ratios.clone()).map_or("-".into(), |m| format!("{m:.4}")),
+        median(&ours_ms).map_or("-".into(), |m| format!("{m:.1}")),
+        median(&ratios).map_or("-".into(), |m| format!("{m:.4}")),
         ratios
             .iter()
             .copied()
@@ -584,7 +549,7 @@ fn report(instances: &[Instance], ours: &[Ours], highs: &[Highs], wasm: &Wasm, g
                 } else {
                     "NOT met"
                 },
-                median(&mut wasm_vs_native).map_or("-".into(), |m| format!("{m:.2}")),
+                median(&wasm_vs_native).map_or("-".into(), |m| format!("{m:.2}")),
             );
         }
     }

@@ -78,7 +78,7 @@ page.on('response', (r) => {
   if (r.status() >= 400) failedRequests.push(`${r.status()} ${r.url()}`);
 });
 
-/** Rows of the results table as {method, cost, comfort, starts, color}. */
+/** Rows of the results table as {method, cost, comfort, starts, tEnd, heatChange, hpSaving, charge, color}. */
 const readTable = () =>
   page.$$eval('#results tbody tr', (rows) =>
     rows.map((tr) => ({
@@ -86,9 +86,16 @@ const readTable = () =>
       cost: Number(tr.querySelector('.cost').textContent),
       comfort: Number(tr.querySelector('.comfort').textContent),
       starts: Number(tr.querySelector('.starts').textContent),
+      tEnd: Number(tr.querySelector('.t-end')?.textContent),
+      heatChange: Number(tr.querySelector('.heat-change')?.textContent),
+      hpSaving: tr.querySelector('.hp-saving')?.textContent ?? '',
+      charge: tr.querySelector('.end-charge') ? Number(tr.querySelector('.end-charge').textContent) : null,
       color: tr.querySelector('.swatch').dataset.color,
     })),
   );
+
+/** The header texts of a table. */
+const readHeaders = (selector) => page.$$eval(`${selector} thead th`, (ths) => ths.map((th) => th.textContent.trim()));
 
 /** Per canvas: share of non-white pixels, and pixel counts near each given colour. */
 const readCanvases = (colors, ids = CHARTS) =>
@@ -166,7 +173,12 @@ const checkWeek = async (label) => {
     const row = rows.find((r) => r.method === m);
     check(row && row.cost > 0 && Number.isFinite(row.cost), `${label}: ${m} weekly cost ${row?.cost} €`);
     check(row && row.comfort >= 0 && Number.isInteger(row.starts), `${label}: ${m} comfort ${row?.comfort} K·h, ${row?.starts} starts`);
+    check(row && Number.isFinite(row.tEnd) && Number.isFinite(row.heatChange) && /^[+-]\d+\.\d %$/.test(row.hpSaving), `${label}: ${m} T_end ${row?.tEnd} °C, Δ stored heat ${row?.heatChange} kWh, HP saving vs CC ${row?.hpSaving}`);
   }
+  const headers = await readHeaders('#results');
+  check(['T_end (°C)', 'Δ stored heat (kWh)', 'HP saving vs CC (+ = cheaper)'].every((h) => headers.includes(h)), `${label}: the table shows T_end, the stored-heat change and the heat pump's saving (${headers.join(' | ')})`);
+  const valued = /end of week valued\)?$/.test(await page.$eval('#results caption', (c) => c.textContent));
+  check(headers.includes('End-of-week charge (€)') === valued && rows.every((r) => (r.charge !== null) === valued), `${label}: the end-of-week charge shows exactly when the stored heat is valued (${valued})`);
   const canvases = await readCanvases(rows.map((r) => r.color));
   for (const c of canvases) {
     check(c.ink > 0.02, `${label}: ${c.id} has a plot (${(100 * c.ink).toFixed(1)} % ink)`);
@@ -225,15 +237,25 @@ try {
   const before = await readTable();
   await page.selectOption('#tariff', 'surcharges');
   await page.selectOption('#prices', '2015');
+  await page.selectOption('#end-of-week', 'valued');
+  const endHint = await page.$eval('#end-of-week', (s) => document.getElementById(s.getAttribute('aria-describedby') ?? '')?.textContent ?? '');
+  check(/mean price ÷ mean COP/.test(endHint), `the end-of-week select explains the chosen mode (${endHint})`);
   await page.click('#run');
   await page.waitForFunction(
-    () => /2015 prices day-ahead plus surcharges/.test(document.querySelector('#results caption')?.textContent ?? ''),
+    () => /2015 prices day-ahead plus surcharges.*end of week valued\)/.test(document.querySelector('#results caption')?.textContent ?? ''),
     null,
     { timeout: 60_000 },
   );
-  const after = await checkWeek('surcharge tariff, 2015 prices');
+  const after = await checkWeek('surcharge tariff, 2015 prices, valued end of week');
   check(cost(before, 'psc') !== cost(after, 'psc'), `the tariff changes the PSC cost (${cost(before, 'psc')} → ${cost(after, 'psc')})`);
   check(page.url().includes('tariff=surcharges&prices=2015'), `the tariff is in the URL (${new URL(page.url()).hash})`);
+  check(page.url().includes('&end=valued'), `the end of the week is in the URL (${new URL(page.url()).hash})`);
+  const storageDesc = await page.$eval('#chart-storage-desc', (e) => e.textContent);
+  check(/T_end \d+\.\d\d °C/.test(storageDesc) && /Dashed line at the start level/.test(storageDesc), `the storage chart names each line's T_end (${storageDesc.slice(0, 160)}…)`);
+  await page.selectOption('#end-of-week', 'free');
+  await page.click('#run');
+  await page.waitForFunction(() => /end of week free\)/.test(document.querySelector('#results caption')?.textContent ?? ''), null, { timeout: 60_000 });
+  await checkWeek('the paper\'s end of week again');
 
   // Navigation: every page by link, the current one marked, the week settings kept.
   await page.click('#nav-about');
@@ -389,6 +411,7 @@ try {
   await page.waitForSelector('#train-form');
   await page.fill('#train-weeks', '1, 2');
   await page.dispatchEvent('#train-weeks', 'change');
+  await page.selectOption('#train-prices', '2018');
   for (const [id, v] of [['#train-layers', '2'], ['#train-neurons', '16'], ['#train-epochs', '4']]) {
     await page.fill(id, v);
     await page.dispatchEvent(id, 'change');
@@ -406,12 +429,16 @@ try {
   const epochMsgs = statuses.filter((t) => /^epoch \d+ of 4: training loss/.test(t));
   check(epochMsgs.length >= 1 && statuses.some((t) => /solving training week/.test(t)), `live progress arrives (${statuses.length} updates, last epoch: ${epochMsgs.at(-1)})`);
   console.log(`training (2 weeks solved + 4 epochs) took ${Date.now() - tTrain} ms in the worker`);
-  check(page.url().includes('page=train&cluster=') && page.url().includes('weeks=1,2') && page.url().includes('epochs=4'), `the training settings are in the URL (${new URL(page.url()).hash})`);
+  check(page.url().includes('page=train&cluster=') && page.url().includes('weeks=1,2') && page.url().includes('epochs=4') && page.url().includes('prices=2018'), `the training settings are in the URL (${new URL(page.url()).hash})`);
   check(true, `the model is trained (${await page.$eval('#train-status', (e) => e.textContent)})`);
   const [loss] = await readCanvases(['#0072b2', '#d55e00'], ['loss-chart']);
   check(loss.ink > 0.02 && loss.near[0] > 50 && loss.near[1] > 50, `the loss chart shows training and validation loss (${loss.near})`);
+  await page.selectOption('#apply-end-of-week', 'as-started');
   await page.click('#apply-run');
   await page.waitForSelector('#results tbody tr[data-method="psc-ml"]', { timeout: 60_000 });
+  const applyCaption = await page.$eval('#results caption', (c) => c.textContent);
+  check(/\(2018 prices .*end of week as-started\)/.test(applyCaption), `the model runs on the chosen price year and end of week (${applyCaption})`);
+  check(page.url().includes('prices=2018&end=as-started'), `the applied end of week is in the URL (${new URL(page.url()).hash})`);
   const withModel = await checkWeek('PSC-ML applied');
   check(withModel.some((r) => r.method === 'psc-ml' && r.cost > 0), `PSC-ML controls the week (${withModel.find((r) => r.method === 'psc-ml')?.cost} €)`);
   const [modelDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#model-download')]);
@@ -437,6 +464,8 @@ try {
     await page.fill(id, v);
     await page.dispatchEvent(id, 'change');
   }
+  await page.selectOption('#exp-prices', '2018');
+  await page.selectOption('#exp-end-of-week', 'valued');
   await page.evaluate(() => {
     const el = document.querySelector('#exp-status');
     window.__expStatuses = [];
@@ -451,11 +480,19 @@ try {
   console.log(`small experiment took ${Date.now() - tExp} ms`);
   const methods = await page.$$eval('#exp-results tbody tr', (rows) => rows.map((r) => r.dataset.method));
   check(methods.includes('conventional') && methods.includes('psc') && methods.includes('psc-ann'), `the results table has the methods (${methods})`);
+  const expHeaders = await readHeaders('#exp-results');
+  check(['vs. conventional', 'HP saving vs CC (+ = cheaper)', 'Mean T_end (°C)', 'Mean Δ stored heat (kWh)', 'Mean end-of-week charge (€)'].every((h) => expHeaders.includes(h)), `the method table shows both savings and the end of the week (${expHeaders.join(' | ')})`);
+  const expCaption = await page.$eval('#exp-results caption', (c) => c.textContent);
+  check(/2018 prices, end of week valued/.test(expCaption) && page.url().includes('prices=2018&end=valued'), `the experiment ran the chosen price year and end of week (${expCaption}; ${new URL(page.url()).hash})`);
+  const savings = await page.$$eval('#exp-table2 .savings', (s) => s.map((e) => e.textContent));
+  check(savings.length > 0 && savings.every((t) => /^([+-]\d+\.\d %|–) · HP ([+-]\d+\.\d %|–)$/.test(t)), `Table 2 shows the savings on the total and the heat pump's cost (${savings.join('; ')})`);
   const t2 = await page.$$eval('#exp-table2 tbody tr', (rows) => rows.length);
   check(t2 === 1, `Table 2 has a row per test week (${t2})`);
   const [csvDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#exp-csv')]);
   const csv = readFileSync(await csvDownload.path(), 'utf8');
   check(csvDownload.suggestedFilename() === 'records.csv' && csv.startsWith('cluster,building,week,run,method') && csv.trim().split('\n').length > methods.length, `records.csv downloads (${csv.trim().split('\n').length} lines)`);
+  const csvHeader = csv.split('\n')[0].split(',');
+  check(['t_end_c', 'stored_heat_change_kwh', 'end_of_week_eur'].every((h) => csvHeader.includes(h)), `records.csv has the end of the week (${csvHeader.join(',')})`);
   const [jsonDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#exp-json')]);
   const json = JSON.parse(readFileSync(await jsonDownload.path(), 'utf8'));
   check(json.summary?.methods?.length === methods.length && json.records.length > 0, `experiment.json downloads (${json.records.length} records)`);

@@ -76,7 +76,7 @@ pub fn AboutPage() -> impl IntoView {
             <h3 id="sources">"Data sources and licences"</h3>
             <ul class="sources">
                 <li>
-                    <strong>"Electricity prices"</strong>" 2015 and 2018, German day-ahead: "
+                    <strong>"Electricity prices"</strong>" 2015, 2018 and 2021–2024 (2021, the paper's year, by default), German day-ahead: "
                     "Bundesnetzagentur | SMARD.de, licence CC BY 4.0 (German column selected, re-encoded)."
                 </li>
                 <li>

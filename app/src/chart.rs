@@ -53,6 +53,9 @@ pub struct Panel {
     pub band: Option<(f64, f64)>,
     /// Fixed y range; otherwise from the data with a margin.
     pub y_range: Option<(f64, f64)>,
+    /// The level every line starts from (the storage's start temperature): drawn as a dashed line,
+    /// and the end of each line is marked with a dot (T_end), so a drained storage shows.
+    pub start_level: Option<f64>,
     /// Days per value on the x axis (1/48 for 30-min slots, 1 for daily values).
     pub x_step_days: f64,
     pub x_label: &'static str,
@@ -69,6 +72,7 @@ impl Panel {
         }
         let values = self.series.iter().flat_map(|s| s.values.iter().copied());
         let band = self.band.into_iter().flat_map(|(a, b)| [a, b]);
+        let values = values.chain(self.start_level);
         let (lo, hi) = values
             .chain(band)
             .filter(|v| v.is_finite())
@@ -81,6 +85,15 @@ impl Panel {
         let pad = ((hi - lo) * 0.05).max(0.1);
         (lo - pad, hi + pad)
     }
+}
+
+/// A method's line on the storage chart: its name, end temperature and stored-heat change
+/// ("PSC, T_end 21.84 °C, Δ heat −3.2 kWh").
+pub fn storage_line_name(label: &str, t: &psc_core::Trajectory) -> String {
+    format!(
+        "{label}, T_end {:.2} °C, Δ heat {:+.1} kWh",
+        t.t_end_c, t.stored_heat_change_kwh
+    )
 }
 
 /// The four panels of a run. Inputs are drawn for the simulated slots only (not PSC's look-ahead).
@@ -104,6 +117,15 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             })
             .collect::<Vec<_>>()
     };
+    // The storage's lines carry their end temperature in the legend (and the description).
+    let storage = per_method(&|t| t.temperature_c.clone(), false)
+        .into_iter()
+        .zip(&run.trajectories)
+        .map(|(s, t)| Series {
+            name: storage_line_name(&s.name, t),
+            ..s
+        })
+        .collect();
     vec![
         Panel {
             id: "chart-price",
@@ -112,6 +134,7 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             series: vec![input("price", &run.week.price_ct_kwh, true)],
             band: None,
             y_range: None,
+            start_level: None,
             x_step_days: SLOT_DAYS,
             x_label: "day of the week",
         },
@@ -122,19 +145,21 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             series: vec![input("outside", &run.week.t_out_c, false)],
             band: None,
             y_range: None,
+            start_level: None,
             x_step_days: SLOT_DAYS,
             x_label: "day of the week",
         },
         Panel {
             id: "chart-storage",
             title: format!(
-                "Storage temperature (comfort band {}–{} °C)",
-                run.params.t_min_c, run.params.t_max_c
+                "Storage temperature (comfort band {}–{} °C; dashed: start {} °C, dots: T_end)",
+                run.params.t_min_c, run.params.t_max_c, run.params.t_start_c
             ),
             unit: "°C",
-            series: per_method(&|t| t.temperature_c.clone(), false),
+            series: storage,
             band: Some((run.params.t_min_c, run.params.t_max_c)),
             y_range: None,
+            start_level: Some(run.params.t_start_c),
             x_step_days: SLOT_DAYS,
             x_label: "day of the week",
         },
@@ -145,6 +170,7 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             series: per_method(&|t| t.modulation.iter().map(|x| 100.0 * x).collect(), true),
             band: None,
             y_range: Some((0.0, 105.0)),
+            start_level: None,
             x_step_days: SLOT_DAYS,
             x_label: "day of the week",
         },
@@ -160,6 +186,7 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             }],
             band: None,
             y_range: None,
+            start_level: None,
             x_step_days: SLOT_DAYS,
             x_label: "day of the week",
         },
@@ -231,6 +258,11 @@ pub fn describe(panel: &Panel) -> String {
     if let Some((lo, hi)) = panel.band {
         out.push_str(&format!(" Shaded band from {lo:.d$} to {hi:.d$} {unit}."));
     }
+    if let Some(start) = panel.start_level {
+        out.push_str(&format!(
+            " Dashed line at the start level {start:.d$} {unit}; a dot marks the end of each line."
+        ));
+    }
     out
 }
 
@@ -248,6 +280,13 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
         .max()
         .unwrap_or(0) as f64
         * panel.x_step_days;
+    // A little room on the right for the dots at the lines' ends.
+    let room = if panel.start_level.is_some() {
+        1.01
+    } else {
+        1.0
+    };
+    let x_max = days.max(1.0) * room;
     let (y0, y1) = panel.y_bounds();
     // Enough decimals that neighbouring labels differ (losses span tenths, prices tens).
     let decimals = label_decimals(y1 - y0);
@@ -256,7 +295,7 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
         .margin(8)
         .x_label_area_size(30)
         .y_label_area_size(52)
-        .build_cartesian_2d(0.0..days.max(1.0), y0..y1)
+        .build_cartesian_2d(0.0..x_max, y0..y1)
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
@@ -284,6 +323,16 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
             )))
             .map_err(|e| err(&e))?;
     }
+    if let Some(start) = panel.start_level {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, start), (days, start)],
+                6,
+                4,
+                INPUT_COLOR.stroke_width(1),
+            ))
+            .map_err(|e| err(&e))?;
+    }
     let labelled = panel.series.len() > 1;
     for s in &panel.series {
         let color = s.color;
@@ -297,6 +346,13 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
             drawn.label(s.name.clone()).legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
             });
+        }
+        if panel.start_level.is_some()
+            && let Some(end) = points(&s.values, s.steps, panel.x_step_days).last()
+        {
+            chart
+                .draw_series(std::iter::once(Circle::new(*end, 4, color.filled())))
+                .map_err(|e| err(&e))?;
         }
     }
     if labelled {
@@ -415,6 +471,8 @@ mod tests {
         assert_eq!(p[0].series[0].values.len(), run.week.slots());
         assert_eq!(p[2].series.len(), run.trajectories.len());
         assert_eq!(p[3].series.len(), run.trajectories.len());
+        assert_eq!(p[2].start_level, Some(run.params.t_start_c));
+        assert!(p.iter().filter(|p| p.start_level.is_some()).count() == 1);
         let (lo, hi) = p[2].y_bounds();
         assert!(lo < run.params.t_min_c && hi > run.params.t_max_c);
     }
@@ -424,6 +482,7 @@ mod tests {
         let run = run_week(&Settings::default(), None).unwrap();
         let p = panels(&run);
         let storage = describe(&p[2]);
+        let price = describe(&p[0]);
         assert!(storage.starts_with("Storage temperature"), "{storage}");
         assert!(
             storage.contains("336 points along the day of the week"),
@@ -431,9 +490,26 @@ mod tests {
         );
         for t in &run.trajectories {
             assert!(storage.contains(&method_label(&t.method)), "{storage}");
+            // Each line names where it ends and what that did to the stored heat.
+            let name = storage_line_name(&method_label(&t.method), t);
+            assert!(
+                name.contains(&format!("T_end {:.2} °C", t.t_end_c)),
+                "{name}"
+            );
+            assert!(storage.contains(&format!("{name}: from ")), "{storage}");
         }
         assert!(storage.contains("Shaded band from"), "{storage}");
-        let price = describe(&p[0]);
+        let (y0, y1) = p[2].y_bounds();
+        let d = label_decimals(y1 - y0);
+        let start = format!(
+            "Dashed line at the start level {:.d$} °C; a dot marks the end",
+            run.params.t_start_c
+        );
+        assert!(storage.contains(&start), "{storage}");
+        assert!(
+            !price.contains("Dashed line"),
+            "only the storage has a start level"
+        );
         let lo = run.week.price_ct_kwh[..run.week.slots()]
             .iter()
             .fold(f64::INFINITY, |a, &b| a.min(b));

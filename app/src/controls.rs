@@ -1,13 +1,55 @@
-//! The form that chooses cluster, building, week, tariff, price year and weather and starts the run.
+//! The form that chooses cluster, building, week, tariff, price year, weather and the end of the
+//! week and starts the run; and the options of the price-year and end-of-week selects, which the
+//! Train and Experiments pages use too.
 
 use leptos::prelude::*;
-use psc_core::Cluster;
+use psc_core::scenario::PriceYear;
+use psc_core::{Cluster, EndOfWeek};
 
 use crate::data;
 use crate::settings::{
-    PRICE_YEARS, Settings, TARIFFS, WEATHERS, building_label, tariff_key, tariff_label,
-    weather_key, weather_label,
+    Settings, TARIFFS, WEATHERS, building_label, end_of_week_label, end_of_week_note, tariff_key,
+    tariff_label, weather_key, weather_label,
 };
+
+/// The options of a price-year select: every one of [`PriceYear::ALL`], the `current` one selected.
+pub fn price_year_options(current: Signal<PriceYear>) -> impl IntoView {
+    PriceYear::ALL
+        .into_iter()
+        .map(|y| {
+            view! {
+                <option value=y.to_string() prop:selected=move || current.get() == y>
+                    {y.to_string()}
+                </option>
+            }
+        })
+        .collect_view()
+}
+
+/// The options of an end-of-week select: every one of [`EndOfWeek::ALL`] under its core name
+/// ([`EndOfWeek::name`], read back with `FromStr`), the `current` one selected.
+pub fn end_of_week_options(current: Signal<EndOfWeek>) -> impl IntoView {
+    EndOfWeek::ALL
+        .into_iter()
+        .map(|e| {
+            view! {
+                <option value=e.name() title=end_of_week_note(e)
+                    prop:selected=move || current.get() == e>
+                    {end_of_week_label(e)}
+                </option>
+            }
+        })
+        .collect_view()
+}
+
+/// The one-line explanation of the chosen end-of-week mode, under (and describing) its select.
+pub fn end_of_week_hint(id: &'static str, current: Signal<EndOfWeek>) -> impl IntoView {
+    view! {
+        <span id=id class="hint end-of-week-hint" style="flex-basis: 100%">
+            {move || end_of_week_note(current.get())}
+        </span>
+    }
+}
 
 /// Selects for the scenario and a run button; `on_run` fires on submit (button or Enter).
 #[component]
@@ -63,16 +105,17 @@ pub fn Controls(
             }
         })
         .collect_view();
-    let year_options = PRICE_YEARS
+    let year_options = PriceYear::ALL
         .into_iter()
         .map(|y| {
             view! {
-                <option value=y.year().to_string() prop:selected=move || settings.get().price_year == y>
-                    {y.year().to_string()}
+                <option value=y.to_string() prop:selected=move || settings.get().price_year == y>
+                    {y.to_string()}
                 </option>
             }
         })
         .collect_view();
+    let end_of_week = Signal::derive(move || settings.get().end_of_week);
     let weather_options = WEATHERS
         .into_iter()
         .map(|w| {
@@ -124,7 +167,7 @@ pub fn Controls(
                 title=year_note aria-describedby=move || imported().map(|_| "prices-hint")
                 on:change=move |ev| {
                 let v = event_target_value(&ev);
-                if let Some(y) = PRICE_YEARS.into_iter().find(|y| y.year().to_string() == v) {
+                if let Ok(y) = v.parse::<PriceYear>() {
                     settings.update(|s| s.price_year = y);
                 }
             }>{year_options}</select>
@@ -139,7 +182,15 @@ pub fn Controls(
                     settings.update(|s| s.weather = w);
                 }
             }>{weather_options}</select></span>
+            <span class="field">
+            <label for="end-of-week">"End of week"</label>
+            <select id="end-of-week" name="end" aria-describedby="end-of-week-hint" on:change=move |ev| {
+                if let Ok(e) = event_target_value(&ev).parse::<EndOfWeek>() {
+                    settings.update(|s| s.end_of_week = e);
+                }
+            }>{end_of_week_options(end_of_week)}</select></span>
             <button id="run" type="submit" prop:disabled=move || busy.get()>"Run week"</button>
+            {end_of_week_hint("end-of-week-hint", end_of_week)}
         </form>
     }
 }

@@ -96,13 +96,14 @@ pub fn run_title(settings: &Settings, prices: Option<&ImportedPrices>) -> String
     match prices {
         None => settings.describe(),
         Some(p) => format!(
-            "cluster {} kWh/(m²·a), {}, week {} (imported prices from {}, {}, {})",
+            "cluster {} kWh/(m²·a), {}, week {} (imported prices from {}, {}, {}, end of week {})",
             settings.cluster,
             building_label(settings.building),
             settings.week,
             p.file,
             tariff_label(settings.tariff),
-            weather_label(settings.weather)
+            weather_label(settings.weather),
+            settings.end_of_week.name()
         ),
     }
 }
@@ -140,7 +141,8 @@ pub fn load_week_with(
 }
 
 /// Loads the week and runs all of [`Method::ALL`] on it in the one closed loop of the core, with the
-/// cluster's default parameters or the user's `custom` ones (edited on the Data page).
+/// cluster's default parameters or the user's `custom` ones (edited on the Data page), and the
+/// settings' end of the week ([`Settings::building_params`]).
 pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<WeekRun, String> {
     run_week_with(settings, custom, None)
 }
@@ -152,9 +154,7 @@ pub fn run_week_with(
     prices: Option<&ImportedPrices>,
 ) -> Result<WeekRun, String> {
     let week = load_week_with(settings, prices)?;
-    let params = custom
-        .cloned()
-        .unwrap_or_else(|| BuildingParams::for_cluster(settings.cluster));
+    let params = settings.building_params(custom);
     Ok(run_methods(run_title(settings, prices), week, params))
 }
 
@@ -308,6 +308,40 @@ mod tests {
             None
         );
         assert_eq!(params_from_stored("not json"), None);
+    }
+
+    #[test]
+    fn the_end_of_week_reaches_every_run() {
+        use psc_core::EndOfWeek;
+        for end_of_week in EndOfWeek::ALL {
+            let s = Settings {
+                end_of_week,
+                ..Settings::default()
+            };
+            let run = run_week(&s, None).unwrap();
+            assert_eq!(run.params.end_of_week, end_of_week);
+            assert!(
+                run.title.ends_with(&format!("end of week {end_of_week})")),
+                "{}",
+                run.title
+            );
+            for t in &run.trajectories {
+                let t_end = *t.temperature_c.last().unwrap();
+                assert!((t.t_end_c - t_end).abs() < 1e-9, "{}", t.method);
+                if end_of_week != EndOfWeek::Valued {
+                    assert_eq!(t.end_of_week_eur, 0.0, "{}", t.method);
+                }
+            }
+            if end_of_week == EndOfWeek::Valued {
+                assert!(run.trajectories.iter().any(|t| t.end_of_week_eur != 0.0));
+            }
+            let optimal = run.trajectories.iter().find(|t| t.method == "optimal");
+            if end_of_week == EndOfWeek::AsStarted {
+                let o = optimal.expect("optimal control runs");
+                assert!(o.t_end_c >= run.params.t_start_c - 1e-6, "{}", o.t_end_c);
+                assert!(o.stored_heat_change_kwh >= -1e-6);
+            }
+        }
     }
 
     #[test]

@@ -18,7 +18,7 @@ use crate::data::{
     ImportedPrices, WeekRun, evaluation_buildings, read_chosen_file, run_methods, scenarios_for,
 };
 use crate::results::ResultsTable;
-use crate::settings::building_label;
+use crate::settings::{Settings, building_label};
 
 const INK: plotters::style::RGBColor = plotters::style::RGBColor(60, 60, 60);
 
@@ -63,6 +63,7 @@ fn single(
         }],
         band: None,
         y_range: None,
+        start_level: None,
         x_step_days: step,
         x_label,
     }
@@ -316,12 +317,15 @@ fn ImportData() -> impl IntoView {
     };
     let run_imported = move |_| {
         if let Some(Imported::Week { file, week }) = imported.get_untracked() {
-            let params = state
-                .params
-                .get_untracked()
-                .unwrap_or_else(|| BuildingParams::for_cluster(cluster.get_untracked()));
+            // The chosen cluster's (or the custom) parameters, with the week explorer's end of
+            // the week.
+            let settings = Settings {
+                cluster: cluster.get_untracked(),
+                ..state.settings.get_untracked()
+            };
+            let params = settings.building_params(state.params.get_untracked().as_ref());
             run.set(Some(Arc::new(run_methods(
-                format!("imported week {file}"),
+                format!("imported week {file}, end of week {}", settings.end_of_week),
                 week.week.clone(),
                 params,
             ))));

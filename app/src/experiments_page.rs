@@ -1,6 +1,7 @@
-//! The Experiments page: the core's presets or a custom form, run as tasks on a pool of Web Workers
-//! (sized by `navigator.hardwareConcurrency`), with a progress bar, the step in words, a time-left
-//! estimate and cancel; results as the paper's table and a bar chart, downloadable as CSV and JSON,
+//! The Experiments page: the core's presets or a custom form, with the price year and the end of
+//! the week, run as tasks on a pool of Web Workers (sized by `navigator.hardwareConcurrency`), with a
+//! progress bar, the step in words, a time-left estimate and cancel; results as the paper's table
+//! and a bar chart (savings on the total and on the heat pump's cost), downloadable as CSV and JSON,
 //! and kept in local storage until cleared.
 
 use std::cell::RefCell;
@@ -10,22 +11,28 @@ use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
-use psc_core::Cluster;
 use psc_core::experiment::{
-    Experiment, ExperimentConfig, ExperimentMethod, PRESETS, Record, Summary, Task, TaskOutput,
-    preset,
+    Experiment, ExperimentConfig, ExperimentMethod, MethodSummary, PRESETS, Record, Summary, Task,
+    TaskOutput, WeekRow, preset,
 };
+use psc_core::scenario::PriceYear;
+use psc_core::{Cluster, EndOfWeek};
 use serde::{Deserialize, Serialize};
 use web_sys::Worker;
 
 use crate::chart::{Figure, METHOD_COLORS, Panel, Series, method_color};
+use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
 use crate::data::scenarios_for;
 use crate::protocol::{Request, Response};
-use crate::route::{compact_list, hash_value, location_hash, replace_hash};
+use crate::route::{
+    compact_list, end_of_week_in, hash_value, location_hash, price_year_in, replace_hash,
+    scenario_query,
+};
 use crate::train_page::parse_weeks;
 use crate::workers;
 
-const STORE_KEY: &str = "psc-ml-lab.experiment";
+/// Local-storage key of the last finished experiment ([`Outcome`]).
+pub const STORE_KEY: &str = "psc-ml-lab.experiment";
 
 /// A finished experiment: what is shown, downloaded and stored.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,11 +47,11 @@ pub struct Outcome {
 /// `records.csv`: one row per evaluated (cluster, building, week, run, method).
 pub fn records_csv(records: &[Record]) -> String {
     let mut out = String::from(
-        "cluster,building,week,run,method,variant,cost_eur,hp_cost_eur,comfort_kh,starts,validation_mse\n",
+        "cluster,building,week,run,method,variant,cost_eur,hp_cost_eur,comfort_kh,starts,t_end_c,stored_heat_change_kwh,end_of_week_eur,validation_mse\n",
     );
     for r in records {
         out.push_str(&format!(
-            "{},{},{},{},{},{},{:.6},{:.6},{:.6},{},{}\n",
+            "{},{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{:.6},{:.6},{}\n",
             r.cluster,
             r.building,
             r.week,
@@ -55,6 +62,9 @@ pub fn records_csv(records: &[Record]) -> String {
             r.hp_cost_eur,
             r.comfort_kh,
             r.starts,
+            r.t_end_c,
+            r.stored_heat_change_kwh,
+            r.end_of_week_eur,
             r.validation_mse
                 .map(|v| format!("{v:.6}"))
                 .unwrap_or_default()
@@ -116,22 +126,35 @@ impl Pool {
     }
 }
 
-fn draw_bars(
-    canvas: web_sys::HtmlCanvasElement,
-    bars: &[(String, f64, RGBColor)],
-) -> Result<(), String> {
+/// One group of the bar chart: a method (variant) of a cluster and its improvement over
+/// conventional control on the total cost and on the heat pump's cost alone (%, positive: cheaper).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bar {
+    pub name: String,
+    pub total_pct: f64,
+    pub hp_pct: Option<f64>,
+    pub color: RGBColor,
+}
+
+const LEGEND_INK: RGBColor = RGBColor(60, 60, 60);
+
+fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("bar chart: {e:?}");
     let backend = CanvasBackend::with_canvas_object(canvas).ok_or("bar chart: no 2D context")?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let lo = bars.iter().map(|b| b.1).fold(0.0f64, f64::min);
-    let hi = bars.iter().map(|b| b.1).fold(0.0f64, f64::max);
+    let values = || {
+        bars.iter()
+            .flat_map(|b| std::iter::once(b.total_pct).chain(b.hp_pct))
+    };
+    let lo = values().fold(0.0f64, f64::min);
+    let hi = values().fold(0.0f64, f64::max);
     let pad = ((hi - lo) * 0.1).max(0.5);
     let n = bars.len().max(1);
-    let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+    let labels: Vec<String> = bars.iter().map(|b| b.name.clone()).collect();
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            "Cost improvement over conventional control (%)",
+            "Cost improvement over conventional control (%, positive: cheaper)",
             ("sans-serif", 16),
         )
         .margin(8)
@@ -155,17 +178,58 @@ fn draw_bars(
         .y_label_formatter(&|v| format!("{v:.1}"))
         .draw()
         .map_err(|e| err(&e))?;
+    // Per group: the total cost's bar (solid), then the heat pump's alone (light, outlined).
     chart
-        .draw_series(bars.iter().enumerate().map(|(i, (_, v, c))| {
-            Rectangle::new([(i as f64 + 0.15, 0.0), (i as f64 + 0.85, *v)], c.filled())
+        .draw_series(bars.iter().enumerate().map(|(i, b)| {
+            Rectangle::new(
+                [(i as f64 + 0.1, 0.0), (i as f64 + 0.5, b.total_pct)],
+                b.color.filled(),
+            )
         }))
+        .map_err(|e| err(&e))?
+        .label("total cost (solid)")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], LEGEND_INK.filled()));
+    let hp_bar = |i: usize, v: f64| [(i as f64 + 0.5, 0.0), (i as f64 + 0.9, v)];
+    chart
+        .draw_series(bars.iter().enumerate().filter_map(|(i, b)| {
+            b.hp_pct
+                .map(|v| Rectangle::new(hp_bar(i, v), b.color.mix(0.35).filled()))
+        }))
+        .map_err(|e| err(&e))?
+        .label("heat pump's cost alone (light)")
+        .legend(|(x, y)| {
+            Rectangle::new([(x, y - 5), (x + 14, y + 5)], LEGEND_INK.mix(0.35).filled())
+        });
+    chart
+        .draw_series(bars.iter().enumerate().filter_map(|(i, b)| {
+            b.hp_pct
+                .map(|v| Rectangle::new(hp_bar(i, v), b.color.stroke_width(2)))
+        }))
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font(("sans-serif", 13))
+        .draw()
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
 
-/// Bars of the summary: improvement over conventional per cluster and method (variant).
-pub fn bars(summary: &Summary) -> Vec<(String, f64, RGBColor)> {
+/// The name of a method (variant) in the tables and the chart: `psc`, `psc-ann (h3)`.
+fn method_name(m: &MethodSummary) -> String {
+    if m.variant.is_empty() {
+        m.method.name().to_string()
+    } else {
+        m.variant.clone()
+    }
+}
+
+/// Bars of the summary: improvement over conventional per cluster and method (variant), on the
+/// total cost and on the heat pump's cost alone.
+pub fn bars(summary: &Summary) -> Vec<Bar> {
     summary
         .methods
         .iter()
@@ -176,32 +240,32 @@ pub fn bars(summary: &Summary) -> Vec<(String, f64, RGBColor)> {
                     .iter()
                     .position(|x| *x == m.method)
                     .unwrap_or(0);
-                let name = if m.variant.is_empty() {
-                    m.method.name().to_string()
-                } else {
-                    m.variant.clone()
-                };
-                (
-                    format!("{} {}", m.cluster, name),
-                    100.0 * f,
-                    method_color(k),
-                )
+                Bar {
+                    name: format!("{} {}", m.cluster, method_name(m)),
+                    total_pct: 100.0 * f,
+                    hp_pct: m.hp_improvement_vs_conventional.map(|h| 100.0 * h),
+                    color: method_color(k),
+                }
             })
         })
         .collect()
 }
 
-/// The bar chart in words, for screen readers: every bar's name and value.
-pub fn describe_bars(bars: &[(String, f64, RGBColor)]) -> String {
+/// The bar chart in words, for screen readers: every bar's name and values.
+pub fn describe_bars(bars: &[Bar]) -> String {
     if bars.is_empty() {
         return "No method to compare with conventional control.".into();
     }
     let items: Vec<String> = bars
         .iter()
-        .map(|(name, v, _)| format!("{name} {v:+.1} %"))
+        .map(|b| match b.hp_pct {
+            Some(hp) => format!("{} {:+.1} % (HP {hp:+.1} %)", b.name, b.total_pct),
+            None => format!("{} {:+.1} %", b.name, b.total_pct),
+        })
         .collect();
     format!(
-        "Cost improvement over conventional control: {}.",
+        "Cost improvement over conventional control (positive: cheaper), on the total cost and on \
+         the heat pump's cost alone (HP): {}.",
         items.join("; ")
     )
 }
@@ -227,18 +291,19 @@ pub fn loss_figure(summary: &Summary) -> Option<Panel> {
         series,
         band: None,
         y_range: None,
+        start_level: None,
         x_step_days: 1.0,
         x_label: "epoch",
     })
 }
 
 /// A row of [`table2`]: its name and one cell per column.
-pub type Table2Row = (String, Vec<Option<f64>>);
+pub type Table2Row = (String, Vec<Option<WeekRow>>);
 
 /// The paper's Table 2 layout: one row per (cluster, week), one column per method (variant), the
-/// mean weekly cost in each cell.
+/// mean weekly results in each cell (see [`table2_cell`]).
 pub fn table2(summary: &Summary) -> (Vec<String>, Vec<Table2Row>) {
-    let label = |r: &psc_core::experiment::WeekRow| {
+    let label = |r: &WeekRow| {
         if r.variant.is_empty() {
             r.method.name().to_string()
         } else {
@@ -265,13 +330,103 @@ pub fn table2(summary: &Summary) -> (Vec<String>, Vec<Table2Row>) {
                         .table2
                         .iter()
                         .find(|r| r.cluster == c && r.week == w && &label(r) == col)
-                        .map(|r| r.mean_cost_eur)
+                        .cloned()
                 })
                 .collect();
             (format!("{c} kWh/(m²·a), week {w}"), cells)
         })
         .collect();
     (columns, rows)
+}
+
+/// A Table 2 cell in words: the mean weekly cost (€), and for a method other than conventional
+/// control its improvement over conventional control on the total cost and on the heat pump's
+/// cost alone (positive: cheaper), e.g. `("9.00", Some("+10.0 % · HP +14.2 %"))`.
+pub fn table2_cell(r: &WeekRow) -> (String, Option<String>) {
+    let cost = format!("{:.2}", r.mean_cost_eur);
+    if r.method == ExperimentMethod::Conventional {
+        return (cost, None);
+    }
+    let pct = |f: Option<f64>| {
+        f.map(|f| format!("{:+.1} %", 100.0 * f))
+            .unwrap_or_else(|| "–".into())
+    };
+    let savings = (r.improvement_vs_conventional.is_some()
+        || r.hp_improvement_vs_conventional.is_some())
+    .then(|| {
+        format!(
+            "{} · HP {}",
+            pct(r.improvement_vs_conventional),
+            pct(r.hp_improvement_vs_conventional)
+        )
+    });
+    (cost, savings)
+}
+
+/// The method table's column headers after "Cluster" and "Method" (the end-of-week charge only
+/// when the experiment values the stored heat). Improvements are `1 − cost ÷ reference cost`.
+pub fn method_headers(valued: bool) -> Vec<&'static str> {
+    let mut h = vec![
+        "Weeks",
+        "Mean cost (€)",
+        "of which heat pump (€)",
+        "Comfort (K·h)",
+        "Starts",
+        "vs. conventional",
+        "HP saving vs CC (+ = cheaper)",
+        "vs. PSC",
+        "HP saving vs PSC (+ = cheaper)",
+        "Mean T_end (°C)",
+        "Mean Δ stored heat (kWh)",
+    ];
+    if valued {
+        h.push("Mean end-of-week charge (€)");
+    }
+    h.push("Training (s)");
+    h
+}
+
+/// The cells of a method's row under [`method_headers`], each with its class.
+pub fn method_cells(m: &MethodSummary, valued: bool) -> Vec<(&'static str, String)> {
+    let pct = |f: Option<f64>| {
+        f.map(|f| format!("{:+.2} %", 100.0 * f))
+            .unwrap_or_default()
+    };
+    let mut c = vec![
+        ("weeks", m.weeks.to_string()),
+        ("cost", format!("{:.2}", m.mean_cost_eur)),
+        ("hp-cost", format!("{:.2}", m.mean_hp_cost_eur)),
+        ("comfort", format!("{:.2}", m.mean_comfort_kh)),
+        ("starts", format!("{:.1}", m.mean_starts)),
+        ("vs-conventional", pct(m.improvement_vs_conventional)),
+        ("hp-saving", pct(m.hp_improvement_vs_conventional)),
+        ("vs-psc", pct(m.improvement_vs_psc)),
+        ("hp-saving-psc", pct(m.hp_improvement_vs_psc)),
+        ("t-end", format!("{:.2}", m.mean_t_end_c)),
+        (
+            "heat-change",
+            format!("{:+.1}", m.mean_stored_heat_change_kwh),
+        ),
+    ];
+    if valued {
+        c.push(("end-charge", format!("{:+.2}", m.mean_end_of_week_eur)));
+    }
+    c.push((
+        "training",
+        m.mean_training_seconds
+            .map(|s| format!("{s:.2}"))
+            .unwrap_or_default(),
+    ));
+    c
+}
+
+/// The scenario of an experiment in words, for captions: `2021 prices, end of week free`.
+pub fn scenario_words(c: &ExperimentConfig) -> String {
+    format!(
+        "{} prices, end of week {}",
+        c.scenario.price_year,
+        c.end_of_week.name()
+    )
 }
 
 /// The page.
@@ -291,6 +446,11 @@ pub fn ExperimentsPage() -> impl IntoView {
     let runs = RwSignal::new(String::new());
     let epochs = RwSignal::new(String::new());
     let clusters = RwSignal::new(Vec::<Cluster>::new());
+    // The scenario of every preset and the custom form (kept when the preset changes): from the
+    // link, else the preset's (the paper's year and end of the week).
+    let price_year =
+        RwSignal::new(price_year_in(&hash).unwrap_or_else(|| base().scenario.price_year));
+    let end_of_week = RwSignal::new(end_of_week_in(&hash).unwrap_or_else(|| base().end_of_week));
     let fill = move || {
         let c = base();
         weeks.set(
@@ -372,6 +532,8 @@ pub fn ExperimentsPage() -> impl IntoView {
             .parse()
             .map_err(|_| "epochs: a whole number".to_string())?;
         c.clusters = clusters.get_untracked();
+        c.scenario.price_year = price_year.get_untracked();
+        c.end_of_week = end_of_week.get_untracked();
         c.validate().map_err(|e| e.to_string())?;
         Ok(c)
     };
@@ -499,7 +661,7 @@ pub fn ExperimentsPage() -> impl IntoView {
         ev.prevent_default();
         cancel();
         replace_hash(&format!(
-            "#page=experiments&preset={}&clusters={}&weeks={}&buildings={}&training_weeks={}&runs={}&epochs={}",
+            "#page=experiments&preset={}&clusters={}&weeks={}&buildings={}&training_weeks={}&runs={}&epochs={}&{}",
             preset_name.get_untracked(),
             clusters
                 .get_untracked()
@@ -511,7 +673,8 @@ pub fn ExperimentsPage() -> impl IntoView {
             compact_list(&buildings.get_untracked()),
             training_weeks.get_untracked().trim(),
             runs.get_untracked().trim(),
-            epochs.get_untracked().trim()
+            epochs.get_untracked().trim(),
+            scenario_query(price_year.get_untracked(), end_of_week.get_untracked())
         ));
         let c = match config() {
             Ok(c) => c,
@@ -603,19 +766,25 @@ pub fn ExperimentsPage() -> impl IntoView {
     };
     let table = move || {
         outcome.get().map(|o| {
-            let rows = o.summary.methods.iter().map(|m| view! {
-                <tr data-method=m.method.name()>
-                    <td>{m.cluster.to_string()}</td>
-                    <th scope="row">{if m.variant.is_empty() { m.method.name().to_string() } else { format!("{} ({})", m.method.name(), m.variant) }}</th>
-                    <td>{m.weeks}</td>
-                    <td class="cost">{format!("{:.2}", m.mean_cost_eur)}</td>
-                    <td>{format!("{:.2}", m.mean_comfort_kh)}</td>
-                    <td>{format!("{:.1}", m.mean_starts)}</td>
-                    <td>{m.improvement_vs_conventional.map(|f| format!("{:+.2} %", 100.0 * f)).unwrap_or_default()}</td>
-                    <td>{m.improvement_vs_psc.map(|f| format!("{:+.2} %", 100.0 * f)).unwrap_or_default()}</td>
-                    <td>{m.mean_training_seconds.map(|s| format!("{s:.2}")).unwrap_or_default()}</td>
-                </tr>
+            let valued = o.config.end_of_week == EndOfWeek::Valued;
+            let rows = o.summary.methods.iter().map(|m| {
+                let tds = method_cells(m, valued)
+                    .into_iter()
+                    .map(|(class, text)| view! { <td class=class>{text}</td> })
+                    .collect_view();
+                view! {
+                    <tr data-method=m.method.name()>
+                        <td>{m.cluster.to_string()}</td>
+                        <th scope="row">{if m.variant.is_empty() { m.method.name().to_string() } else { format!("{} ({})", m.method.name(), m.variant) }}</th>
+                        {tds}
+                    </tr>
+                }
             }).collect_view();
+            let method_head = method_headers(valued)
+                .into_iter()
+                .map(|h| view! { <th scope="col">{h}</th> })
+                .collect_view();
+            let scenario = scenario_words(&o.config);
             let for_csv = o.records.clone();
             let for_json = o.clone();
             let (columns, t2rows) = table2(&o.summary);
@@ -625,7 +794,15 @@ pub fn ExperimentsPage() -> impl IntoView {
                 .map(|(name, cells)| {
                     let tds = cells
                         .into_iter()
-                        .map(|v| view! { <td>{v.map(|v| format!("{v:.2}")).unwrap_or_default()}</td> })
+                        .map(|v| {
+                            let (cost, savings) = v.as_ref().map(table2_cell).unwrap_or_default();
+                            view! {
+                                <td>
+                                    <span class="cost">{cost}</span>
+                                    {savings.map(|s| view! { <br/><span class="hint savings">{s}</span> })}
+                                </td>
+                            }
+                        })
                         .collect_view();
                     view! { <tr><th scope="row">{name}</th>{tds}</tr> }
                 })
@@ -634,19 +811,16 @@ pub fn ExperimentsPage() -> impl IntoView {
                 // Wide tables scroll sideways in a region that takes the focus (keyboard scrolling).
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-table2-caption">
                 <table class="results" id="exp-table2">
-                    <caption id="exp-table2-caption">"Mean weekly cost per test week and method (€), as in the paper's Table 2"</caption>
+                    <caption id="exp-table2-caption">{format!("Mean weekly cost per test week and method (€), as in the paper's Table 2 ({scenario}); under each cost the improvement over conventional control on the total cost and on the heat pump's cost alone (HP), positive: cheaper")}</caption>
                     <thead><tr><th scope="col">"Week"</th>{head}</tr></thead>
                     <tbody>{body}</tbody>
                 </table>
                 </div>
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
                 <table class="results" id="exp-results">
-                    <caption id="exp-results-caption">{format!("{}: mean weekly results ({} records, {} with {} worker(s))", o.config.name, o.records.len(), format_seconds(o.seconds), o.workers)}</caption>
+                    <caption id="exp-results-caption">{format!("{}: mean weekly results, {scenario} ({} records, {} with {} worker(s))", o.config.name, o.records.len(), format_seconds(o.seconds), o.workers)}</caption>
                     <thead><tr>
-                        <th scope="col">"Cluster"</th><th scope="col">"Method"</th><th scope="col">"Weeks"</th>
-                        <th scope="col">"Mean cost (€)"</th><th scope="col">"Comfort (K·h)"</th><th scope="col">"Starts"</th>
-                        <th scope="col">"vs. conventional"</th><th scope="col">"vs. PSC"</th>
-                        <th scope="col">"Training (s)"</th>
+                        <th scope="col">"Cluster"</th><th scope="col">"Method"</th>{method_head}
                     </tr></thead>
                     <tbody>{rows}</tbody>
                 </table>
@@ -670,6 +844,15 @@ pub fn ExperimentsPage() -> impl IntoView {
             <div class="controls">
                 <label for="exp-preset">"Preset"</label>
                 <select id="exp-preset" on:change=move |ev| { preset_name.set(event_target_value(&ev)); fill(); }>{preset_options}</select>
+                <label for="exp-prices">"Price year"</label>
+                <select id="exp-prices" on:change=move |ev| {
+                    if let Ok(y) = event_target_value(&ev).parse::<PriceYear>() { price_year.set(y) }
+                }>{price_year_options(price_year.into())}</select>
+                <label for="exp-end-of-week">"End of week"</label>
+                <select id="exp-end-of-week" aria-describedby="exp-end-of-week-hint" on:change=move |ev| {
+                    if let Ok(e) = event_target_value(&ev).parse::<EndOfWeek>() { end_of_week.set(e) }
+                }>{end_of_week_options(end_of_week.into())}</select>
+                {end_of_week_hint("exp-end-of-week-hint", end_of_week.into())}
             </div>
             <fieldset class="params">
                 <legend>"Custom settings (start from the preset)"</legend>
@@ -700,7 +883,7 @@ pub fn ExperimentsPage() -> impl IntoView {
         <Show when=move || outcome.get().is_some()>
             <figure class="panel">
                 <canvas id="exp-chart" node_ref=canvas width="960" height="320" role="img"
-                    aria-label="Bar chart of the cost improvement of each method over conventional control"
+                    aria-label="Bar chart of the cost improvement of each method over conventional control, on the total cost and on the heat pump's cost alone"
                     aria-describedby="exp-chart-desc"></canvas>
                 <figcaption id="exp-chart-desc" class="sr-only">
                     {move || outcome.get().map(|o| describe_bars(&bars(&o.summary)))}
@@ -724,50 +907,196 @@ mod tests {
         assert_eq!(format_seconds(65.0), "1 min 05 s");
     }
 
-    #[test]
-    fn table2_has_a_cell_per_week_and_method() {
-        use psc_core::experiment::WeekRow;
-        let row = |week, method, cost| WeekRow {
+    fn week_row(week: u32, method: ExperimentMethod, cost: f64) -> WeekRow {
+        WeekRow {
             cluster: Cluster::C50,
             week,
             method,
             variant: String::new(),
             weeks: 1,
             mean_cost_eur: cost,
+            mean_hp_cost_eur: cost / 2.0,
             mean_comfort_kh: 0.0,
-        };
-        let summary = Summary {
-            table2: vec![
-                row(2, ExperimentMethod::Conventional, 10.0),
-                row(2, ExperimentMethod::Psc, 9.0),
-                row(3, ExperimentMethod::Psc, 8.0),
-            ],
+            mean_stored_heat_change_kwh: 0.0,
+            improvement_vs_conventional: Some(1.0 - cost / 10.0),
+            hp_improvement_vs_conventional: Some(1.0 - cost / 2.0 / 5.0),
+        }
+    }
+
+    fn summary_with(table2: Vec<WeekRow>, methods: Vec<MethodSummary>) -> Summary {
+        Summary {
+            table2,
+            methods,
             ..serde_json::from_str(
                 "{\"name\":\"t\",\"methods\":[],\"table2\":[],\"loss_curves\":[],\"notes\":[]}",
             )
             .unwrap()
-        };
-        let (cols, rows) = table2(&summary);
-        assert_eq!(cols, ["conventional", "psc"]);
-        assert_eq!(rows[0].1, vec![Some(10.0), Some(9.0)]);
-        assert_eq!(rows[1].1, vec![None, Some(8.0)]);
+        }
+    }
+
+    /// A method's summary with distinct numbers in every column.
+    fn method_summary(method: ExperimentMethod) -> MethodSummary {
+        MethodSummary {
+            cluster: Cluster::C25,
+            method,
+            variant: String::new(),
+            weeks: 4,
+            mean_cost_eur: 31.5,
+            mean_hp_cost_eur: 12.25,
+            mean_comfort_kh: 0.5,
+            mean_starts: 9.5,
+            mean_t_end_c: 21.125,
+            mean_stored_heat_change_kwh: -12.5,
+            mean_end_of_week_eur: 0.75,
+            improvement_vs_conventional: Some(0.031),
+            hp_improvement_vs_conventional: Some(0.082),
+            improvement_vs_psc: Some(0.012),
+            hp_improvement_vs_psc: Some(0.027),
+            mean_overrules: None,
+            mean_validation_mse: None,
+            mean_training_seconds: Some(1.5),
+        }
     }
 
     #[test]
-    fn bars_in_words() {
-        let b = vec![
-            ("25 psc".to_string(), 3.27, method_color(1)),
-            ("25 psc-ann".to_string(), -1.0, method_color(3)),
-        ];
+    fn table2_has_a_cell_per_week_and_method() {
+        let summary = summary_with(
+            vec![
+                week_row(2, ExperimentMethod::Conventional, 10.0),
+                week_row(2, ExperimentMethod::Psc, 9.0),
+                week_row(3, ExperimentMethod::Psc, 8.0),
+            ],
+            vec![],
+        );
+        let (cols, rows) = table2(&summary);
+        assert_eq!(cols, ["conventional", "psc"]);
+        let costs = |cells: &[Option<WeekRow>]| -> Vec<Option<f64>> {
+            cells
+                .iter()
+                .map(|c| c.as_ref().map(|r| r.mean_cost_eur))
+                .collect()
+        };
+        assert_eq!(costs(&rows[0].1), vec![Some(10.0), Some(9.0)]);
+        assert_eq!(costs(&rows[1].1), vec![None, Some(8.0)]);
+        // Each cell: the cost, and beside conventional control's the savings on both costs.
+        let conventional = rows[0].1[0].as_ref().unwrap();
+        assert_eq!(table2_cell(conventional), ("10.00".to_string(), None));
+        let psc = rows[0].1[1].as_ref().unwrap();
+        assert_eq!(
+            table2_cell(psc),
+            ("9.00".to_string(), Some("+10.0 % · HP +10.0 %".to_string()))
+        );
+        let mut hp_only = psc.clone();
+        hp_only.improvement_vs_conventional = None;
+        assert_eq!(table2_cell(&hp_only).1.as_deref(), Some("– · HP +10.0 %"));
+        hp_only.hp_improvement_vs_conventional = None;
+        assert_eq!(table2_cell(&hp_only).1, None);
+    }
+
+    #[test]
+    fn the_method_table_shows_the_heat_pump_saving_and_the_end_of_the_week() {
+        let m = method_summary(ExperimentMethod::PscAnn);
+        for valued in [false, true] {
+            let h = method_headers(valued);
+            let c = method_cells(&m, valued);
+            assert_eq!(h.len(), c.len());
+            let cell = |header: &str| {
+                let k = h
+                    .iter()
+                    .position(|x| *x == header)
+                    .unwrap_or_else(|| panic!("{header}"));
+                c[k].1.clone()
+            };
+            assert_eq!(cell("vs. conventional"), "+3.10 %");
+            assert_eq!(cell("HP saving vs CC (+ = cheaper)"), "+8.20 %");
+            assert_eq!(cell("vs. PSC"), "+1.20 %");
+            assert_eq!(cell("HP saving vs PSC (+ = cheaper)"), "+2.70 %");
+            assert_eq!(cell("Mean T_end (°C)"), "21.12");
+            assert_eq!(cell("Mean Δ stored heat (kWh)"), "-12.5");
+            assert_eq!(cell("of which heat pump (€)"), "12.25");
+            assert_eq!(cell("Training (s)"), "1.50");
+            assert_eq!(h.contains(&"Mean end-of-week charge (€)"), valued);
+            if valued {
+                assert_eq!(cell("Mean end-of-week charge (€)"), "+0.75");
+            }
+        }
+    }
+
+    #[test]
+    fn bars_show_both_savings() {
+        let mut psc = method_summary(ExperimentMethod::Psc);
+        psc.hp_improvement_vs_conventional = None;
+        let summary = summary_with(
+            vec![],
+            vec![
+                method_summary(ExperimentMethod::Conventional),
+                psc,
+                method_summary(ExperimentMethod::PscAnn),
+            ],
+        );
+        let b = bars(&summary);
+        assert_eq!(b.len(), 2, "no bar for the reference itself");
+        assert_eq!(b[0].name, "25 psc");
+        assert!((b[1].total_pct - 3.1).abs() < 1e-9);
+        assert!((b[1].hp_pct.unwrap() - 8.2).abs() < 1e-9);
+        assert_eq!(b[0].hp_pct, None);
         assert_eq!(
             describe_bars(&b),
-            "Cost improvement over conventional control: 25 psc +3.3 %; 25 psc-ann -1.0 %."
+            "Cost improvement over conventional control (positive: cheaper), on the total cost and \
+             on the heat pump's cost alone (HP): 25 psc +3.1 %; 25 psc-ann +3.1 % (HP +8.2 %)."
         );
         assert!(describe_bars(&[]).starts_with("No method"));
     }
 
     #[test]
-    fn csv_has_a_row_per_record() {
+    fn the_scenario_is_named_in_words() {
+        let mut c = preset("smoke").unwrap();
+        c.scenario.price_year = PriceYear::Y2015;
+        c.end_of_week = EndOfWeek::AsStarted;
+        assert_eq!(scenario_words(&c), "2015 prices, end of week as-started");
+    }
+
+    #[test]
+    fn csv_has_a_row_per_record_with_the_end_of_the_week() {
         assert_eq!(records_csv(&[]).lines().count(), 1);
+        let r = Record {
+            cluster: Cluster::C50,
+            building: 3,
+            week: 2,
+            run: 0,
+            method: ExperimentMethod::Optimal,
+            variant: String::new(),
+            cost_eur: 30.0,
+            hp_cost_eur: 12.0,
+            comfort_kh: 0.0,
+            starts: 7,
+            t_end_c: 20.75,
+            stored_heat_change_kwh: -14.5,
+            end_of_week_eur: 1.25,
+            training_building: None,
+            training_rows: None,
+            training_seconds: None,
+            validation_mse: None,
+            best_epoch: None,
+            overrule_total: None,
+            overrule_clipped: None,
+            overrule_off_small: None,
+            overrule_lifted_to_min: None,
+            overrule_comfort_heat: None,
+            overrule_comfort_cool: None,
+            overrule_start_budget: None,
+            overrule_start_budget_overridden: None,
+        };
+        let csv = records_csv(&[r]);
+        let lines: Vec<&str> = csv.lines().collect();
+        let header: Vec<&str> = lines[0].split(',').collect();
+        let row: Vec<&str> = lines[1].split(',').collect();
+        assert_eq!(header.len(), row.len());
+        let value = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+        assert_eq!(value("t_end_c"), "20.750000");
+        assert_eq!(value("stored_heat_change_kwh"), "-14.500000");
+        assert_eq!(value("end_of_week_eur"), "1.250000");
+        assert_eq!(value("method"), "optimal");
+        assert_eq!(value("validation_mse"), "");
     }
 }

@@ -3,6 +3,8 @@
 //! explorer (old links keep working).
 
 use leptos::prelude::*;
+use psc_core::EndOfWeek;
+use psc_core::scenario::PriceYear;
 
 /// The pages of the app, one component each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,6 +64,21 @@ pub fn hash_value(hash: &str, key: &str) -> Option<String> {
         .filter_map(|pair| pair.split_once('='))
         .find(|(k, _)| *k == key)
         .map(|(_, v)| v.replace("%20", " "))
+}
+
+/// The price year a hash names (`prices=2021`), if it is one of [`PriceYear::ALL`].
+pub fn price_year_in(hash: &str) -> Option<PriceYear> {
+    hash_value(hash, "prices")?.parse().ok()
+}
+
+/// The end-of-week mode a hash names (`end=valued`, the core's [`EndOfWeek::name`]), if valid.
+pub fn end_of_week_in(hash: &str) -> Option<EndOfWeek> {
+    hash_value(hash, "end")?.parse().ok()
+}
+
+/// The inverse of [`price_year_in`] and [`end_of_week_in`]: `prices=2021&end=free`.
+pub fn scenario_query(price_year: PriceYear, end_of_week: EndOfWeek) -> String {
+    format!("prices={price_year}&end={}", end_of_week.name())
 }
 
 /// A list for the URL: `1, 2, 40` → `1,2,40`.
@@ -127,6 +144,24 @@ mod tests {
         );
         assert_eq!(hash_value("#page=train", "epochs"), None);
         assert_eq!(compact_list("1, 2 ;40"), "1,2,40");
+    }
+
+    #[test]
+    fn price_year_and_end_of_week_round_trip() {
+        for y in PriceYear::ALL {
+            for e in EndOfWeek::ALL {
+                let hash = format!("#page=experiments&preset=smoke&{}", scenario_query(y, e));
+                assert_eq!(price_year_in(&hash), Some(y), "{hash}");
+                assert_eq!(end_of_week_in(&hash), Some(e), "{hash}");
+            }
+        }
+        assert_eq!(
+            scenario_query(PriceYear::Y2021, EndOfWeek::AsStarted),
+            "prices=2021&end=as-started"
+        );
+        assert_eq!(price_year_in("#page=train&prices=1999"), None);
+        assert_eq!(end_of_week_in("#page=train&end=paid"), None);
+        assert_eq!(end_of_week_in("#page=train"), None);
     }
 
     #[test]

@@ -1,9 +1,10 @@
-//! What the week explorer shows: cluster, building, week and the scenario's tariff, price year and
-//! weather. Kept in the URL hash (`#page=week&cluster=50&building=3&week=2&tariff=scaled&prices=2018&weather=average`)
+//! What the week explorer shows: cluster, building, week, the scenario's tariff, price year and
+//! weather, and how the heat left in the storage at the end of the week counts. Kept in the URL hash
+//! (`#page=week&cluster=50&building=3&week=2&tariff=scaled&prices=2021&weather=average&end=free`)
 //! so that a link reproduces a run on any static host.
 
-use psc_core::Cluster;
 use psc_core::scenario::{PriceYear, ScenarioConfig, TariffKind, WeatherYear};
+use psc_core::{BuildingParams, Cluster, EndOfWeek};
 
 use crate::data;
 
@@ -18,11 +19,15 @@ pub struct Settings {
     pub tariff: TariffKind,
     pub price_year: PriceYear,
     pub weather: WeatherYear,
+    /// How the heat left in the storage at the end of the week counts (URL `end=`, the core's
+    /// [`EndOfWeek::name`]); it goes into [`psc_core::BuildingParams::end_of_week`] of the runs.
+    pub end_of_week: EndOfWeek,
 }
 
 impl Default for Settings {
     /// A cold January week of the paper's reference cluster, first evaluation building, with the
-    /// core's default scenario (2018 prices scaled to a residential mean, average weather year).
+    /// core's default scenario (2021 prices, the paper's year, scaled to a residential mean,
+    /// average weather year). The price years of the form are [`PriceYear::ALL`].
     fn default() -> Self {
         let c = ScenarioConfig::default();
         Self {
@@ -32,6 +37,7 @@ impl Default for Settings {
             tariff: c.tariff,
             price_year: c.price_year,
             weather: c.weather,
+            end_of_week: EndOfWeek::default(),
         }
     }
 }
@@ -58,8 +64,32 @@ pub const TARIFFS: [TariffKind; 2] = [
     TariffKind::DayAheadPlusSurcharges,
 ];
 
-/// Every price year, in the order of the form.
-pub const PRICE_YEARS: [PriceYear; 2] = [PriceYear::Y2018, PriceYear::Y2015];
+/// What an end-of-week mode means, in one line (shown under its select).
+pub fn end_of_week_note(e: EndOfWeek) -> &'static str {
+    match e {
+        EndOfWeek::Free => {
+            "Free (the paper): heat left in the storage at the end of the week costs nothing."
+        }
+        EndOfWeek::Valued => {
+            "Valued: every method pays for heat taken from the storage (and is credited for heat \
+             added) at the week's mean price ÷ mean COP; optimal control minimises that cost."
+        }
+        EndOfWeek::AsStarted => {
+            "As started: optimal control must end the week at least as warm as it started \
+             (T_end ≥ T_start); nobody is charged."
+        }
+    }
+}
+
+/// The option text of an end-of-week mode: its URL name and what it is in a few words.
+pub fn end_of_week_label(e: EndOfWeek) -> String {
+    let what = match e {
+        EndOfWeek::Free => "stored heat is free (the paper)",
+        EndOfWeek::Valued => "stored heat is paid for",
+        EndOfWeek::AsStarted => "optimal ends ≥ start temperature",
+    };
+    format!("{}: {what}", e.name())
+}
 
 /// Every weather year, in the order of the form.
 pub const WEATHERS: [WeatherYear; 2] = [WeatherYear::Average, WeatherYear::ExtremeWinter];
@@ -124,17 +154,18 @@ impl Settings {
                     }
                 }
                 "prices" => {
-                    if let Some(y) = value
-                        .parse()
-                        .ok()
-                        .and_then(|v: u32| PriceYear::try_from(v).ok())
-                    {
+                    if let Ok(y) = value.parse::<PriceYear>() {
                         settings.price_year = y;
                     }
                 }
                 "weather" => {
                     if let Some(w) = WEATHERS.into_iter().find(|w| weather_key(*w) == value) {
                         settings.weather = w;
+                    }
+                }
+                "end" => {
+                    if let Ok(e) = value.parse::<EndOfWeek>() {
+                        settings.end_of_week = e;
                     }
                 }
                 _ => {}
@@ -156,26 +187,39 @@ impl Settings {
     /// The inverse of [`Self::from_query`], without the leading `#`.
     pub fn to_query(self) -> String {
         format!(
-            "cluster={}&building={}&week={}&tariff={}&prices={}&weather={}",
+            "cluster={}&building={}&week={}&tariff={}&prices={}&weather={}&end={}",
             self.cluster,
             self.building,
             self.week,
             tariff_key(self.tariff),
             self.price_year.year(),
-            weather_key(self.weather)
+            weather_key(self.weather),
+            self.end_of_week.name()
         )
+    }
+
+    /// The building parameters of a run: the user's `custom` ones or the cluster's defaults, with
+    /// the chosen end of the week.
+    pub fn building_params(self, custom: Option<&BuildingParams>) -> BuildingParams {
+        BuildingParams {
+            end_of_week: self.end_of_week,
+            ..custom
+                .cloned()
+                .unwrap_or_else(|| BuildingParams::for_cluster(self.cluster))
+        }
     }
 
     /// A one-line description for headings and the status line.
     pub fn describe(self) -> String {
         format!(
-            "cluster {} kWh/(m²·a), {}, week {} ({} prices {}, {})",
+            "cluster {} kWh/(m²·a), {}, week {} ({} prices {}, {}, end of week {})",
             self.cluster,
             building_label(self.building),
             self.week,
             self.price_year.year(),
             tariff_label(self.tariff),
-            weather_label(self.weather)
+            weather_label(self.weather),
+            self.end_of_week.name()
         )
     }
 }
@@ -202,9 +246,75 @@ mod tests {
             tariff: TariffKind::DayAheadPlusSurcharges,
             price_year: PriceYear::Y2015,
             weather: WeatherYear::ExtremeWinter,
+            end_of_week: EndOfWeek::Valued,
         };
         assert_eq!(Settings::from_query(&format!("#{}", s.to_query())), s);
         assert_eq!(Settings::from_query(&s.to_query()), s);
+        // Every price year of the form survives the URL.
+        for price_year in PriceYear::ALL {
+            let s = Settings { price_year, ..s };
+            assert!(s.to_query().contains(&format!("prices={price_year}")));
+            assert_eq!(Settings::from_query(&s.to_query()), s);
+        }
+        // Every end-of-week mode survives the URL, under the core's name.
+        for end_of_week in EndOfWeek::ALL {
+            let s = Settings { end_of_week, ..s };
+            assert!(
+                s.to_query()
+                    .ends_with(&format!("&end={}", end_of_week.name()))
+            );
+            assert_eq!(Settings::from_query(&s.to_query()), s);
+        }
+    }
+
+    #[test]
+    fn the_end_of_week_reaches_the_building_parameters() {
+        let d = Settings::default();
+        assert_eq!(d.end_of_week, EndOfWeek::Free, "the paper's setting");
+        assert!(d.to_query().ends_with("&end=free"), "{}", d.to_query());
+        assert!(
+            d.describe().ends_with("end of week free)"),
+            "{}",
+            d.describe()
+        );
+        let s = Settings {
+            end_of_week: EndOfWeek::AsStarted,
+            cluster: Cluster::C80,
+            ..d
+        };
+        let p = s.building_params(None);
+        assert_eq!(p.end_of_week, EndOfWeek::AsStarted);
+        assert_eq!(
+            p.p_hp_max_w,
+            BuildingParams::for_cluster(Cluster::C80).p_hp_max_w
+        );
+        // Custom parameters keep their values, with the chosen end of the week.
+        let mut custom = BuildingParams::for_cluster(Cluster::C25);
+        custom.p_hp_max_w = 12_345.0;
+        let p = s.building_params(Some(&custom));
+        assert_eq!(
+            (p.p_hp_max_w, p.end_of_week),
+            (12_345.0, EndOfWeek::AsStarted)
+        );
+        // A bad value falls back to the default, a good one is read.
+        assert_eq!(
+            Settings::from_query("end=paid").end_of_week,
+            EndOfWeek::Free
+        );
+        assert_eq!(
+            Settings::from_query("#page=week&end=valued").end_of_week,
+            EndOfWeek::Valued
+        );
+        for e in EndOfWeek::ALL {
+            assert!(end_of_week_label(e).starts_with(e.name()));
+            assert!(!end_of_week_note(e).is_empty());
+        }
+    }
+
+    #[test]
+    fn the_default_price_year_is_2021() {
+        assert_eq!(Settings::default().price_year, PriceYear::Y2021);
+        assert!(Settings::default().describe().contains("2021 prices"));
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! The Train page: a training building and weeks, a model and its hyperparameters; training runs in
-//! a Web Worker with the loss per epoch live (the paper's Figure 4); then the model controls a chosen
-//! week (PSC-ML) beside the other methods.
+//! The Train page: a training building and weeks, the price year, a model and its hyperparameters;
+//! training runs in a Web Worker with the loss per epoch live (the paper's Figure 4); then the model
+//! controls a chosen week (PSC-ML) beside the other methods, with a chosen end of the week. The form
+//! is kept in the URL (`#page=train&cluster=50&…&prices=2021&end=free`).
 
 use std::sync::Arc;
 
@@ -9,22 +10,29 @@ use psc_core::controller::psc_ml::PscMl;
 use psc_core::learning::{
     BoostingConfig, EpochReport, ForestConfig, MlpConfig, ModelConfig, TrainedModel,
 };
-use psc_core::{BuildingParams, Cluster, simulate};
+use psc_core::scenario::PriceYear;
+use psc_core::{BuildingParams, Cluster, EndOfWeek, simulate};
 use serde::{Deserialize, Serialize};
 use web_sys::Worker;
 
 use crate::AppState;
 use crate::chart::{Figure, Panel, Series, WeekChart};
+use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
 use crate::data::{
     WeekRun, evaluation_buildings, heating_weeks, load_week, read_chosen_file, run_methods,
+    run_title,
 };
 use crate::protocol::{Request, Response, TrainJob};
 use crate::results::ResultsTable;
-use crate::route::{compact_list, hash_value, location_hash, replace_hash};
+use crate::route::{
+    compact_list, end_of_week_in, hash_value, location_hash, price_year_in, replace_hash,
+    scenario_query,
+};
 use crate::settings::{Settings, building_label};
 use crate::workers;
 
-const STORE_KEY: &str = "psc-ml-lab.train";
+/// Local-storage key of the last trained (or loaded) model.
+pub const STORE_KEY: &str = "psc-ml-lab.train";
 
 /// The last trained model and its curve (what survives a reload).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -78,12 +86,14 @@ pub fn loss_panel(epochs: &[EpochReport]) -> Panel {
         ],
         band: None,
         y_range: None,
+        start_level: None,
         x_step_days: 1.0,
         x_label: "epoch",
     }
 }
 
-/// Runs every method and the trained model (PSC-ML) on one week.
+/// Runs every method and the trained model (PSC-ML) on one week, with the settings' price year and
+/// end of the week.
 pub fn apply_model(
     trained: &Trained,
     settings: &Settings,
@@ -91,10 +101,8 @@ pub fn apply_model(
 ) -> Result<WeekRun, String> {
     let model = TrainedModel::from_json(&trained.model_json).map_err(|e| e.to_string())?;
     let week = load_week(settings)?;
-    let params = custom
-        .cloned()
-        .unwrap_or_else(|| BuildingParams::for_cluster(settings.cluster));
-    let mut run = run_methods(settings.describe(), week, params);
+    let params = settings.building_params(custom);
+    let mut run = run_methods(run_title(settings, None), week, params);
     let mut controller = PscMl::new("psc-ml", &model);
     match simulate(&run.week, &run.params, &mut controller) {
         Ok(t) => run.trajectories.push(t),
@@ -155,6 +163,9 @@ pub fn TrainPage() -> impl IntoView {
     let trees = RwSignal::new(or(from_url("trees"), 50usize));
     let depth = RwSignal::new(or(from_url("depth"), 6u16));
     let seed = RwSignal::new(or(from_url("seed"), 1u64));
+    // The scenario's price year (training and applying) and the end of the applied week.
+    let price_year = RwSignal::new(price_year_in(&hash).unwrap_or(start.price_year));
+    let end_of_week = RwSignal::new(end_of_week_in(&hash).unwrap_or(start.end_of_week));
 
     let running = RwSignal::new(false);
     let status = RwSignal::new(String::new());
@@ -198,18 +209,10 @@ pub fn TrainPage() -> impl IntoView {
             ..MlpConfig::default()
         }),
     };
-    let start_training = move |ev: leptos::ev::SubmitEvent| {
-        ev.prevent_default();
-        let week_list = match parse_weeks(&weeks.get_untracked()) {
-            Ok(w) => w,
-            Err(e) => {
-                status.set(e);
-                return;
-            }
-        };
-        stop_worker();
+    // The URL of the form, so that a link reproduces the training and the applied week's scenario.
+    let write_hash = move || {
         replace_hash(&format!(
-            "#page=train&cluster={}&building={}&weeks={}&model={}&layers={}&neurons={}&batch={}&lr={}&epochs={}&trees={}&depth={}&seed={}",
+            "#page=train&cluster={}&building={}&weeks={}&model={}&layers={}&neurons={}&batch={}&lr={}&epochs={}&trees={}&depth={}&seed={}&{}",
             cluster.get_untracked(),
             building.get_untracked(),
             compact_list(&weeks.get_untracked()),
@@ -221,23 +224,42 @@ pub fn TrainPage() -> impl IntoView {
             epochs.get_untracked(),
             trees.get_untracked(),
             depth.get_untracked(),
-            seed.get_untracked()
+            seed.get_untracked(),
+            scenario_query(price_year.get_untracked(), end_of_week.get_untracked())
         ));
+    };
+    let start_training = move |ev: leptos::ev::SubmitEvent| {
+        ev.prevent_default();
+        let week_list = match parse_weeks(&weeks.get_untracked()) {
+            Ok(w) => w,
+            Err(e) => {
+                status.set(e);
+                return;
+            }
+        };
+        stop_worker();
+        write_hash();
+        let scenario = Settings {
+            price_year: price_year.get_untracked(),
+            ..state.settings.get_untracked()
+        }
+        .scenario_config();
         let job = TrainJob {
             cluster: cluster.get_untracked(),
             building: building.get_untracked(),
             weeks: week_list.clone(),
-            scenario: state.settings.get_untracked().scenario_config(),
+            scenario,
             params: state.params.get_untracked(),
             model: model_config(),
             seed: seed.get_untracked(),
         };
         let title = format!(
-            "{} on {}, cluster {}, weeks {:?}",
+            "{} on {}, cluster {}, weeks {:?}, {} prices",
             kind.get_untracked(),
             building_label(job.building),
             job.cluster,
-            week_list
+            week_list,
+            job.scenario.price_year
         );
         live.set(Vec::new());
         fraction.set(0.0);
@@ -358,10 +380,13 @@ pub fn TrainPage() -> impl IntoView {
         let Some(t) = trained.get_untracked() else {
             return;
         };
+        write_hash();
         let s = Settings {
             cluster: cluster.get_untracked(),
             building: apply_building.get_untracked(),
             week: apply_week.get_untracked(),
+            price_year: price_year.get_untracked(),
+            end_of_week: end_of_week.get_untracked(),
             ..state.settings.get_untracked()
         };
         match apply_model(&t, &s, state.params.get_untracked().as_ref()) {
@@ -423,6 +448,11 @@ pub fn TrainPage() -> impl IntoView {
                         if let Ok(b) = event_target_value(&ev).parse() { building.set(b) }
                     }>{building_options(building)}</select>
                 </label>
+                <label for="train-prices">"Price year"
+                    <select id="train-prices" on:change=move |ev| {
+                        if let Ok(y) = event_target_value(&ev).parse::<PriceYear>() { price_year.set(y) }
+                    }>{price_year_options(price_year.into())}</select>
+                </label>
                 <label for="train-weeks">"Training weeks (heating weeks, comma-separated)"
                     <input id="train-weeks" type="text" prop:value=move || weeks.get()
                         on:change=move |ev| weeks.set(event_target_value(&ev))/>
@@ -478,7 +508,12 @@ pub fn TrainPage() -> impl IntoView {
                     <select id="apply-week" on:change=move |ev| {
                         if let Ok(w) = event_target_value(&ev).parse() { apply_week.set(w) }
                     }>{week_options()}</select>
+                    <label for="apply-end-of-week">"End of week"</label>
+                    <select id="apply-end-of-week" aria-describedby="apply-end-of-week-hint" on:change=move |ev| {
+                        if let Ok(e) = event_target_value(&ev).parse::<EndOfWeek>() { end_of_week.set(e) }
+                    }>{end_of_week_options(end_of_week.into())}</select>
                     <button id="apply-run" type="button" on:click=apply>"Run PSC-ML on this week"</button>
+                    {end_of_week_hint("apply-end-of-week-hint", end_of_week.into())}
                 </div>
                 <p class="error" role="alert">{move || apply_error.get()}</p>
                 <Show when=move || applied.get().is_some()>

@@ -17,14 +17,18 @@ use psc_app::data::{
     WeekRun, evaluation_buildings, heating_weeks, load_week, method_label, run_week,
 };
 use psc_app::data_page::{DataPage, ImportKind, Imported, error_context, import_text};
+use psc_app::experiments_page::{
+    ExperimentsPage, Outcome, STORE_KEY as EXPERIMENT_STORE_KEY, method_headers,
+};
 use psc_app::results::ResultsTable;
 use psc_app::route::Page;
-use psc_app::settings::{Settings, TARIFFS, tariff_key};
+use psc_app::settings::{Settings, TARIFFS, end_of_week_note, tariff_key};
+use psc_app::train_page::{STORE_KEY as TRAIN_STORE_KEY, TrainPage, Trained, apply_model};
 use psc_app::{App, AppState, PARAMS_KEY, PRICES_KEY, workers};
-use psc_core::Cluster;
 use psc_core::controller::Method;
 use psc_core::import::week_to_csv;
-use psc_core::scenario::TariffKind;
+use psc_core::scenario::{PriceYear, TariffKind};
+use psc_core::{Cluster, EndOfWeek};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -139,22 +143,114 @@ fn week_run() -> Arc<WeekRun> {
 }
 
 /// The weekly table of `run` as the page's table formats it: method, cost, heat-pump cost,
-/// comparison with conventional control, comfort and starts.
+/// comparison with conventional control (total: change, negative = cheaper; heat pump: saving,
+/// positive = cheaper), comfort, starts, T_end, the stored-heat change, and the end-of-week charge
+/// when the run values the stored heat.
 fn expected_rows(run: &WeekRun) -> Vec<Vec<String>> {
-    let reference = run.trajectories[0].total_cost_eur;
+    let reference = &run.trajectories[0];
+    assert_eq!(reference.method, "conventional");
+    let valued = run.params.end_of_week == EndOfWeek::Valued;
     run.trajectories
         .iter()
         .map(|t| {
-            vec![
+            let mut row = vec![
                 method_label(&t.method),
                 format!("{:.2}", t.total_cost_eur),
                 format!("{:.2}", t.hp_cost_eur),
-                format!("{:+.1} %", 100.0 * (t.total_cost_eur / reference - 1.0)),
+                format!(
+                    "{:+.1} %",
+                    100.0 * (t.total_cost_eur / reference.total_cost_eur - 1.0)
+                ),
+                format!(
+                    "{:+.1} %",
+                    100.0 * (1.0 - t.hp_cost_eur / reference.hp_cost_eur)
+                ),
                 format!("{:.2}", t.comfort_kh),
                 t.starts.to_string(),
-            ]
+                format!("{:.2}", t.t_end_c),
+                format!("{:+.1}", t.stored_heat_change_kwh),
+            ];
+            if valued {
+                row.push(format!("{:+.2}", t.end_of_week_eur));
+            }
+            row
         })
         .collect()
+}
+
+/// The column headers of the week's results table (without the end-of-week charge).
+const RESULT_HEADERS: [&str; 9] = [
+    "Method",
+    "Weekly cost (€)",
+    "of which heat pump (€)",
+    "vs. conventional",
+    "HP saving vs CC (+ = cheaper)",
+    "Comfort violation (K·h)",
+    "Starts",
+    "T_end (°C)",
+    "Δ stored heat (kWh)",
+];
+
+/// The texts of the header cells of the table `selector`.
+fn header_texts(root: &Element, selector: &str) -> Vec<String> {
+    children(&find(root, &format!("{selector} thead tr")))
+        .iter()
+        .map(|th| text(th).trim().to_string())
+        .collect()
+}
+
+/// The URL hash of the test page.
+fn current_hash() -> String {
+    web_sys::window()
+        .and_then(|w| w.location().hash().ok())
+        .unwrap_or_default()
+}
+
+/// Sets the URL hash without a `hashchange` (as a link would, before the page mounts); `""`
+/// drops it.
+fn set_hash(hash: &str) {
+    let w = web_sys::window().expect("a window");
+    let url = if hash.is_empty() {
+        w.location().pathname().expect("a path") + &w.location().search().expect("a query")
+    } else {
+        hash.to_string()
+    };
+    w.history()
+        .expect("a history")
+        .replace_state_with_url(&JsValue::NULL, "", Some(&url))
+        .expect("the hash is replaced");
+}
+
+/// A select's label, options (values) and the text of the element that describes it.
+fn select_parts(root: &Element, id: &str) -> (String, Vec<String>, String) {
+    let label = text(&find(root, &format!("label[for='{id}']")));
+    let select: HtmlSelectElement = find(root, &format!("select#{id}")).unchecked_into();
+    let options = (0..select.length())
+        .filter_map(|i| select.item(i))
+        .map(|o| o.get_attribute("value").unwrap_or_default())
+        .collect();
+    let described = select
+        .get_attribute("aria-describedby")
+        .and_then(|d| try_find(root, &format!("#{d}")))
+        .map(|e| text(&e))
+        .unwrap_or_default();
+    (label, options, described)
+}
+
+/// The values of every end-of-week mode, as the selects offer them (the core's names).
+fn end_of_week_names() -> Vec<String> {
+    EndOfWeek::ALL
+        .iter()
+        .map(|e| e.name().to_string())
+        .collect()
+}
+
+/// Picks `value` in the select `id` and fires `change`, as the user does.
+fn choose(root: &Element, id: &str, value: &str) {
+    let select: HtmlSelectElement = find(root, &format!("select#{id}")).unchecked_into();
+    select.set_value(value);
+    assert_eq!(select.value(), value, "{id} offers {value}");
+    fire(&select, "change");
 }
 
 fn table_rows(root: &Element) -> Vec<Vec<String>> {
@@ -172,6 +268,7 @@ fn table_rows(root: &Element) -> Vec<Vec<String>> {
 #[wasm_bindgen_test]
 async fn the_app_shows_the_navigation_and_the_first_run() {
     forget_stored_choices();
+    set_hash("");
     let root = container();
     let handle = mount_to(root.clone(), App);
     let nav = find(&root, "nav[aria-label='Pages']");
@@ -211,6 +308,7 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
         .collect();
     assert_eq!(methods, Method::ALL.map(|m| m.name().to_string()));
     assert_eq!(rows, expected_rows(&week_run()));
+    assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
     let status = text(&find(&root, "#status"));
     assert!(
         status.starts_with("Simulated ")
@@ -222,6 +320,10 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
     assert_eq!(
         href,
         format!("#page=week&{}", Settings::default().to_query())
+    );
+    assert!(
+        href.ends_with("&end=free"),
+        "the paper's end of the week: {href}"
     );
     drop(handle);
     assert!(try_find(&root, "nav").is_none(), "unmounted");
@@ -245,11 +347,30 @@ async fn the_results_table_lists_every_method_of_a_run() {
         format!("Weekly results, {}", run.title)
     );
     assert_eq!(table_rows(&root), expected_rows(&run));
+    assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
     assert_eq!(
         table_rows(&root)[0][3],
         "+0.0 %",
         "conventional is the reference"
     );
+    assert_eq!(
+        table_rows(&root)[0][4],
+        "+0.0 %",
+        "conventional is the reference of the heat pump's saving too"
+    );
+    // The cells carry what the figure's legend says: T_end and the stored-heat change.
+    let psc = find(&root, "#results tbody tr[data-method='psc']");
+    let t = run
+        .trajectories
+        .iter()
+        .find(|t| t.method == "psc")
+        .expect("PSC ran");
+    assert_eq!(text(&find(&psc, ".t-end")), format!("{:.2}", t.t_end_c));
+    assert_eq!(
+        text(&find(&psc, ".heat-change")),
+        format!("{:+.1}", t.stored_heat_change_kwh)
+    );
+    assert!(try_find(&root, "#results .end-charge").is_none());
     // Another week replaces the rows.
     let other = Arc::new(
         run_week(
@@ -265,6 +386,35 @@ async fn the_results_table_lists_every_method_of_a_run() {
     sleep(0).await;
     assert_eq!(table_rows(&root), expected_rows(&other));
     assert_ne!(expected_rows(&other), expected_rows(&run));
+    // A run that values the stored heat adds the charge, in the costs and in its own column.
+    let valued = Arc::new(
+        run_week(
+            &Settings {
+                end_of_week: EndOfWeek::Valued,
+                ..Settings::default()
+            },
+            None,
+        )
+        .expect("the valued week runs"),
+    );
+    shown.set(Some(valued.clone()));
+    sleep(0).await;
+    let mut headers = RESULT_HEADERS.to_vec();
+    headers.push("End-of-week charge (€)");
+    assert_eq!(header_texts(&root, "#results"), headers);
+    assert_eq!(table_rows(&root), expected_rows(&valued));
+    assert!(
+        text(&find(&root, "#results caption")).ends_with("end of week valued)"),
+        "{}",
+        text(&find(&root, "#results caption"))
+    );
+    assert!(
+        valued.trajectories.iter().any(|t| t.end_of_week_eur != 0.0),
+        "someone is charged"
+    );
+    shown.set(Some(run.clone()));
+    sleep(0).await;
+    assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
     assert!(children(&find(&root, "ul.failures")).is_empty());
     drop(handle);
     root.remove();
@@ -347,6 +497,8 @@ async fn the_controls_label_their_selects_and_update_the_settings() {
         ("building", "Building", evaluation_buildings() + 1),
         ("week", "Heating week", heating_weeks().len()),
         ("tariff", "Tariff", TARIFFS.len()),
+        ("prices", "Price year", PriceYear::ALL.len()),
+        ("end-of-week", "End of week", EndOfWeek::ALL.len()),
     ] {
         assert_eq!(text(&find(&root, &format!("label[for='{id}']"))), label);
         assert_eq!(select(id).length() as usize, options, "{id}");
@@ -356,6 +508,11 @@ async fn the_controls_label_their_selects_and_update_the_settings() {
     assert_eq!(select("building").value(), d.building.to_string());
     assert_eq!(select("week").value(), d.week.to_string());
     assert_eq!(select("tariff").value(), tariff_key(d.tariff));
+    assert_eq!(select("prices").value(), d.price_year.to_string());
+    assert_eq!(select("end-of-week").value(), "free");
+    let (_, options, described) = select_parts(&root, "end-of-week");
+    assert_eq!(options, end_of_week_names());
+    assert_eq!(described, end_of_week_note(EndOfWeek::Free));
 
     // The user picks week 40, then the other tariff: the settings follow, nothing else changes.
     select("week").set_value("40");
@@ -372,10 +529,28 @@ async fn the_controls_label_their_selects_and_update_the_settings() {
             ..d
         }
     );
+    // The end of the week: the settings follow, and the line under the select explains it.
+    select("end-of-week").set_value("as-started");
+    fire(&select("end-of-week"), "change");
+    assert_eq!(settings.get_untracked().end_of_week, EndOfWeek::AsStarted);
+    sleep(0).await;
+    assert_eq!(
+        select_parts(&root, "end-of-week").2,
+        end_of_week_note(EndOfWeek::AsStarted)
+    );
+    assert!(
+        settings
+            .get_untracked()
+            .to_query()
+            .ends_with("&end=as-started")
+    );
     // Settings changed elsewhere (a link) show in the form.
     settings.update(|s| s.week = 3);
     sleep(0).await;
     assert_eq!(select("week").value(), "3");
+    settings.update(|s| s.end_of_week = EndOfWeek::Valued);
+    sleep(0).await;
+    assert_eq!(select("end-of-week").value(), "valued");
 
     let run: web_sys::HtmlButtonElement = find(&root, "button#run").unchecked_into();
     assert!(!run.disabled());
@@ -451,4 +626,346 @@ async fn a_bad_week_csv_shows_where_the_problem_is() {
     );
     drop(handle);
     root.remove();
+}
+
+#[wasm_bindgen_test]
+async fn a_link_sets_the_end_of_the_week_and_the_run_keeps_it_in_the_url() {
+    forget_stored_choices();
+    set_hash("#page=week&week=40&prices=2015&end=as-started");
+    let root = container();
+    let handle = mount_to(root.clone(), App);
+    let (label, options, described) = select_parts(&root, "end-of-week");
+    assert_eq!(label, "End of week");
+    assert_eq!(options, end_of_week_names());
+    assert_eq!(described, end_of_week_note(EndOfWeek::AsStarted));
+    let select =
+        |id: &str| -> HtmlSelectElement { find(&root, &format!("select#{id}")).unchecked_into() };
+    assert_eq!(select("end-of-week").value(), "as-started");
+    assert_eq!(select("prices").value(), "2015");
+    let caption = find(&root, "#results caption");
+    until("the linked week's run", || {
+        text(&caption).contains("week 40 (")
+    })
+    .await;
+    let linked = Settings {
+        week: 40,
+        price_year: PriceYear::Y2015,
+        end_of_week: EndOfWeek::AsStarted,
+        ..Settings::default()
+    };
+    assert!(
+        text(&caption).ends_with("end of week as-started)"),
+        "{}",
+        text(&caption)
+    );
+    assert_eq!(current_hash(), format!("#page=week&{}", linked.to_query()));
+    let run = run_week(&linked, None).expect("the linked week runs");
+    assert_eq!(table_rows(&root), expected_rows(&run));
+    let optimal = run
+        .trajectories
+        .iter()
+        .find(|t| t.method == "optimal")
+        .expect("optimal control ran");
+    assert!(optimal.t_end_c >= run.params.t_start_c - 1e-6, "as started");
+
+    // Valued in the form, then "Run week": the URL and the table follow.
+    choose(&root, "end-of-week", "valued");
+    let run_button: web_sys::HtmlButtonElement = find(&root, "button#run").unchecked_into();
+    run_button.click();
+    until("the valued run", || {
+        text(&caption).ends_with("end of week valued)")
+    })
+    .await;
+    until("the valued rows", || {
+        try_find(&root, "#results .end-charge").is_some()
+    })
+    .await;
+    assert!(
+        current_hash().ends_with("&end=valued"),
+        "{}",
+        current_hash()
+    );
+    assert!(header_texts(&root, "#results").contains(&"End-of-week charge (€)".to_string()));
+    let valued = Settings {
+        end_of_week: EndOfWeek::Valued,
+        ..linked
+    };
+    assert_eq!(
+        table_rows(&root),
+        expected_rows(&run_week(&valued, None).expect("the valued week runs"))
+    );
+    drop(handle);
+    root.remove();
+    set_hash("");
+}
+
+/// A small model trained as the Train page's worker does (a few trees on one week).
+fn small_model() -> Trained {
+    use psc_app::protocol::{Request, Response, TrainJob, handle};
+    use psc_core::learning::{ForestConfig, ModelConfig};
+    let job = TrainJob {
+        cluster: Cluster::C25,
+        building: 0,
+        weeks: vec![2],
+        scenario: Settings::default().scenario_config(),
+        params: None,
+        model: ModelConfig::Forest(ForestConfig {
+            trees: 3,
+            max_depth: 3,
+            ..ForestConfig::default()
+        }),
+        seed: 1,
+    };
+    let mut last = None;
+    handle(&Request::Train(Box::new(job)).to_json(), &mut |r| {
+        last = Some(r)
+    });
+    let Some(Response::Trained {
+        model_json,
+        validation_mse,
+        best_epoch,
+        rows,
+        epochs,
+    }) = last
+    else {
+        panic!("no model: {last:?}");
+    };
+    Trained {
+        title: "test forest".into(),
+        model_json,
+        validation_mse,
+        best_epoch,
+        rows,
+        epochs,
+    }
+}
+
+#[wasm_bindgen_test]
+async fn the_train_page_takes_the_price_year_and_the_end_of_the_week_from_its_link() {
+    forget_stored_choices();
+    let model = small_model();
+    assert!(workers::store(
+        TRAIN_STORE_KEY,
+        &serde_json::to_string(&model).expect("JSON")
+    ));
+    set_hash("#page=train&cluster=25&weeks=2&model=forest&prices=2015&end=valued");
+    let root = container();
+    let handle = mount_to(root.clone(), || {
+        provide_context(AppState {
+            settings: RwSignal::new(Settings::default()),
+            params: RwSignal::new(None),
+            prices: RwSignal::new(None),
+        });
+        view! { <TrainPage/> }
+    });
+    let years: Vec<String> = PriceYear::ALL.iter().map(|y| y.to_string()).collect();
+    let (label, options, _) = select_parts(&root, "train-prices");
+    // The label wraps its select (the Train form's layout): its own text comes first.
+    assert!(label.starts_with("Price year"), "{label}");
+    assert_eq!(options, years);
+    let select =
+        |id: &str| -> HtmlSelectElement { find(&root, &format!("select#{id}")).unchecked_into() };
+    assert_eq!(select("train-prices").value(), "2015");
+    // The stored model is there to apply, with the linked end of the week.
+    let (label, options, described) = select_parts(&root, "apply-end-of-week");
+    assert_eq!(label, "End of week");
+    assert_eq!(options, end_of_week_names());
+    assert_eq!(select("apply-end-of-week").value(), "valued");
+    assert_eq!(described, end_of_week_note(EndOfWeek::Valued));
+
+    // As started, on week 40 of building 2: PSC-ML runs beside the others, the link follows.
+    choose(&root, "apply-end-of-week", "as-started");
+    choose(&root, "apply-building", "2");
+    choose(&root, "apply-week", "40");
+    sleep(0).await;
+    assert_eq!(
+        select_parts(&root, "apply-end-of-week").2,
+        end_of_week_note(EndOfWeek::AsStarted)
+    );
+    find(&root, "button#apply-run")
+        .unchecked_into::<HtmlElement>()
+        .click();
+    until("PSC-ML's row", || {
+        try_find(&root, "#results tbody tr[data-method='psc-ml']").is_some()
+    })
+    .await;
+    let applied = Settings {
+        cluster: Cluster::C25,
+        building: 2,
+        week: 40,
+        price_year: PriceYear::Y2015,
+        end_of_week: EndOfWeek::AsStarted,
+        ..Settings::default()
+    };
+    let expected = apply_model(&model, &applied, None).expect("the model applies");
+    assert_eq!(expected.params.end_of_week, EndOfWeek::AsStarted);
+    assert_eq!(
+        text(&find(&root, "#results caption")),
+        format!("Weekly results, {}", expected.title)
+    );
+    assert!(
+        expected.title.contains("(2015 prices")
+            && expected.title.ends_with("end of week as-started)")
+    );
+    assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
+    assert_eq!(table_rows(&root), expected_rows(&expected));
+    let hash = current_hash();
+    assert!(
+        hash.starts_with("#page=train&cluster=25&")
+            && hash.ends_with("&prices=2015&end=as-started"),
+        "{hash}"
+    );
+    drop(handle);
+    root.remove();
+    workers::forget(TRAIN_STORE_KEY);
+    set_hash("");
+}
+
+#[wasm_bindgen_test]
+async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
+    use psc_core::experiment::{ExperimentMethod, MethodSummary, Summary, WeekRow, preset};
+    let mut config = preset("smoke").expect("the smoke preset");
+    config.scenario.price_year = PriceYear::Y2015;
+    config.end_of_week = EndOfWeek::Valued;
+    let method = |method, cost: f64, saving: Option<f64>, hp_saving: Option<f64>| MethodSummary {
+        cluster: Cluster::C25,
+        method,
+        variant: String::new(),
+        weeks: 2,
+        mean_cost_eur: cost,
+        mean_hp_cost_eur: cost / 3.0,
+        mean_comfort_kh: 0.25,
+        mean_starts: 11.0,
+        mean_t_end_c: 21.5,
+        mean_stored_heat_change_kwh: -9.5,
+        mean_end_of_week_eur: 0.5,
+        improvement_vs_conventional: saving,
+        hp_improvement_vs_conventional: hp_saving,
+        improvement_vs_psc: None,
+        hp_improvement_vs_psc: None,
+        mean_overrules: None,
+        mean_validation_mse: None,
+        mean_training_seconds: None,
+    };
+    let cell = |method, cost: f64, saving, hp_saving| WeekRow {
+        cluster: Cluster::C25,
+        week: 2,
+        method,
+        variant: String::new(),
+        weeks: 2,
+        mean_cost_eur: cost,
+        mean_hp_cost_eur: cost / 3.0,
+        mean_comfort_kh: 0.25,
+        mean_stored_heat_change_kwh: -9.5,
+        improvement_vs_conventional: saving,
+        hp_improvement_vs_conventional: hp_saving,
+    };
+    let summary = Summary {
+        name: "smoke".into(),
+        methods: vec![
+            method(ExperimentMethod::Conventional, 30.0, Some(0.0), Some(0.0)),
+            method(ExperimentMethod::Psc, 29.0, Some(0.0333), Some(0.1)),
+        ],
+        table2: vec![
+            cell(ExperimentMethod::Conventional, 30.0, Some(0.0), Some(0.0)),
+            cell(ExperimentMethod::Psc, 29.0, Some(0.0333), Some(0.1)),
+        ],
+        loss_curves: Vec::new(),
+        notes: Vec::new(),
+    };
+    let outcome = Outcome {
+        config,
+        summary,
+        records: Vec::new(),
+        seconds: 2.0,
+        workers: 1,
+    };
+    assert!(workers::store(
+        EXPERIMENT_STORE_KEY,
+        &serde_json::to_string(&outcome).expect("JSON")
+    ));
+    set_hash("#page=experiments&preset=smoke&prices=2018&end=as-started");
+    let root = container();
+    let handle = mount_to(root.clone(), ExperimentsPage);
+    // The form: the linked price year and end of the week.
+    let years: Vec<String> = PriceYear::ALL.iter().map(|y| y.to_string()).collect();
+    let (label, options, _) = select_parts(&root, "exp-prices");
+    assert_eq!((label.as_str(), options), ("Price year", years));
+    let (label, options, described) = select_parts(&root, "exp-end-of-week");
+    assert_eq!(
+        (label.as_str(), options),
+        ("End of week", end_of_week_names())
+    );
+    assert_eq!(described, end_of_week_note(EndOfWeek::AsStarted));
+    let select =
+        |id: &str| -> HtmlSelectElement { find(&root, &format!("select#{id}")).unchecked_into() };
+    assert_eq!(select("exp-prices").value(), "2018");
+    assert_eq!(select("exp-end-of-week").value(), "as-started");
+
+    // The stored results: the method table with the heat pump's saving, T_end and Δ heat, and the
+    // charge (the experiment valued the stored heat).
+    let mut headers = vec!["Cluster".to_string(), "Method".to_string()];
+    headers.extend(method_headers(true).into_iter().map(String::from));
+    assert_eq!(header_texts(&root, "#exp-results"), headers);
+    for h in [
+        "vs. conventional",
+        "HP saving vs CC (+ = cheaper)",
+        "Mean T_end (°C)",
+        "Mean Δ stored heat (kWh)",
+        "Mean end-of-week charge (€)",
+    ] {
+        assert!(headers.iter().any(|x| x == h), "{h}");
+    }
+    let psc = find(&root, "#exp-results tbody tr[data-method='psc']");
+    assert_eq!(text(&find(&psc, ".vs-conventional")), "+3.33 %");
+    assert_eq!(text(&find(&psc, ".hp-saving")), "+10.00 %");
+    assert_eq!(text(&find(&psc, ".t-end")), "21.50");
+    assert_eq!(text(&find(&psc, ".heat-change")), "-9.5");
+    assert_eq!(text(&find(&psc, ".end-charge")), "+0.50");
+    let caption = text(&find(&root, "#exp-results-caption"));
+    assert!(
+        caption.contains("2015 prices, end of week valued"),
+        "{caption}"
+    );
+    // Table 2: the cost, and under it both savings.
+    let t2 = find(&root, "#exp-table2 tbody tr");
+    let cells: Vec<Element> = children(&t2)[1..].to_vec();
+    assert_eq!(text(&find(&cells[0], ".cost")), "30.00");
+    assert!(
+        try_find(&cells[0], ".savings").is_none(),
+        "the reference has none"
+    );
+    assert_eq!(text(&find(&cells[1], ".cost")), "29.00");
+    assert_eq!(text(&find(&cells[1], ".savings")), "+3.3 % · HP +10.0 %");
+    // The bar chart in words names both.
+    until("the bar chart", || {
+        try_find(&root, "#exp-chart-desc").is_some()
+    })
+    .await;
+    let desc = text(&find(&root, "#exp-chart-desc"));
+    assert!(desc.contains("25 psc +3.3 % (HP +10.0 %)"), "{desc}");
+
+    // Starting writes the form into the link (here refused before any worker starts: week 20 is
+    // no heating week).
+    choose(&root, "exp-prices", "2022");
+    choose(&root, "exp-end-of-week", "valued");
+    let weeks: HtmlInputElement = find(&root, "input#exp-weeks").unchecked_into();
+    weeks.set_value("20");
+    fire(&weeks, "change");
+    find(&root, "button#exp-start")
+        .unchecked_into::<HtmlElement>()
+        .click();
+    sleep(0).await;
+    let status = text(&find(&root, "#exp-status"));
+    assert!(status.starts_with("Not started"), "{status}");
+    let hash = current_hash();
+    assert!(
+        hash.starts_with("#page=experiments&preset=smoke&")
+            && hash.ends_with("&prices=2022&end=valued"),
+        "{hash}"
+    );
+    drop(handle);
+    root.remove();
+    workers::forget(EXPERIMENT_STORE_KEY);
+    set_hash("");
 }

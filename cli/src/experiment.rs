@@ -3,10 +3,11 @@
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use psc_core::EndOfWeek;
 use psc_core::experiment::{
     Experiment, ExperimentConfig, Flow, PRESETS, Progress, preset_or_error,
 };
-use psc_core::scenario::ScenarioSet;
+use psc_core::scenario::{PriceYear, ScenarioSet};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -31,6 +32,12 @@ pub struct ExperimentArgs {
     /// Override the seed of the preset or config.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Override the end of the week: free, valued or as-started (see `psclab run --help`).
+    #[arg(long)]
+    pub end_of_week: Option<EndOfWeek>,
+    /// Override the price year of the scenario (2015, 2018, 2021–2024).
+    #[arg(long)]
+    pub price_year: Option<PriceYear>,
     /// No progress lines on standard error.
     #[arg(long, short)]
     pub quiet: bool,
@@ -49,6 +56,12 @@ fn resolve(args: &ExperimentArgs) -> Result<ExperimentConfig> {
     };
     if let Some(seed) = args.seed {
         config.seed = seed;
+    }
+    if let Some(end) = args.end_of_week {
+        config.end_of_week = end;
+    }
+    if let Some(year) = args.price_year {
+        config.scenario.price_year = year;
     }
     config.validate()?;
     Ok(config)
@@ -115,14 +128,32 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     )?;
     writeln!(
         stdout,
-        "{:>7} {:<10} {:<28} {:>6} {:>10} {:>9} {:>8} {:>9} {:>9}",
-        "cluster", "method", "variant", "weeks", "cost €", "K·h", "starts", "vs CC", "vs PSC"
+        "prices {}, end of week {}; savings are 1 − cost / reference cost (positive: cheaper), \
+         on the total cost and on the heat pump's cost (HP)",
+        config.scenario.price_year, config.end_of_week
+    )?;
+    writeln!(
+        stdout,
+        "{:>7} {:<12} {:<28} {:>6} {:>10} {:>9} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "cluster",
+        "method",
+        "variant",
+        "weeks",
+        "cost €",
+        "K·h",
+        "starts",
+        "T_end °C",
+        "Δheat kWh",
+        "vs CC",
+        "HP vs CC",
+        "vs PSC",
+        "HP vs PSC"
     )?;
     let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:+.2} %", 100.0 * v));
     for m in &summary.methods {
         writeln!(
             stdout,
-            "{:>7} {:<10} {:<28} {:>6} {:>10.2} {:>9.3} {:>8.1} {:>9} {:>9}",
+            "{:>7} {:<12} {:<28} {:>6} {:>10.2} {:>9.3} {:>8.1} {:>8.2} {:>+9.1} {:>9} {:>9} {:>9} {:>9}",
             m.cluster.to_string(),
             m.method.name(),
             m.variant,
@@ -130,8 +161,12 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
             m.mean_cost_eur,
             m.mean_comfort_kh,
             m.mean_starts,
+            m.mean_t_end_c,
+            m.mean_stored_heat_change_kwh,
             pct(m.improvement_vs_conventional),
-            pct(m.improvement_vs_psc)
+            pct(m.hp_improvement_vs_conventional),
+            pct(m.improvement_vs_psc),
+            pct(m.hp_improvement_vs_psc)
         )?;
     }
     for note in experiment.notes() {

@@ -7,8 +7,11 @@ mod output;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use psc_core::controller::Method;
-use psc_core::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig, ScenarioSet};
-use psc_core::{BuildingParams, Cluster, Week, simulate};
+use psc_core::scenario::{
+    EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear, ScenarioConfig, ScenarioSet,
+};
+use psc_core::simulation::SimError;
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Week, simulate};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -92,7 +95,11 @@ struct WeekSource {
     building: usize,
     #[arg(long)]
     week: Option<u32>,
-    /// A week CSV (the project's format, or the fixtures' `slot` variant).
+    /// A week CSV (the project's format, or the fixtures' `slot` variant). At most one week: 336
+    /// slots plus up to 47 price-only look-ahead rows; a longer file is refused (split it into
+    /// weeks), a shorter one runs as a shorter period with the whole weekly start budget. Values
+    /// outside plausible ranges (prices in €/MWh, temperatures in Kelvin, negative demand) are
+    /// refused; warnings such as demand beyond the heat pump go to standard error.
     #[arg(long, conflicts_with = "week", required_unless_present = "week")]
     csv: Option<PathBuf>,
 }
@@ -102,9 +109,20 @@ struct DataArgs {
     /// Scenario configuration as JSON (prices, tariff, weather, seed, …); defaults otherwise.
     #[arg(long)]
     scenario: Option<PathBuf>,
+    /// Year of the day-ahead prices and of the calendar: 2015, 2018, 2021 (the paper's year, the
+    /// default), 2022, 2023 or 2024 (leap year: its first 8,760 hours, 1 January – 30 December).
+    /// Overrides `price_year` of --scenario.
+    #[arg(long, value_name = "YEAR")]
+    price_year: Option<PriceYear>,
     /// Building and heat-pump parameters as JSON (fields not given keep the cluster's defaults).
     #[arg(long)]
     params: Option<PathBuf>,
+    /// End of the week: free (the paper: heat left in the storage is free), valued (every method
+    /// pays for heat taken out of the storage at the week's mean price / mean COP, and optimal
+    /// control minimises that cost) or as-started (optimal control must end at T_end ≥ T_start).
+    /// Overrides `end_of_week` of --params.
+    #[arg(long)]
+    end_of_week: Option<EndOfWeek>,
 }
 
 fn parse_method(name: &str) -> Result<Method, String> {
@@ -122,10 +140,28 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", error_line(&err));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its causes in one line, `outer: inner: …`, leaving out a cause whose message its
+/// parent's already ends with (errors that both print their source and return it as `source()`,
+/// like the simulator's `{method}: {source}`), so that nothing is said twice.
+fn error_line(err: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if !line.is_empty() && line.ends_with(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -148,6 +184,11 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let (week, cluster, label) = load_week(&source, &data)?;
             let params = building_params(&data, cluster)?;
+            if source.csv.is_some() {
+                for warning in psc_core::import::week_warnings(&week, &params) {
+                    eprintln!("warning: {warning}");
+                }
+            }
             let mut results = Vec::new();
             for method in methods {
                 results.push(run_method(method, &week, &params)?);
@@ -180,8 +221,11 @@ pub struct MethodRun {
 fn run_method(method: Method, week: &Week, params: &BuildingParams) -> Result<MethodRun> {
     let mut controller = method.controller();
     let started = Instant::now();
-    let trajectory = simulate(week, params, controller.as_mut())
-        .with_context(|| format!("method {}", method.name()))?;
+    let trajectory = simulate(week, params, controller.as_mut()).map_err(|e| match e {
+        // Names the method itself (`optimal: the week cannot be controlled: …`).
+        SimError::Control { .. } => anyhow::Error::new(e),
+        other => anyhow::Error::new(other).context(format!("method {}", method.name())),
+    })?;
     Ok(MethodRun {
         trajectory,
         seconds: started.elapsed().as_secs_f64(),
@@ -189,16 +233,19 @@ fn run_method(method: Method, week: &Week, params: &BuildingParams) -> Result<Me
 }
 
 fn scenarios(data: &DataArgs) -> Result<ScenarioSet> {
-    let config: ScenarioConfig = match &data.scenario {
+    let mut config: ScenarioConfig = match &data.scenario {
         Some(path) => read_json(path)?,
         None => ScenarioConfig::default(),
     };
+    if let Some(year) = data.price_year {
+        config.price_year = year;
+    }
     Ok(ScenarioSet::new(&config)?)
 }
 
 fn building_params(data: &DataArgs, cluster: Option<Cluster>) -> Result<BuildingParams> {
     let defaults = BuildingParams::for_cluster(cluster.unwrap_or(Cluster::C50));
-    let params = match &data.params {
+    let mut params: BuildingParams = match &data.params {
         Some(path) => {
             // Fields not in the file keep the cluster's defaults.
             let mut value = serde_json::to_value(&defaults)?;
@@ -216,6 +263,9 @@ fn building_params(data: &DataArgs, cluster: Option<Cluster>) -> Result<Building
         }
         None => defaults,
     };
+    if let Some(end) = data.end_of_week {
+        params.end_of_week = end;
+    }
     params.validate()?;
     Ok(params)
 }
@@ -228,10 +278,11 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Result<T
 
 fn load_week(source: &WeekSource, data: &DataArgs) -> Result<(Week, Option<Cluster>, String)> {
     if let Some(path) = &source.csv {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes =
+            std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
         let name = path.display().to_string();
-        let imported = psc_core::import::parse_week_csv(&text, &name, &Default::default())?;
+        let text = psc_core::import::decode_text(&bytes, &name)?;
+        let imported = psc_core::import::parse_week_csv(text, &name, &Default::default())?;
         let cluster = source.cluster.map(Cluster::from_kwh_per_m2a).transpose()?;
         return Ok((imported.week, cluster, format!("week from {name}")));
     }
@@ -299,6 +350,35 @@ mod tests {
         assert_eq!(week_start_iso(2018, 2), "2018-01-08T00:00");
         assert_eq!(week_start_iso(2018, 9), "2018-02-26T00:00");
         assert_eq!(week_start_iso(2018, 52), "2018-12-24T00:00");
+        assert_eq!(week_start_iso(2021, 1), "2021-01-01T00:00");
+        // 2024 is a leap year: week 10 starts on Monday 4 March, week 52 on 23 December.
+        assert_eq!(week_start_iso(2024, 10), "2024-03-04T00:00");
+        assert_eq!(week_start_iso(2024, 52), "2024-12-23T00:00");
+    }
+
+    #[test]
+    fn the_price_year_is_an_option() {
+        let args = |year: &str| {
+            let a = ["psclab", "scenario", "--cluster", "50", "--week", "2"];
+            let mut a: Vec<String> = a.iter().map(|s| s.to_string()).collect();
+            if !year.is_empty() {
+                a.extend(["--price-year".to_string(), year.to_string()]);
+            }
+            Cli::try_parse_from(a)
+        };
+        let Command::Scenario { data, .. } = args("2024").unwrap().command else {
+            panic!("expected the scenario command");
+        };
+        assert_eq!(data.price_year, Some(PriceYear::Y2024));
+        let Command::Scenario { data, .. } = args("").unwrap().command else {
+            panic!("expected the scenario command");
+        };
+        assert_eq!(data.price_year, None, "the scenario's (default 2021)");
+        let err = args("2019")
+            .err()
+            .expect("2019 is no price year")
+            .to_string();
+        assert!(err.contains("2015, 2018, 2021, 2022, 2023, 2024"), "{err}");
     }
 
     #[test]
@@ -323,6 +403,27 @@ mod tests {
             panic!("expected the run command");
         };
         assert_eq!(methods, vec![Method::Conventional, Method::Psc]);
+    }
+
+    #[test]
+    fn an_infeasible_week_is_said_once() {
+        use psc_core::controller::ControlError;
+        let err = anyhow::Error::new(SimError::Control {
+            method: "optimal".into(),
+            source: ControlError::Infeasible("the heating demand exceeds the heat pump".into()),
+        });
+        // anyhow's `{:#}` prints the source twice: in `SimError`'s message and as its cause.
+        assert_eq!(
+            format!("{err:#}").matches("cannot be controlled").count(),
+            2
+        );
+        assert_eq!(
+            error_line(&err),
+            "optimal: the week cannot be controlled: the heating demand exceeds the heat pump"
+        );
+        // Context and plain causes are all kept.
+        let err = anyhow::anyhow!("inner").context("outer");
+        assert_eq!(error_line(&err), "outer: inner");
     }
 
     #[test]

@@ -6,7 +6,7 @@ use clap::Subcommand;
 use psc_core::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
 use psc_core::milp::{self, Control, Settings, mps, week_dp};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
-use psc_core::{BuildingParams, Cluster, Week};
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Week};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -30,9 +30,10 @@ pub enum MilpCommand {
         /// Output file (default: standard output).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Add T_end ≥ T_start.
-        #[arg(long)]
-        end_condition: bool,
+        /// End of the week: free (the paper), valued (the heat left is worth the week's heat price,
+        /// a linear term on T_end) or as-started (T_end ≥ T_start).
+        #[arg(long, default_value_t = EndOfWeek::Free)]
+        end_of_week: EndOfWeek,
         /// Soft comfort: penalty in € per K·h below T_min instead of a hard bound.
         #[arg(long)]
         soft_comfort: Option<f64>,
@@ -68,13 +69,14 @@ pub fn run(cmd: MilpCommand) -> Result<()> {
             week,
             csv,
             out,
-            end_condition,
+            end_of_week,
             soft_comfort,
             max_starts,
             solve,
         } => {
             let cluster = Cluster::from_kwh_per_m2a(cluster)?;
             let mut params = BuildingParams::for_cluster(cluster);
+            params.end_of_week = end_of_week;
             if let Some(k) = max_starts {
                 params.max_starts = k;
             }
@@ -87,7 +89,6 @@ pub fn run(cmd: MilpCommand) -> Result<()> {
                 (None, None) => bail!("give --week or --csv"),
             };
             let options = WeekOptions {
-                end_condition,
                 soft_comfort_eur_per_kh: soft_comfort,
                 ..WeekOptions::default()
             };

@@ -27,6 +27,9 @@ struct RunJson<'a> {
     hp_cost_eur: f64,
     comfort_kh: f64,
     starts: u32,
+    t_end_c: f64,
+    stored_heat_change_kwh: f64,
+    end_of_week_eur: f64,
     seconds: f64,
     diagnostics: &'a BTreeMap<String, f64>,
     trajectory: TrajectoryJson<'a>,
@@ -52,6 +55,9 @@ pub fn run_json(runs: &[MethodRun]) -> Result<String> {
                 hp_cost_eur: t.hp_cost_eur,
                 comfort_kh: t.comfort_kh,
                 starts: t.starts,
+                t_end_c: t.t_end_c,
+                stored_heat_change_kwh: t.stored_heat_change_kwh,
+                end_of_week_eur: t.end_of_week_eur,
                 seconds: run.seconds,
                 diagnostics: &t.diagnostics,
                 trajectory: TrajectoryJson {
@@ -72,15 +78,31 @@ pub fn run_table(runs: &[MethodRun]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<14} {:>10} {:>10} {:>11} {:>7} {:>9}",
-        "method", "cost €", "HP cost €", "comfort K·h", "starts", "time s"
+        "{:<14} {:>10} {:>10} {:>11} {:>7} {:>8} {:>10} {:>10} {:>9}",
+        "method",
+        "cost €",
+        "HP cost €",
+        "comfort K·h",
+        "starts",
+        "T_end °C",
+        "Δheat kWh",
+        "end €",
+        "time s"
     );
     for run in runs {
         let t = &run.trajectory;
         let _ = writeln!(
             out,
-            "{:<14} {:>10.2} {:>10.2} {:>11.3} {:>7} {:>9.3}",
-            t.method, t.total_cost_eur, t.hp_cost_eur, t.comfort_kh, t.starts, run.seconds
+            "{:<14} {:>10.2} {:>10.2} {:>11.3} {:>7} {:>8.2} {:>+10.1} {:>10.2} {:>9.3}",
+            t.method,
+            t.total_cost_eur,
+            t.hp_cost_eur,
+            t.comfort_kh,
+            t.starts,
+            t.t_end_c,
+            t.stored_heat_change_kwh,
+            t.end_of_week_eur,
+            run.seconds
         );
         for (key, value) in &t.diagnostics {
             let _ = writeln!(out, "{:<14}   {key} = {value}", "");
@@ -99,6 +121,8 @@ struct SweepRow {
     hp_cost_eur: f64,
     comfort_kh: f64,
     starts: u32,
+    t_end_c: f64,
+    stored_heat_change_kwh: f64,
     seconds: f64,
 }
 
@@ -126,6 +150,8 @@ impl SweepRows {
             hp_cost_eur: t.hp_cost_eur,
             comfort_kh: t.comfort_kh,
             starts: t.starts,
+            t_end_c: t.t_end_c,
+            stored_heat_change_kwh: t.stored_heat_change_kwh,
             seconds: run.seconds,
         });
     }

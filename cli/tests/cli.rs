@@ -221,3 +221,152 @@ fn experiment_writes_records_table2_and_summaries() {
     assert!(message.contains("test_weeks"), "{message}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A scratch folder for one test.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("psclab-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A `slot` week CSV of `rows` rows, each `price,t_out,q_heat,p_el`.
+fn slot_csv(rows: usize, row: &str) -> String {
+    let mut s = String::from("slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n");
+    for i in 0..rows {
+        s.push_str(&format!("{i},{row}\n"));
+    }
+    s
+}
+
+/// `psclab run --csv` on `contents`: the exit status and standard error.
+fn run_csv(dir: &std::path::Path, file: &str, contents: &[u8], method: &str) -> (bool, String) {
+    let path = dir.join(file);
+    std::fs::write(&path, contents).unwrap();
+    let out = psclab(&["run", "--method", method, "--csv", path.to_str().unwrap()]);
+    (
+        out.status.success(),
+        String::from_utf8(out.stderr).expect("messages are UTF-8"),
+    )
+}
+
+#[test]
+fn run_csv_refuses_more_than_a_week_and_says_so_in_its_help() {
+    let dir = scratch("long");
+    let (ok, err) = run_csv(
+        &dir,
+        "long.csv",
+        slot_csv(5000, "30,1,3000,500").as_bytes(),
+        "psc",
+    );
+    assert!(!ok);
+    let path = dir.join("long.csv");
+    assert_eq!(
+        err,
+        format!(
+            "error: {}:385:1: too many rows for one week: 5000 data rows, at most 383 allowed (a \
+             week is 336 slots plus up to 47 price-only look-ahead rows); split longer series into \
+             weeks\n",
+            path.display()
+        )
+    );
+    let help = String::from_utf8(psclab(&["run", "--help"]).stdout).unwrap();
+    let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        help.contains("At most one week: 336 slots plus up to 47 price-only look-ahead rows; a longer file is refused"),
+        "{help}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn run_csv_prints_warnings_and_an_infeasible_week_once() {
+    let dir = scratch("warn");
+    // A day: runs, with a warning about the start budget.
+    let (ok, err) = run_csv(
+        &dir,
+        "day.csv",
+        slot_csv(48, "30,1,3000,500").as_bytes(),
+        "psc",
+    );
+    assert!(ok, "{err}");
+    assert_eq!(
+        err,
+        "warning: the file holds 48 slots (1 day), not a week of 336: the weekly budget of 28 \
+         heat-pump starts applies to these 48 slots\n"
+    );
+    // 100 kW of demand all week: far beyond 12 kW × COP.
+    let (_, err) = run_csv(
+        &dir,
+        "huge.csv",
+        slot_csv(336, "30,0,100000,500").as_bytes(),
+        "optimal",
+    );
+    let warning = err.lines().next().unwrap();
+    assert!(
+        warning.starts_with(
+            "warning: the space-heating demand (16800 kWh) exceeds what the heat pump can deliver"
+        ),
+        "{err}"
+    );
+    assert_eq!(err.matches("warning:").count(), 1, "{err}");
+    // Whether optimal control reports the week infeasible or falls back to soft comfort, nothing
+    // is said twice.
+    for line in err.lines() {
+        for phrase in ["cannot be controlled", "optimal: optimal", "exceeds what"] {
+            assert!(line.matches(phrase).count() <= 1, "{line}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn run_csv_refuses_wrong_units_with_a_hint() {
+    let dir = scratch("units");
+    let (ok, err) = run_csv(
+        &dir,
+        "k.csv",
+        slot_csv(48, "30,274.15,3000,500").as_bytes(),
+        "psc",
+    );
+    assert!(!ok);
+    assert!(
+        err.ends_with(
+            ":2:6: expected an outside temperature between -50 and 50 °C in column `t_out_c`, found \
+             274.15 (Kelvin? subtract 273.15)\n"
+        ),
+        "{err}"
+    );
+    let (ok, err) = run_csv(
+        &dir,
+        "p.csv",
+        slot_csv(48, "2350,1,3000,500").as_bytes(),
+        "psc",
+    );
+    assert!(!ok);
+    assert!(
+        err.ends_with("found 2350 (€/MWh instead of ct/kWh? divide by 10)\n"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn run_csv_on_binary_or_long_lines_prints_one_short_line() {
+    let dir = scratch("binary");
+    let bytes: Vec<u8> = (0..20).flat_map(|_| 0..=255u8).collect();
+    let (ok, err) = run_csv(&dir, "b.bin", &bytes, "psc");
+    assert!(!ok);
+    assert!(
+        err.ends_with(
+            ":2:118: expected UTF-8 text, found byte 0x80 (a binary file, not CSV text)\n"
+        ),
+        "{err}"
+    );
+    let long = format!("{}\n1,2,3\n", "y".repeat(5000));
+    let (ok, err) = run_csv(&dir, "long-line.csv", long.as_bytes(), "psc");
+    assert!(!ok);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.chars().count() < 300, "{err}");
+    assert!(err.contains(&format!("`{}…`", "y".repeat(60))), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -19,6 +19,8 @@ pub enum Cluster {
 pub enum ParamError {
     #[error("unknown cluster {0}: expected 25, 50 or 80 (kWh/(m²·a))")]
     UnknownCluster(u32),
+    #[error("unknown end of week `{0}`: expected free, valued or as-started")]
+    UnknownEndOfWeek(String),
     #[error("parameter `{name}` = {value} is out of range: {expected}")]
     OutOfRange {
         name: &'static str,
@@ -83,6 +85,52 @@ impl Default for CopLine {
     }
 }
 
+/// How the heat left in the storage at the end of the week counts. The paper sets no condition, so
+/// optimal control (which sees the whole week) may end the week with less heat than it started
+/// with, a saving the other controllers cannot make; the two other modes make the comparison fair.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EndOfWeek {
+    /// The paper's setting: no end condition, stored heat is free.
+    #[default]
+    Free,
+    /// Every method's weekly cost is charged for the heat it took out of the storage (and credited
+    /// for heat it added) at the week's heat price ([`BuildingParams::heat_price_eur_per_kwh`]);
+    /// optimal control minimises that same cost.
+    Valued,
+    /// Optimal control must end the week at T_end ≥ T_start (a hard constraint); nobody is charged.
+    AsStarted,
+}
+
+impl EndOfWeek {
+    pub const ALL: [EndOfWeek; 3] = [EndOfWeek::Free, EndOfWeek::Valued, EndOfWeek::AsStarted];
+
+    /// The name in configs, on the command line and in the app.
+    pub fn name(self) -> &'static str {
+        match self {
+            EndOfWeek::Free => "free",
+            EndOfWeek::Valued => "valued",
+            EndOfWeek::AsStarted => "as-started",
+        }
+    }
+}
+
+impl std::fmt::Display for EndOfWeek {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for EndOfWeek {
+    type Err = ParamError;
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|e| e.name() == text.trim())
+            .ok_or_else(|| ParamError::UnknownEndOfWeek(text.trim().to_string()))
+    }
+}
+
 /// Every parameter of the building's storage and its heat pump. Serde-serialisable so that the app
 /// can edit it and the CLI can read it from JSON.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -104,6 +152,8 @@ pub struct BuildingParams {
     pub max_starts: u32,
     pub cop: CopLine,
     pub slot_seconds: f64,
+    /// How the storage's heat at the end of the week counts (the paper: free).
+    pub end_of_week: EndOfWeek,
 }
 
 impl Default for BuildingParams {
@@ -126,6 +176,7 @@ impl BuildingParams {
             max_starts: 28,
             cop: CopLine::default(),
             slot_seconds: 1800.0,
+            end_of_week: EndOfWeek::Free,
         }
     }
 
@@ -255,6 +306,38 @@ impl BuildingParams {
     /// Cost of one slot in €: heat pump plus household electricity at the slot's price.
     pub fn slot_cost_eur(&self, x: f64, p_el_w: f64, price_ct_kwh: f64) -> f64 {
         (self.hp_power_w(x) + p_el_w) / 1000.0 * self.slot_hours() * price_ct_kwh / 100.0
+    }
+
+    /// Heat stored in (positive) or taken from the storage between two temperatures, kWh.
+    pub fn stored_heat_kwh(&self, from_c: f64, to_c: f64) -> f64 {
+        (to_c - from_c) * self.storage_capacity_j_per_k / 3.6e6
+    }
+
+    /// The price of one kWh of stored heat, fixed before the week: the mean price of the week's
+    /// slots divided by the mean COP over them, in € per kWh of heat. It is what heating at a
+    /// typical moment of the week costs (the cost of putting back the heat a controller took out),
+    /// not the cheapest moment, so it neither rewards nor punishes a controller's timing. `prices`
+    /// and `t_out_c` are the week's slots (look-ahead prices beyond `t_out_c` are ignored).
+    pub fn heat_price_eur_per_kwh(&self, price_ct_kwh: &[f64], t_out_c: &[f64]) -> f64 {
+        let n = t_out_c.len().min(price_ct_kwh.len());
+        if n == 0 {
+            return 0.0;
+        }
+        let mean_price = price_ct_kwh[..n].iter().sum::<f64>() / n as f64 / 100.0;
+        let mean_cop = t_out_c[..n].iter().map(|&t| self.cop(t)).sum::<f64>() / n as f64;
+        mean_price / mean_cop
+    }
+
+    /// What the end of the week adds to the weekly cost, € per K that the storage ends *below* its
+    /// start temperature (negative credit above it): the heat price times the capacity under
+    /// [`EndOfWeek::Valued`], 0 otherwise. The charge of a week is this times `T_start − T_end`.
+    pub fn end_charge_eur_per_k(&self, price_ct_kwh: &[f64], t_out_c: &[f64]) -> f64 {
+        match self.end_of_week {
+            EndOfWeek::Valued => {
+                self.heat_price_eur_per_kwh(price_ct_kwh, t_out_c) * self.stored_heat_kwh(0.0, 1.0)
+            }
+            EndOfWeek::Free | EndOfWeek::AsStarted => 0.0,
+        }
     }
 
     /// Degree-hours outside the comfort band for one slot's temperature.

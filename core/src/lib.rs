@@ -16,7 +16,7 @@ pub mod scenario;
 pub mod simulation;
 pub mod week;
 
-pub use building::{BuildingParams, Cluster};
+pub use building::{BuildingParams, Cluster, EndOfWeek};
 pub use controller::Controller;
 pub use simulation::{Trajectory, simulate};
 pub use week::Week;

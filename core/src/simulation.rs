@@ -34,10 +34,18 @@ pub struct Trajectory {
     pub hp_power_w: Vec<f64>,
     /// Cost of heat pump plus household electricity per slot, €.
     pub cost_eur: Vec<f64>,
-    /// Total cost of the week, €.
+    /// Total cost of the week, €: the slots' costs plus [`Self::end_of_week_eur`].
     pub total_cost_eur: f64,
-    /// The heat pump's part of the cost, €.
+    /// The heat pump's part of the cost, €: its electricity plus [`Self::end_of_week_eur`] (the
+    /// stored heat is the heat pump's).
     pub hp_cost_eur: f64,
+    /// Storage temperature at the end of the week, °C.
+    pub t_end_c: f64,
+    /// Heat in the storage at the end of the week minus at the start, kWh (negative: drained).
+    pub stored_heat_change_kwh: f64,
+    /// What the end of the week was charged (credited when negative) under
+    /// [`crate::EndOfWeek::Valued`], €; 0 otherwise.
+    pub end_of_week_eur: f64,
     pub starts: u32,
     /// Degree-hours outside the comfort band.
     pub comfort_kh: f64,
@@ -77,6 +85,9 @@ pub fn simulate(
         cost_eur: Vec::with_capacity(n),
         total_cost_eur: 0.0,
         hp_cost_eur: 0.0,
+        t_end_c: params.t_start_c,
+        stored_heat_change_kwh: 0.0,
+        end_of_week_eur: 0.0,
         starts: 0,
         comfort_kh: 0.0,
         diagnostics: BTreeMap::new(),
@@ -110,6 +121,12 @@ pub fn simulate(
         t_prev = t;
         running_prev = x > 0.0;
     }
+    traj.t_end_c = t_prev;
+    traj.stored_heat_change_kwh = params.stored_heat_kwh(params.t_start_c, t_prev);
+    traj.end_of_week_eur = params.end_charge_eur_per_k(&week.price_ct_kwh, &week.t_out_c)
+        * (params.t_start_c - t_prev);
+    traj.total_cost_eur += traj.end_of_week_eur;
+    traj.hp_cost_eur += traj.end_of_week_eur;
     traj.diagnostics = controller.diagnostics();
     Ok(traj)
 }

@@ -4,8 +4,9 @@
 use proptest::prelude::*;
 use psc_core::Week;
 use psc_core::import::{
-    ErrorKind, ImportError, PriceOptions, PriceSeries, WeekCsvOptions, parse_entsoe, parse_prices,
-    parse_smard, parse_week_csv, week_to_csv,
+    ErrorKind, ImportError, MAX_WEEK_CSV_ROWS, Plausible, PriceOptions, PriceSeries, UnitHint,
+    WeekCsvOptions, decode_text, parse_entsoe, parse_prices, parse_smard, parse_week_csv,
+    week_to_csv,
 };
 
 const HEADER: &str = "time,price_ct_kwh,t_out_c,q_heat_w,p_el_w";
@@ -23,9 +24,9 @@ fn week_text(n: usize) -> String {
         s.push_str(&format!(
             "2018-01-{day:02}T{h:02}:{m:02},{}.5,{},{},{}\n",
             20 + i % 7,
-            -2.0 + 0.25 * i as f64,
+            -2.0 + 0.25 * (i % 40) as f64,
             3000 + i,
-            2500 - i
+            2500 - i % 1000
         ));
     }
     s
@@ -188,7 +189,15 @@ fn nan_and_infinity() {
 fn negative_demand() {
     let text = with_line(&week_text(2), 3, "2018-01-08T00:30,20,1,-5,3");
     let kind = assert_at(week(&text), 3, 23);
-    assert_eq!(kind, ErrorKind::NegativeDemand { value: -5.0 });
+    assert_eq!(
+        kind,
+        ErrorKind::OutOfRange {
+            column: "q_heat_w".into(),
+            found: "-5".into(),
+            expected: Plausible::HeatDemand,
+            hint: UnitHint::None,
+        }
+    );
 }
 
 #[test]
@@ -383,12 +392,332 @@ fn crlf_bom_and_quotes_load() {
     assert_eq!((e.line, e.column), (2, 21));
 }
 
+// ---------------------------------------------------------------- week CSV: length
+
+/// A `slot` week CSV of `full` rows with all values and `lookahead` price-only rows.
+fn slot_text(full: usize, lookahead: usize) -> String {
+    let mut s = String::from("slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n");
+    for i in 0..full + lookahead {
+        if i < full {
+            s.push_str(&format!("{i},{}.5,1.5,3000,500\n", 20 + i % 7));
+        } else {
+            s.push_str(&format!("{i},25,,,\n"));
+        }
+    }
+    s
+}
+
+#[test]
+fn a_file_longer_than_a_week_is_refused() {
+    assert_eq!(MAX_WEEK_CSV_ROWS, 336 + 47);
+    // 5,000 rows: refused at the first row too many (row 384 is on line 385), before any value
+    // is read.
+    let e = week(&week_text(5000)).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "w.csv:385:1: too many rows for one week: 5000 data rows, at most 383 allowed (a week is \
+         336 slots plus up to 47 price-only look-ahead rows); split longer series into weeks"
+    );
+    assert_eq!(
+        e.kind,
+        ErrorKind::TooLong {
+            what: "data rows",
+            found: 5000,
+            max: 383
+        }
+    );
+    // One full row too many: at the 337th.
+    let e = week(&slot_text(337, 0)).unwrap_err();
+    assert_eq!((e.line, e.column), (338, 1));
+    assert_eq!(
+        e.to_string(),
+        "w.csv:338:1: too many rows for one week: 337 slots (rows with all values), at most 336 \
+         allowed (a week is 336 slots plus up to 47 price-only look-ahead rows); split longer \
+         series into weeks"
+    );
+    // Too many look-ahead prices: at the 48th.
+    let kind = assert_at(week(&slot_text(300, 60)), 2 + 300 + 47, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::TooLong {
+            what: "price-only look-ahead rows",
+            found: 60,
+            max: 47
+        }
+    );
+    // A week plus a full day of look-ahead: 384 data rows.
+    let kind = assert_at(week(&slot_text(336, 48)), 385, 1);
+    assert!(
+        matches!(kind, ErrorKind::TooLong { found: 384, .. }),
+        "{kind:?}"
+    );
+    // The longest file that loads, with or without an exact count asked for.
+    let w = week(&slot_text(336, 47)).unwrap();
+    assert_eq!(
+        (w.slots, w.lookahead, w.week.price_ct_kwh.len()),
+        (336, 47, 383)
+    );
+    let w = parse_week_csv(&slot_text(336, 47), "w.csv", &WeekCsvOptions::week()).unwrap();
+    assert_eq!(w.slots, 336);
+    // Blank lines do not count as rows.
+    let spaced = slot_text(336, 47).replace('\n', "\n\n");
+    assert_eq!(week(&spaced).unwrap().slots, 336);
+}
+
+#[test]
+fn a_file_shorter_than_a_week_loads_as_a_shorter_period() {
+    // One row is the shortest period; a header alone has no data; price-only rows alone are no
+    // period.
+    let w = week(&slot_text(1, 0)).unwrap();
+    assert_eq!((w.slots, w.lookahead), (1, 0));
+    let w = week(&slot_text(1, 47)).unwrap();
+    assert_eq!((w.slots, w.lookahead), (1, 47));
+    assert_eq!(
+        assert_at(week("slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n"), 2, 1),
+        ErrorKind::NoData
+    );
+    let kind = assert_at(week(&slot_text(0, 2)), 2, 6);
+    assert!(matches!(kind, ErrorKind::MissingValue { .. }), "{kind:?}");
+}
+
+// ---------------------------------------------------------------- week CSV: plausible values
+
+/// The message for `week_text(3)` with line 3 (slot 1) replaced by `row`.
+fn message_for_row(row: &str) -> String {
+    week(&with_line(&week_text(3), 3, row))
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn outside_temperatures_in_kelvin_or_out_of_range_are_refused() {
+    assert_eq!(
+        message_for_row("2018-01-08T00:30,20,274.15,3000,2500"),
+        "w.csv:3:21: expected an outside temperature between -50 and 50 °C in column `t_out_c`, \
+         found 274.15 (Kelvin? subtract 273.15)"
+    );
+    assert_eq!(
+        message_for_row("2018-01-08T00:30,20,-60,3000,2500"),
+        "w.csv:3:21: expected an outside temperature between -50 and 50 °C in column `t_out_c`, \
+         found -60"
+    );
+    assert!(message_for_row("2018-01-08T00:30,20,1e3,3000,2500").ends_with("found 1e3"));
+    // The edges and real extremes load.
+    for t in ["-50", "50", "-27.5", "39.9"] {
+        let text = with_line(
+            &week_text(3),
+            3,
+            &format!("2018-01-08T00:30,20,{t},3000,2500"),
+        );
+        assert!(week(&text).is_ok(), "{t}");
+    }
+}
+
+#[test]
+fn prices_in_eur_per_mwh_are_refused_with_a_hint() {
+    assert_eq!(
+        message_for_row("2018-01-08T00:30,4000,1,3000,2500"),
+        "w.csv:3:18: expected a price between -100 and 1000 ct/kWh in column `price_ct_kwh`, found \
+         4000 (€/MWh instead of ct/kWh? divide by 10)"
+    );
+    assert!(
+        message_for_row("2018-01-08T00:30,-500,1,3000,2500")
+            .ends_with("found -500 (€/MWh instead of ct/kWh? divide by 10)")
+    );
+    // Too far off for a unit mix-up: no hint.
+    assert!(message_for_row("2018-01-08T00:30,2e5,1,3000,2500").ends_with("found 2e5"));
+    // A whole file in €/MWh whose values each fit ct/kWh: the mean tells, at the highest price.
+    let mut text = String::from("slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n");
+    for (i, p) in [180.5, 230.0, 812.25, 95.0].iter().enumerate() {
+        text.push_str(&format!("{i},{p},1,3000,500\n"));
+    }
+    let e = week(&text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "w.csv:4:3: the prices in column `price_ct_kwh` average 329.4 ct/kWh (highest 812.25 \
+         here), far above any tariff: €/MWh instead of ct/kWh? divide by 10"
+    );
+    // Look-ahead prices are prices too.
+    let text = "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0,20,1,3000,500\n1,4000,,,\n";
+    let kind = assert_at(week(text), 3, 3);
+    assert!(matches!(kind, ErrorKind::OutOfRange { .. }), "{kind:?}");
+}
+
+#[test]
+fn real_negative_and_scarcity_prices_load() {
+    // 2023-07-02 had −500 €/MWh day-ahead, 2024-06-26 about 2,300 €/MWh: as dynamic tariffs
+    // (plus about 20 ct/kWh of surcharges and VAT) from about −40 to +300 ct/kWh.
+    let mut text = String::from("slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n");
+    for i in 0..48 {
+        let p = match i {
+            3 => -59.5,
+            4 => -100.0,
+            20 => 300.0,
+            21 => 999.9,
+            _ => 25.0,
+        };
+        text.push_str(&format!("{i},{p},1,3000,500\n"));
+    }
+    let w = week(&text).unwrap();
+    assert_eq!(w.week.price_ct_kwh[4], -100.0);
+    assert_eq!(w.week.price_ct_kwh[21], 999.9);
+}
+
+#[test]
+fn negative_household_power_is_refused_naming_the_header_column() {
+    let text = "Slot, P_EL_W ,price_ct_kwh,t_out_c,Q_Heat_W\n0,-1,20,1,3000\n";
+    assert_eq!(
+        week(text).unwrap_err().to_string(),
+        "w.csv:2:3: expected a household electricity demand ≥ 0 W in column `P_EL_W`, found -1"
+    );
+    let text = "Slot, P_EL_W ,price_ct_kwh,t_out_c,Q_Heat_W\n0,1,20,1,-0.5\n";
+    assert_eq!(
+        week(text).unwrap_err().to_string(),
+        "w.csv:2:10: expected a space-heating demand ≥ 0 W in column `Q_Heat_W`, found -0.5"
+    );
+    // Non-finite demand is refused as before; -0 is not negative.
+    let text = "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0,20,1,inf,0\n";
+    assert!(matches!(
+        assert_at(week(text), 2, 8),
+        ErrorKind::NotFinite { .. }
+    ));
+    let text = "slot,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n0,20,1,-0,-0.0\n";
+    assert!(week(text).is_ok());
+}
+
+#[test]
+fn market_prices_far_outside_the_market_limits_are_refused() {
+    let text = include_str!("data/import/smard_de.csv").replace("59,53", "59530");
+    let e = smard(&text).unwrap_err();
+    assert!(matches!(e.kind, ErrorKind::OutOfRange { .. }), "{e}");
+    assert!(
+        e.to_string().ends_with(
+            "expected a day-ahead price between -1000 and 10000 €/MWh in column \
+             `Deutschland/Luxemburg [€/MWh] Originalauflösungen`, found 59530"
+        ),
+        "{e}"
+    );
+    assert_eq!((e.line, e.column), (4, 24));
+}
+
+// ---------------------------------------------------------------- long lines, binary files
+
+/// Every message of every importer for `text`: short and printable.
+#[track_caller]
+fn assert_tidy_messages(text: &str, max_chars: usize) {
+    let opts = PriceOptions::default();
+    let errors = [
+        week(text).err(),
+        parse_prices(text, "g", &opts).err(),
+        parse_smard(text, "g", &opts).err(),
+        parse_entsoe(text, "g", &opts).err(),
+    ];
+    for e in errors.into_iter().flatten() {
+        let m = e.to_string();
+        assert!(
+            m.chars().count() <= max_chars,
+            "{} chars: {m}",
+            m.chars().count()
+        );
+        assert!(
+            !m.chars().any(char::is_control),
+            "control character in {m:?}"
+        );
+    }
+}
+
+#[test]
+fn a_5000_character_line_is_cut_in_messages() {
+    let long: String = "x".repeat(5000);
+    let e = week(&long).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "w.csv:1:1: missing column `time` or `slot` (columns found: `{}…`)",
+            "x".repeat(60)
+        )
+    );
+    // A long value in a data row, cut on a character boundary.
+    let cell = "ü".repeat(5000);
+    let text = with_line(&week_text(2), 2, &format!("2018-01-08T00:00,{cell},1,2,3"));
+    assert_eq!(
+        week(&text).unwrap_err().to_string(),
+        format!("w.csv:2:18: expected a number, found `{}…`", "ü".repeat(60))
+    );
+    assert_tidy_messages(&long, 300);
+    assert_tidy_messages(&format!("{HEADER}\n{long}\n"), 300);
+    assert_tidy_messages(
+        &format!("Datum;Anfang;Ende;Deutschland/Luxemburg\n{long}\n"),
+        300,
+    );
+    assert_tidy_messages(
+        &format!("MTU (CET/CEST),Day-ahead Price\n\"{long}\",1\n"),
+        300,
+    );
+    // Wide headers list at most 12 names.
+    let wide: Vec<String> = (0..1000).map(|i| format!("c{i}")).collect();
+    let m = week(&wide.join(",")).unwrap_err().to_string();
+    assert!(m.ends_with("`c10`, `c11`, … (1000 in all))"), "{m}");
+}
+
+#[test]
+fn control_and_invisible_characters_are_replaced() {
+    let text = with_line(
+        &week_text(2),
+        2,
+        "2018-01-08T00:00,\"1\u{1b}[2J\t\u{202e}2\u{0}\r\n3\",1,2,3",
+    );
+    assert_eq!(
+        week(&text).unwrap_err().to_string(),
+        "w.csv:2:19: expected a number, found `1�[2J��2���3`"
+    );
+}
+
+#[test]
+fn binary_files_give_short_printable_messages() {
+    let bytes: Vec<u8> = (0..20).flat_map(|_| 0..=255u8).collect();
+    // As bytes: the first one that is not UTF-8, after the line break at byte 10.
+    let e = decode_text(&bytes, "b.bin").unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "b.bin:2:118: expected UTF-8 text, found byte 0x80 (a binary file, not CSV text)"
+    );
+    // As text (a caller that decoded lossily): every importer's message stays short.
+    let text = String::from_utf8_lossy(&bytes);
+    assert_tidy_messages(&text, 300);
+    let e = week(&text).unwrap_err();
+    assert!(e.to_string().chars().count() < 300, "{e}");
+    // UTF-16 and Latin-1 exports are told apart.
+    let utf16: Vec<u8> = [0xFF, 0xFE, b't', 0, b'i', 0].to_vec();
+    assert!(
+        decode_text(&utf16, "u.csv")
+            .unwrap_err()
+            .to_string()
+            .starts_with("u.csv:1:1: expected UTF-8 text, found byte 0xFF (a UTF-16 file")
+    );
+    let latin1 = b"Datum;Anfang;Ende;Deutschland/\xD6sterreich\n";
+    assert_eq!(
+        decode_text(latin1, "l.csv").unwrap_err().to_string(),
+        "l.csv:1:31: expected UTF-8 text, found byte 0xD6 (not UTF-8: Latin-1 / Windows-1252 \
+         text? save it as CSV UTF-8)"
+    );
+    assert_eq!(decode_text(b"slot\n", "ok.csv"), Ok("slot\n"));
+}
+
 // ---------------------------------------------------------------- round trip
 
 fn sample_week() -> Week {
     let n = 5;
     Week::new(
-        vec![0.1 + 0.2, 1e-300, -0.0, 123_456.789, 32.0, 40.25, 41.5],
+        vec![
+            0.1 + 0.2,
+            1e-300,
+            -0.0,
+            123.456_789_012_345_6,
+            32.0,
+            40.25,
+            41.5,
+        ],
         (0..n).map(|i| -3.3 + i as f64 / 3.0).collect(),
         (0..n).map(|i| 1000.0 / (i + 1) as f64).collect(),
         (0..n).map(|i| 2500.0 + (i as f64).sqrt()).collect(),
@@ -863,6 +1192,7 @@ proptest! {
 
     #[test]
     fn garbage_never_panics(text in "\\PC{0,300}") {
+        assert_tidy_messages(&text, 2000);
         let _ = week(&text);
         let _ = parse_prices(&text, "g", &PriceOptions::default());
         let _ = parse_smard(&text, "g", &PriceOptions::default());
@@ -878,13 +1208,22 @@ proptest! {
         }
         let _ = parse_smard(&text, "g", &opts);
         let _ = parse_entsoe(&text, "g", &opts);
+        assert_tidy_messages(&text, 2000);
+    }
+
+    #[test]
+    fn any_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        if let Err(e) = decode_text(&bytes, "b") {
+            prop_assert!(e.line >= 1 && e.column >= 1);
+        }
+        assert_tidy_messages(&String::from_utf8_lossy(&bytes), 2000);
     }
 
     #[test]
     fn round_trip_random_weeks(
         rows in prop::collection::vec(
-            (-1e6f64..1e6, -40f64..40.0, 0f64..1e5, 0f64..1e5), 1..60),
-        extra in prop::collection::vec(-500f64..500.0, 0..5),
+            (-100f64..100.0, -40f64..40.0, 0f64..1e5, 0f64..1e5), 1..60),
+        extra in prop::collection::vec(-100f64..100.0, 0..5),
     ) {
         let mut price: Vec<f64> = rows.iter().map(|r| r.0).collect();
         price.extend(&extra);

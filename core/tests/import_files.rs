@@ -115,3 +115,65 @@ fn smard_2015_needs_trimming_of_its_empty_first_days() {
     assert_eq!(s.start, "2015-01-05T00:00+01:00");
     assert_eq!(s.len(), 8760 - 96);
 }
+
+/// Every scenario week of every price year, tariff and weather writes a week CSV that loads again
+/// unchanged: the plausible ranges (prices, temperatures, demand) and the length limit accept all
+/// real data, 2022's scarcity prices and negative prices included, and no week asks for more heat
+/// than its heat pump can deliver.
+#[test]
+fn every_scenario_week_passes_the_import_checks() {
+    use psc_core::scenario::{
+        EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear, ScenarioConfig, ScenarioSet, TariffKind,
+        WeatherYear,
+    };
+    use psc_core::{BuildingParams, Cluster, import::week_warnings};
+    let mut weeks = 0;
+    let mut extremes = (f64::INFINITY, f64::NEG_INFINITY);
+    // Prices do not depend on the weather: each weather year with one of the tariffs.
+    let configs = PriceYear::ALL.into_iter().flat_map(|price_year| {
+        [
+            (TariffKind::ScaledDayAhead, WeatherYear::Average),
+            (
+                TariffKind::DayAheadPlusSurcharges,
+                WeatherYear::ExtremeWinter,
+            ),
+        ]
+        .map(|(tariff, weather)| ScenarioConfig {
+            price_year,
+            tariff,
+            weather,
+            ..ScenarioConfig::default()
+        })
+    });
+    for config in configs {
+        let set = ScenarioSet::new(&config).unwrap_or_else(|e| panic!("{e}"));
+        for cluster in Cluster::ALL {
+            let params = BuildingParams::for_cluster(cluster);
+            for building in [0, 1, EVALUATION_BUILDINGS] {
+                for &w in &HEATING_WEEKS {
+                    let week = set.week(cluster, building, w).unwrap();
+                    let csv = week_to_csv(&week, Some("2021-01-04T00:00"));
+                    let name = format!(
+                        "{:?} {:?} {:?} {cluster:?} building {building} week {w}",
+                        config.price_year, config.tariff, config.weather
+                    );
+                    let back = parse_week_csv(&csv, &name, &WeekCsvOptions::week())
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    assert_eq!(back.week, week, "{name}");
+                    let warnings = week_warnings(&week, &params);
+                    assert!(
+                        warnings.iter().all(|w| !w.contains("cannot be held")),
+                        "{name}: {warnings:?}"
+                    );
+                    for &p in &week.price_ct_kwh {
+                        extremes = (extremes.0.min(p), extremes.1.max(p));
+                    }
+                    weeks += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(weeks, 6 * 2 * 3 * 3 * 26);
+    // The data really reach into negative and scarcity prices.
+    assert!(extremes.0 < 0.0 && extremes.1 > 60.0, "{extremes:?}");
+}

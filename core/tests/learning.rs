@@ -296,4 +296,12 @@ fn every_preset_is_valid_and_round_trips_through_json() {
             config
         );
     }
+    // The price-year study: Figure 1 on each other year; 2021 is `figure1` itself.
+    let y2015 = preset("figure1-2015").unwrap();
+    assert_eq!(
+        y2015.scenario.price_year,
+        psc_core::scenario::PriceYear::Y2015
+    );
+    assert_eq!(y2015.clusters, preset("figure1").unwrap().clusters);
+    assert!(preset("figure1-2021").is_none() && preset("figure1-1999").is_none());
 }

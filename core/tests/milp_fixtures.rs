@@ -2,7 +2,7 @@
 //! The week MILP against the reference optima of `shared/fixtures/milp` (solved with HiGHS): the
 //! exact dynamic program on every instance, the generic branch-and-bound on the easy ones.
 
-use psc_core::building::BuildingParams;
+use psc_core::building::{BuildingParams, EndOfWeek};
 use psc_core::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
 use psc_core::milp::{self, Status, week_dp};
 use psc_core::week::Week;
@@ -62,10 +62,10 @@ fn instances() -> Vec<Instance> {
             if let Some(k) = params_json["max_starts"].as_u64() {
                 params.max_starts = k as u32;
             }
-            let options = WeekOptions {
-                end_condition: params_json["end_condition"].as_bool().unwrap_or(false),
-                ..WeekOptions::default()
-            };
+            if params_json["end_condition"].as_bool().unwrap_or(false) {
+                params.end_of_week = EndOfWeek::AsStarted;
+            }
+            let options = WeekOptions::default();
             Instance {
                 name: e["instance"].as_str().unwrap().to_string(),
                 week: read_week(&dir.join(e["csv"].as_str().unwrap())),

@@ -16,6 +16,18 @@ fn default_set() -> &'static ScenarioSet {
     SET.get_or_init(|| ScenarioSet::new(&ScenarioConfig::default()).expect("default scenario"))
 }
 
+/// The default scenario on the 2018 prices, from which `../shared/fixtures/milp` was made.
+fn set_2018() -> &'static ScenarioSet {
+    static SET: OnceLock<ScenarioSet> = OnceLock::new();
+    SET.get_or_init(|| {
+        ScenarioSet::new(&ScenarioConfig {
+            price_year: PriceYear::Y2018,
+            ..Default::default()
+        })
+        .expect("2018 scenario")
+    })
+}
+
 #[test]
 fn every_heating_week_of_every_building_is_complete_and_finite() {
     let set = default_set();
@@ -96,29 +108,63 @@ fn scaled_price_mean_is_the_parameter() {
     // Hourly prices hold for both half-hours.
     assert!(y.price_ct_kwh.chunks(2).all(|c| c[0] == c[1]));
 
-    for (year, mean_target) in [(PriceYear::Y2015, 28.0), (PriceYear::Y2018, 40.0)] {
+    // Every price year, 2024 (leap year, first 8,760 hours) included, scales to its parameter.
+    for (year, mean_target) in PriceYear::ALL
+        .into_iter()
+        .zip([28.0, 40.0, 30.0, 35.0, 25.0, 33.0])
+    {
         let c = ScenarioConfig {
             price_year: year,
             mean_price_ct_kwh: mean_target,
             ..Default::default()
         };
         let y = ScenarioSet::new(&c).unwrap().year(Cluster::C25, 0).unwrap();
+        assert_eq!(y.year, year.year());
+        assert_eq!(y.price_ct_kwh.len(), SLOTS_PER_YEAR, "{year}");
+        assert!(y.price_ct_kwh.iter().all(|p| p.is_finite()), "{year}");
         let mean = y.price_ct_kwh.iter().sum::<f64>() / SLOTS_PER_YEAR as f64;
         assert!((mean - mean_target).abs() < 1e-9, "{year:?}: {mean}");
     }
 }
 
 #[test]
+fn the_default_is_2021_and_2024_keeps_its_dates() {
+    assert_eq!(default_set().config().price_year, PriceYear::Y2021);
+    assert_eq!(default_set().year(Cluster::C50, 0).unwrap().year, 2021);
+    // 2024: week 10 is Monday 4 – Sunday 10 March (after 29 February). The household electricity
+    // of its Monday equals that of Monday 11 March (same month, same day type), its Saturday
+    // differs from its Friday.
+    let set = ScenarioSet::new(&ScenarioConfig {
+        price_year: PriceYear::Y2024,
+        ..Default::default()
+    })
+    .unwrap();
+    let w10 = set.week(Cluster::C50, 0, 10).unwrap();
+    let w11 = set.week(Cluster::C50, 0, 11).unwrap();
+    let day = |w: &psc_core::Week, d: usize| w.p_el_w[d * 48..(d + 1) * 48].to_vec();
+    assert_eq!(day(&w10, 0), day(&w11, 0), "Mondays of March");
+    assert_ne!(day(&w10, 4), day(&w10, 5), "Friday and Saturday");
+    assert_eq!(day(&w10, 6), day(&w11, 6), "Sundays of March");
+    // Week 52 (23–29 December) still has a day of look-ahead: 30 December.
+    assert_eq!(
+        set.week(Cluster::C50, 0, 52).unwrap().price_ct_kwh.len(),
+        SLOTS_PER_WEEK + 47
+    );
+}
+
+#[test]
 fn surcharge_tariff_has_a_comparable_mean_and_a_smaller_spread() {
+    // The default surcharges were chosen on the 2018 prices (32.0 ct/kWh like the scaled tariff).
     let c = ScenarioConfig {
         tariff: TariffKind::DayAheadPlusSurcharges,
+        price_year: PriceYear::Y2018,
         ..Default::default()
     };
     let set = ScenarioSet::new(&c).unwrap();
     let p = set.year(Cluster::C50, 0).unwrap().price_ct_kwh;
     let mean = p.iter().sum::<f64>() / p.len() as f64;
     assert!((mean - 32.0).abs() < 0.1, "{mean}");
-    let scaled = default_set().year(Cluster::C50, 0).unwrap().price_ct_kwh;
+    let scaled = set_2018().year(Cluster::C50, 0).unwrap().price_ct_kwh;
     let sd = |v: &[f64], m: f64| {
         (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
     };
@@ -126,7 +172,7 @@ fn surcharge_tariff_has_a_comparable_mean_and_a_smaller_spread() {
     // 2015 has its missing first four days filled: no NaN, and the mean is near 30 ct/kWh.
     let c15 = ScenarioConfig {
         price_year: PriceYear::Y2015,
-        ..c
+        ..c.clone()
     };
     let p15 = ScenarioSet::new(&c15)
         .unwrap()
@@ -136,6 +182,18 @@ fn surcharge_tariff_has_a_comparable_mean_and_a_smaller_spread() {
     assert!(p15.iter().all(|v| v.is_finite()));
     let m15 = p15.iter().sum::<f64>() / p15.len() as f64;
     assert!((m15 - 30.5).abs() < 0.5, "{m15}");
+    // On the default 2021 prices (mean 96.85 €/MWh) the same surcharges give 38.2 ct/kWh.
+    let c21 = ScenarioConfig {
+        price_year: PriceYear::Y2021,
+        ..c
+    };
+    let p21 = ScenarioSet::new(&c21)
+        .unwrap()
+        .year(Cluster::C50, 0)
+        .unwrap()
+        .price_ct_kwh;
+    let m21 = p21.iter().sum::<f64>() / p21.len() as f64;
+    assert!((m21 - 38.23).abs() < 0.01, "{m21}");
 }
 
 fn fixture_dir() -> PathBuf {
@@ -162,7 +220,8 @@ fn weeks_agree_with_the_milp_fixtures() {
         eprintln!("skipped: no fixtures at {}", fixture_dir().display());
         return;
     }
-    let set = default_set();
+    // The fixtures were made from the 2018 prices and calendar.
+    let set = set_2018();
     let mut checked = 0;
     for cluster in ["25", "50", "80"] {
         for w in [2u32, 6, 10, 42, 48] {

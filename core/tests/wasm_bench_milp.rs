@@ -11,7 +11,7 @@
 use psc_core::milp::week::{WeekCoefficients, WeekOptions};
 use psc_core::milp::week_dp;
 use psc_core::scenario::{HEATING_WEEKS, ScenarioConfig, ScenarioSet};
-use psc_core::{BuildingParams, Cluster};
+use psc_core::{BuildingParams, Cluster, EndOfWeek};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test};
 
 /// The weeks to solve, as the native bench chooses them.
@@ -19,7 +19,7 @@ struct Selection {
     clusters: Vec<Cluster>,
     weeks: Vec<u32>,
     building: usize,
-    end_condition: bool,
+    end: EndOfWeek,
     repeat: usize,
 }
 
@@ -29,7 +29,7 @@ impl Selection {
             clusters: Cluster::ALL.to_vec(),
             weeks: HEATING_WEEKS.to_vec(),
             building: 0,
-            end_condition: false,
+            end: EndOfWeek::Free,
             repeat: 5,
         };
         for item in spec.split_whitespace() {
@@ -45,7 +45,11 @@ impl Selection {
                 }
                 "weeks" => s.weeks = list().collect(),
                 "building" => s.building = value.parse().unwrap(),
-                "end" => s.end_condition = value == "1",
+                "end" => {
+                    s.end = value
+                        .parse()
+                        .unwrap_or_else(|e| panic!("PSC_BENCH_MILP: {e}"))
+                }
                 "repeat" => s.repeat = value.parse::<usize>().unwrap().max(1),
                 other => panic!("PSC_BENCH_MILP: unknown key `{other}`"),
             }
@@ -73,12 +77,12 @@ fn now_ms() -> f64 {
 fn bench_milp_weeks() {
     let sel = Selection::from_spec(option_env!("PSC_BENCH_MILP").unwrap_or(""));
     let set = ScenarioSet::new(&ScenarioConfig::default()).unwrap();
-    let options = WeekOptions {
-        end_condition: sel.end_condition,
-        ..WeekOptions::default()
-    };
+    let options = WeekOptions::default();
     for &cluster in &sel.clusters {
-        let params = BuildingParams::for_cluster(cluster);
+        let params = BuildingParams {
+            end_of_week: sel.end,
+            ..BuildingParams::for_cluster(cluster)
+        };
         for &w in &sel.weeks {
             let week = set.week(cluster, sel.building, w).unwrap();
             let mut best = f64::INFINITY;
@@ -91,10 +95,10 @@ fn bench_milp_weeks() {
                 objective = res.objective;
             }
             console_log!(
-                "BENCH c{}_b{}_w{w:02}{} {} {objective:?}",
+                "BENCH c{}_b{}_w{w:02}_{} {} {objective:?}",
                 cluster.kwh_per_m2a(),
                 sel.building,
-                if sel.end_condition { "_end" } else { "" },
+                sel.end,
                 best / 1e3,
             );
         }

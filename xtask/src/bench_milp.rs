@@ -13,7 +13,7 @@ use anyhow::{Context, Result, bail};
 use psc_core::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
 use psc_core::milp::{Status, mps, week_dp};
 use psc_core::scenario::{HEATING_WEEKS, ScenarioConfig, ScenarioSet};
-use psc_core::{BuildingParams, Cluster, Week};
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Week};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::io::{BufRead, BufReader};
@@ -22,7 +22,7 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 const USAGE: &str = "usage: cargo xtask bench milp [--fixtures [DIR]] [--clusters 25,50,80] [--weeks 1,2,...]
-       [--building N] [--end-condition] [--rel-gap G] [--time-limit S] [--repeat N] [--no-highs] [--no-wasm] [--out FILE]
+       [--building N] [--end-of-week free|valued|as-started] [--rel-gap G] [--time-limit S] [--repeat N] [--no-highs] [--no-wasm] [--out FILE]
   --fixtures      the weeks of ../shared/fixtures/milp instead of the scenario's (no wasm column)
   --repeat N      native and wasm times are the fastest of N solves (default 5)
   --no-highs      skip HiGHS (no venv, no Python)
@@ -64,7 +64,7 @@ struct Options {
     clusters: Vec<Cluster>,
     weeks: Vec<u32>,
     building: usize,
-    end_condition: bool,
+    end_of_week: EndOfWeek,
     rel_gap: f64,
     time_limit: f64,
     repeat: usize,
@@ -256,7 +256,7 @@ fn run_wasm(o: &Options, instances: &[Instance]) -> Result<Wasm> {
         join(&clusters),
         join(&o.weeks),
         o.building,
-        u8::from(o.end_condition),
+        o.end_of_week,
         o.repeat.max(1)
     );
     let lines = crate::wasm_bench::run_ignored(
@@ -285,7 +285,7 @@ fn parse(args: &[String]) -> Result<Options> {
         clusters: Cluster::ALL.to_vec(),
         weeks: HEATING_WEEKS.to_vec(),
         building: 0,
-        end_condition: false,
+        end_of_week: EndOfWeek::Free,
         rel_gap: 1e-6,
         time_limit: 600.0,
         repeat: 5,
@@ -318,7 +318,7 @@ fn parse(args: &[String]) -> Result<Options> {
                     .collect::<Result<_>>()?;
             }
             "--building" => o.building = value(a)?.parse()?,
-            "--end-condition" => o.end_condition = true,
+            "--end-of-week" => o.end_of_week = value(a)?.parse()?,
             "--rel-gap" => o.rel_gap = value(a)?.parse()?,
             "--time-limit" => o.time_limit = value(a)?.parse()?,
             "--repeat" => o.repeat = value(a)?.parse()?,
@@ -332,10 +332,7 @@ fn parse(args: &[String]) -> Result<Options> {
 }
 
 fn load(o: &Options) -> Result<Vec<Instance>> {
-    let options = WeekOptions {
-        end_condition: o.end_condition,
-        ..WeekOptions::default()
-    };
+    let options = WeekOptions::default();
     if let Some(dir) = &o.fixtures {
         return load_fixtures(dir, o);
     }
@@ -345,13 +342,16 @@ fn load(o: &Options) -> Result<Vec<Instance>> {
         for &w in &o.weeks {
             out.push(Instance {
                 name: format!(
-                    "c{}_b{}_w{w:02}{}",
+                    "c{}_b{}_w{w:02}_{}",
                     cluster.kwh_per_m2a(),
                     o.building,
-                    if o.end_condition { "_end" } else { "" }
+                    o.end_of_week
                 ),
                 week: set.week(cluster, o.building, w)?,
-                params: BuildingParams::for_cluster(cluster),
+                params: BuildingParams {
+                    end_of_week: o.end_of_week,
+                    ..BuildingParams::for_cluster(cluster)
+                },
                 options: options.clone(),
             });
         }
@@ -381,8 +381,11 @@ fn load_fixtures(dir: &Path, o: &Options) -> Result<Vec<Instance>> {
         if let Some(k) = p["max_starts"].as_u64() {
             params.max_starts = u32::try_from(k)?;
         }
-        let end_condition = p["end_condition"].as_bool().unwrap_or(false);
-        if end_condition != o.end_condition && !name.contains("_d") {
+        if p["end_condition"].as_bool().unwrap_or(false) {
+            params.end_of_week = EndOfWeek::AsStarted;
+        }
+        // The fixtures were solved free or as-started; the day instances (`_d`) in both.
+        if params.end_of_week != o.end_of_week && !name.contains("_d") {
             continue;
         }
         let csv = dir.join(e["csv"].as_str().context("csv")?);
@@ -390,10 +393,7 @@ fn load_fixtures(dir: &Path, o: &Options) -> Result<Vec<Instance>> {
             name,
             week: read_csv(&csv)?,
             params,
-            options: WeekOptions {
-                end_condition,
-                ..WeekOptions::default()
-            },
+            options: WeekOptions::default(),
         });
     }
     Ok(out)

@@ -38,8 +38,6 @@ pub enum OptimalSolver {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct OptimalSettings {
-    /// T_end ≥ T_start (method.md §1: off by default, as in the paper's code).
-    pub end_condition: bool,
     pub comfort: ComfortMode,
     /// Penalty of the soft variant, € per K·h below T_min.
     pub soft_comfort_eur_per_kh: f64,
@@ -51,7 +49,6 @@ pub struct OptimalSettings {
 impl Default for OptimalSettings {
     fn default() -> Self {
         Self {
-            end_condition: false,
             comfort: ComfortMode::default(),
             soft_comfort_eur_per_kh: 100.0,
             solver: OptimalSolver::default(),
@@ -102,7 +99,6 @@ impl OptimalControl {
 
     fn options(&self, soft: bool) -> WeekOptions {
         WeekOptions {
-            end_condition: self.settings.end_condition,
             soft_comfort_eur_per_kh: soft.then_some(self.settings.soft_comfort_eur_per_kh),
             ..WeekOptions::default()
         }
@@ -118,6 +114,11 @@ impl OptimalControl {
         }
         match self.settings.solver {
             OptimalSolver::DynamicProgram => {
+                if let Some(why) = &dp.failure {
+                    return Err(ControlError::Other(format!(
+                        "the dynamic program's schedule failed its check ({why})"
+                    )));
+                }
                 self.report.objective_eur = dp.objective;
                 self.report.bound_eur = dp.bound;
                 self.report.gap = dp.gap;
@@ -154,6 +155,29 @@ impl OptimalControl {
     }
 }
 
+impl OptimalControl {
+    /// Recomputes the schedule's cost with the building's own formulas (those the simulator uses),
+    /// independently of the solver's coefficients, and refuses a schedule whose cost is not the
+    /// reported objective: a solver slip must not become a silently wrong number.
+    fn check_cost(&self, week: &Week, params: &BuildingParams) -> Result<(), ControlError> {
+        let mut temp = params.t_start_c;
+        let mut cost = 0.0;
+        for (t, &x) in self.schedule.iter().enumerate() {
+            temp = params.next_temperature(temp, x, week.t_out_c[t], week.q_heat_w[t]);
+            cost += params.slot_cost_eur(x, week.p_el_w[t], week.price_ct_kwh[t]);
+        }
+        cost += params.end_charge_eur_per_k(&week.price_ct_kwh, &week.t_out_c)
+            * (params.t_start_c - temp);
+        let reported = self.report.objective_eur - self.report.penalty_eur;
+        if (cost - reported).abs() > 1e-6 * reported.abs().max(1.0) {
+            return Err(ControlError::Other(format!(
+                "the solver reported {reported:.6} € but its schedule costs {cost:.6} €"
+            )));
+        }
+        Ok(())
+    }
+}
+
 impl Controller for OptimalControl {
     fn name(&self) -> &str {
         "optimal"
@@ -166,7 +190,7 @@ impl Controller for OptimalControl {
         let first_soft = self.settings.comfort == ComfortMode::Soft;
         self.report.soft = first_soft;
         if self.solve(&coef, first_soft)? {
-            return Ok(());
+            return self.check_cost(week, params);
         }
         if !first_soft {
             self.report.hard_infeasible = true;
@@ -174,7 +198,7 @@ impl Controller for OptimalControl {
         if self.settings.comfort == ComfortMode::SoftIfInfeasible {
             self.report.soft = true;
             if self.solve(&coef, true)? {
-                return Ok(());
+                return self.check_cost(week, params);
             }
         }
         self.report.status = Some(Status::Infeasible);

@@ -19,22 +19,25 @@ pub fn storage_factor(params: &BuildingParams, t_prev_c: f64) -> f64 {
     1.0 - (t_prev_c - params.t_min_c) / (params.t_max_c - params.t_min_c)
 }
 
-/// PSC's modulation from its two factors, with the modulation rules and the guards.
-pub fn psc_modulation(storage_factor: f64, price_factor: f64) -> f64 {
+/// PSC's modulation from its two factors, with the modulation rules and the guards, scaled to the
+/// heat pump's minimum modulation `min` (Frahm et al.'s thresholds are for `min` = 20 %: below half
+/// the minimum off, below the minimum lifted to it; near an empty storage at least the minimum, then
+/// twice the minimum, then full power).
+pub fn psc_modulation(storage_factor: f64, price_factor: f64, min: f64) -> f64 {
     let m = (storage_factor * price_factor).clamp(0.0, 1.0);
-    let mut x = if m < 0.1 {
+    let mut x = if m < 0.5 * min {
         0.0
-    } else if m < 0.2 {
-        0.2
+    } else if m < min {
+        min
     } else {
         m
     };
     if storage_factor >= 1.0 {
         x = 1.0;
     } else if storage_factor >= 0.98 {
-        x = x.max(0.4);
+        x = x.max((2.0 * min).min(1.0));
     } else if storage_factor >= 0.96 {
-        x = x.max(0.2);
+        x = x.max(min);
     } else if storage_factor < 0.04 {
         x = 0.0;
     }
@@ -53,6 +56,7 @@ impl Controller for Psc {
         psc_modulation(
             storage_factor(obs.params, obs.t_prev_c),
             price_factor(obs.week, obs.slot),
+            obs.params.min_modulation,
         )
     }
 }
@@ -102,20 +106,32 @@ mod tests {
 
     #[test]
     fn modulation_rules_switch_off_and_lift_to_the_minimum() {
-        assert_eq!(psc_modulation(0.5, 0.19), 0.0); // m = 0.095 < 0.1 → off
-        assert_eq!(psc_modulation(0.5, 0.3), 0.2); // m = 0.15 → 20 %
-        assert!((psc_modulation(0.5, 0.8) - 0.4).abs() < 1e-12); // m = 0.4 unchanged
+        assert_eq!(psc_modulation(0.5, 0.19, 0.2), 0.0); // m = 0.095 < 0.1 → off
+        assert_eq!(psc_modulation(0.5, 0.3, 0.2), 0.2); // m = 0.15 → 20 %
+        assert!((psc_modulation(0.5, 0.8, 0.2) - 0.4).abs() < 1e-12); // m = 0.4 unchanged
+    }
+
+    #[test]
+    fn the_rules_scale_with_the_minimum_modulation() {
+        // At 50 %: below 25 % off, 25–50 % lifted to 50 %, guards at 50 % and 100 %.
+        assert_eq!(psc_modulation(0.5, 0.4, 0.5), 0.0);
+        assert_eq!(psc_modulation(0.5, 0.6, 0.5), 0.5);
+        assert_eq!(psc_modulation(0.9, 0.9, 0.5), 0.9 * 0.9);
+        assert_eq!(psc_modulation(0.96, 0.0, 0.5), 0.5);
+        assert_eq!(psc_modulation(0.98, 0.0, 0.5), 1.0);
+        // At 20 % the rules are Frahm et al.'s.
+        assert_eq!(psc_modulation(0.98, 0.0, 0.2), 0.4);
     }
 
     #[test]
     fn guards_near_the_limits_overrule_the_product() {
-        assert_eq!(psc_modulation(0.96, 0.0), 0.2);
-        assert_eq!(psc_modulation(0.97, 0.5), 0.97 * 0.5);
-        assert_eq!(psc_modulation(0.98, 0.0), 0.4);
-        assert_eq!(psc_modulation(0.99, 0.9), 0.99 * 0.9);
-        assert_eq!(psc_modulation(1.0, 0.0), 1.0);
-        assert_eq!(psc_modulation(1.3, 0.0), 1.0);
-        assert_eq!(psc_modulation(0.039, 1.0), 0.0);
-        assert_eq!(psc_modulation(-0.2, 1.0), 0.0);
+        assert_eq!(psc_modulation(0.96, 0.0, 0.2), 0.2);
+        assert_eq!(psc_modulation(0.97, 0.5, 0.2), 0.97 * 0.5);
+        assert_eq!(psc_modulation(0.98, 0.0, 0.2), 0.4);
+        assert_eq!(psc_modulation(0.99, 0.9, 0.2), 0.99 * 0.9);
+        assert_eq!(psc_modulation(1.0, 0.0, 0.2), 1.0);
+        assert_eq!(psc_modulation(1.3, 0.0, 0.2), 1.0);
+        assert_eq!(psc_modulation(0.039, 1.0, 0.2), 0.0);
+        assert_eq!(psc_modulation(-0.2, 1.0, 0.2), 0.0);
     }
 }

@@ -1,7 +1,7 @@
 //! The experiment's serde configuration (method.md §6) and its validation.
 
 use super::ExperimentError;
-use crate::building::Cluster;
+use crate::building::{Cluster, EndOfWeek};
 use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig};
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig};
 use serde::{Deserialize, Serialize};
@@ -95,6 +95,8 @@ pub struct ExperimentConfig {
     pub boosting: BoostingConfig,
     /// The scenario data (prices, weather, buildings) the weeks are made from.
     pub scenario: ScenarioConfig,
+    /// How the heat left at the end of each week counts, for every method (the paper: free).
+    pub end_of_week: EndOfWeek,
 }
 
 impl Default for ExperimentConfig {
@@ -122,6 +124,7 @@ impl Default for ExperimentConfig {
             forest: ForestConfig::default(),
             boosting: BoostingConfig::default(),
             scenario: ScenarioConfig::default(),
+            end_of_week: EndOfWeek::Free,
         }
     }
 }

@@ -4,10 +4,10 @@
 use super::config::{ExperimentConfig, ExperimentMethod, MlpVariant};
 use crate::building::Cluster;
 use crate::learning::{BoostingConfig, ForestConfig, MlpConfig};
-use crate::scenario::EVALUATION_BUILDINGS;
+use crate::scenario::{EVALUATION_BUILDINGS, PriceYear};
 
 /// `(name, what it reproduces)` for every preset.
-pub const PRESETS: [(&str, &str); 13] = [
+pub const PRESETS: [(&str, &str); 18] = [
     (
         "smoke",
         "every method on 2 buildings × 1 week of the 25 kWh cluster, tiny models",
@@ -27,6 +27,26 @@ pub const PRESETS: [(&str, &str); 13] = [
     (
         "figure1-small",
         "Figure 1 in small: 3 clusters × 2 buildings × 2 weeks",
+    ),
+    (
+        "figure1-2015",
+        "Figure 1 on the day-ahead prices of 2015 (the price-year study)",
+    ),
+    (
+        "figure1-2018",
+        "Figure 1 on the day-ahead prices of 2018 (the price-year study)",
+    ),
+    (
+        "figure1-2022",
+        "Figure 1 on the day-ahead prices of 2022 (the price-year study)",
+    ),
+    (
+        "figure1-2023",
+        "Figure 1 on the day-ahead prices of 2023 (the price-year study)",
+    ),
+    (
+        "figure1-2024",
+        "Figure 1 on the day-ahead prices of 2024 (the price-year study)",
     ),
     (
         "figure2",
@@ -258,7 +278,17 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             quick_models(&mut c, 10);
             c
         }
-        _ => return None,
+        other => {
+            // The price-year study: Figure 1 on another year's prices (`figure1` is 2021).
+            let year: PriceYear = other.strip_prefix("figure1-")?.parse().ok()?;
+            if year == PriceYear::default() || !preset_names().any(|n| n == other) {
+                return None;
+            }
+            let mut c = preset("figure1")?;
+            c.name = other.to_string();
+            c.scenario.price_year = year;
+            c
+        }
     };
     Some(config)
 }

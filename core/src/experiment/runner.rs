@@ -90,10 +90,17 @@ pub struct Record {
     pub method: ExperimentMethod,
     /// Hyperparameter variant or `self` (trained on the building itself); empty for the default.
     pub variant: String,
+    /// Weekly cost incl. the end-of-week charge (see [`Trajectory::total_cost_eur`]).
     pub cost_eur: f64,
     pub hp_cost_eur: f64,
     pub comfort_kh: f64,
     pub starts: u32,
+    /// Storage temperature at the end of the week, °C.
+    pub t_end_c: f64,
+    /// Heat stored at the end minus at the start of the week, kWh.
+    pub stored_heat_change_kwh: f64,
+    /// The end-of-week charge included in the costs (0 unless `valued`), €.
+    pub end_of_week_eur: f64,
     pub training_building: Option<usize>,
     pub training_rows: Option<usize>,
     pub training_seconds: Option<f64>,
@@ -130,6 +137,9 @@ impl Record {
             hp_cost_eur: traj.hp_cost_eur,
             comfort_kh: traj.comfort_kh,
             starts: traj.starts,
+            t_end_c: traj.t_end_c,
+            stored_heat_change_kwh: traj.stored_heat_change_kwh,
+            end_of_week_eur: traj.end_of_week_eur,
             training_building: None,
             training_rows: None,
             training_seconds: None,
@@ -277,6 +287,14 @@ impl<'s> Experiment<'s> {
         self
     }
 
+    /// The building's parameters from the source, with the experiment's end of the week.
+    fn params(&self, cluster: Cluster, building: usize) -> BuildingParams {
+        BuildingParams {
+            end_of_week: self.config.end_of_week,
+            ..self.source.params(cluster, building)
+        }
+    }
+
     pub fn config(&self) -> &ExperimentConfig {
         &self.config
     }
@@ -395,7 +413,7 @@ impl<'s> Experiment<'s> {
             return Ok(found.clone());
         }
         let data = self.week(cluster, building, week)?;
-        let params = self.source.params(cluster, building);
+        let params = self.params(cluster, building);
         let mut expert = reference_controller(self.config.expert)?;
         let result = simulate(&data, &params, expert.as_mut())
             .map(|t| t.modulation)
@@ -415,7 +433,7 @@ impl<'s> Experiment<'s> {
         weeks: &[u32],
         out: &mut TaskOutput,
     ) -> Result<Dataset, ExperimentError> {
-        let params = self.source.params(cluster, building);
+        let params = self.params(cluster, building);
         let mut data = Dataset::default();
         for &w in weeks {
             match self.expert_schedule(cluster, building, w, &mut out.solved)? {
@@ -492,7 +510,7 @@ impl<'s> Experiment<'s> {
         let buildings = self.config.evaluation_buildings.clone();
         for (i, &building) in buildings.iter().enumerate() {
             let data = self.week(cluster, building, week)?;
-            let params = self.source.params(cluster, building);
+            let params = self.params(cluster, building);
             for &method in &methods {
                 // The expert's schedule is cached: replaying it is the same closed loop.
                 let traj = if method == self.config.expert {
@@ -584,7 +602,7 @@ impl<'s> Experiment<'s> {
         training_rows: usize,
     ) -> Result<Record, ExperimentError> {
         let data = self.week(cluster, building, week)?;
-        let params = self.source.params(cluster, building);
+        let params = self.params(cluster, building);
         let model: &dyn Regressor = &trained.0.model;
         let mut controller = PscMl::new(method.name(), model);
         let traj = simulate(&data, &params, &mut controller)

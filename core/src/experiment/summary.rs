@@ -21,10 +21,20 @@ pub struct MethodSummary {
     pub mean_hp_cost_eur: f64,
     pub mean_comfort_kh: f64,
     pub mean_starts: f64,
-    /// `1 − cost / cost of conventional control` on the same weeks.
+    pub mean_t_end_c: f64,
+    /// Heat left at the end of the week minus at the start, kWh (negative: the storage was drained).
+    pub mean_stored_heat_change_kwh: f64,
+    /// The end-of-week charge included in the costs (0 unless `valued`), €.
+    pub mean_end_of_week_eur: f64,
+    /// `1 − cost / cost of conventional control` on the same weeks (positive: cheaper).
     pub improvement_vs_conventional: Option<f64>,
+    /// The same on the heat pump's cost alone (without the household electricity, which no
+    /// controller can shift).
+    pub hp_improvement_vs_conventional: Option<f64>,
     /// `1 − cost / cost of PSC` on the same weeks (the paper's PSC-ANN vs PSC).
     pub improvement_vs_psc: Option<f64>,
+    /// The same on the heat pump's cost alone.
+    pub hp_improvement_vs_psc: Option<f64>,
     pub mean_overrules: Option<f64>,
     pub mean_validation_mse: Option<f64>,
     pub mean_training_seconds: Option<f64>,
@@ -39,7 +49,13 @@ pub struct WeekRow {
     pub variant: String,
     pub weeks: usize,
     pub mean_cost_eur: f64,
+    pub mean_hp_cost_eur: f64,
     pub mean_comfort_kh: f64,
+    pub mean_stored_heat_change_kwh: f64,
+    /// `1 − cost / cost of conventional control` in this week (positive: cheaper).
+    pub improvement_vs_conventional: Option<f64>,
+    /// The same on the heat pump's cost alone.
+    pub hp_improvement_vs_conventional: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,21 +75,42 @@ fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
     (n > 0).then(|| sum / n as f64)
 }
 
+/// The mean of one field over a group of records (NaN for an empty group).
+fn mean_of(group: &[&Record], field: impl Fn(&Record) -> f64) -> f64 {
+    mean(group.iter().map(|r| field(r))).unwrap_or(f64::NAN)
+}
+
 type Key = (Cluster, usize, u32, usize);
 
 fn key(r: &Record) -> Key {
     (r.cluster, r.building, r.week, r.run)
 }
 
-fn improvement(group: &[&Record], reference: &BTreeMap<Key, f64>) -> Option<f64> {
+/// The total weekly cost and the heat pump's part of it, the two costs every improvement is given on.
+type Costs = (f64, f64);
+
+/// `1 − mean(own) / mean(reference)` over the records that have a reference on the same
+/// (cluster, building, week, run); `cost` picks the total or the heat pump's cost.
+fn improvement(
+    group: &[&Record],
+    reference: &BTreeMap<Key, Costs>,
+    cost: fn(Costs) -> f64,
+) -> Option<f64> {
     let pairs: Vec<(f64, f64)> = group
         .iter()
-        .filter_map(|r| reference.get(&key(r)).map(|c| (r.cost_eur, *c)))
+        .filter_map(|r| {
+            reference
+                .get(&key(r))
+                .map(|c| (cost((r.cost_eur, r.hp_cost_eur)), cost(*c)))
+        })
         .collect();
     let own = mean(pairs.iter().map(|p| p.0))?;
     let other = mean(pairs.iter().map(|p| p.1))?;
     (other != 0.0).then(|| 1.0 - own / other)
 }
+
+const TOTAL: fn(Costs) -> f64 = |c| c.0;
+const HEAT_PUMP: fn(Costs) -> f64 = |c| c.1;
 
 pub fn summarise(
     name: &str,
@@ -81,11 +118,11 @@ pub fn summarise(
     loss_curves: &[LossCurve],
     notes: &[String],
 ) -> Summary {
-    let reference = |m: ExperimentMethod| -> BTreeMap<Key, f64> {
+    let reference = |m: ExperimentMethod| -> BTreeMap<Key, Costs> {
         records
             .iter()
             .filter(|r| r.method == m && r.variant.is_empty())
-            .map(|r| (key(r), r.cost_eur))
+            .map(|r| (key(r), (r.cost_eur, r.hp_cost_eur)))
             .collect()
     };
     let conventional = reference(ExperimentMethod::Conventional);
@@ -111,12 +148,17 @@ pub fn summarise(
             method,
             variant,
             weeks: g.len(),
-            mean_cost_eur: mean(g.iter().map(|r| r.cost_eur)).unwrap_or(f64::NAN),
-            mean_hp_cost_eur: mean(g.iter().map(|r| r.hp_cost_eur)).unwrap_or(f64::NAN),
-            mean_comfort_kh: mean(g.iter().map(|r| r.comfort_kh)).unwrap_or(f64::NAN),
-            mean_starts: mean(g.iter().map(|r| f64::from(r.starts))).unwrap_or(f64::NAN),
-            improvement_vs_conventional: improvement(&g, &conventional),
-            improvement_vs_psc: improvement(&g, &psc),
+            mean_cost_eur: mean_of(&g, |r| r.cost_eur),
+            mean_hp_cost_eur: mean_of(&g, |r| r.hp_cost_eur),
+            mean_comfort_kh: mean_of(&g, |r| r.comfort_kh),
+            mean_starts: mean_of(&g, |r| f64::from(r.starts)),
+            mean_t_end_c: mean_of(&g, |r| r.t_end_c),
+            mean_stored_heat_change_kwh: mean_of(&g, |r| r.stored_heat_change_kwh),
+            mean_end_of_week_eur: mean_of(&g, |r| r.end_of_week_eur),
+            improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
+            hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
+            improvement_vs_psc: improvement(&g, &psc, TOTAL),
+            hp_improvement_vs_psc: improvement(&g, &psc, HEAT_PUMP),
             mean_overrules: mean(g.iter().filter_map(|r| r.overrule_total.map(f64::from))),
             mean_validation_mse: mean(g.iter().filter_map(|r| r.validation_mse)),
             mean_training_seconds: mean(g.iter().filter_map(|r| r.training_seconds)),
@@ -130,8 +172,12 @@ pub fn summarise(
             method,
             variant,
             weeks: g.len(),
-            mean_cost_eur: mean(g.iter().map(|r| r.cost_eur)).unwrap_or(f64::NAN),
-            mean_comfort_kh: mean(g.iter().map(|r| r.comfort_kh)).unwrap_or(f64::NAN),
+            mean_cost_eur: mean_of(&g, |r| r.cost_eur),
+            mean_hp_cost_eur: mean_of(&g, |r| r.hp_cost_eur),
+            mean_comfort_kh: mean_of(&g, |r| r.comfort_kh),
+            mean_stored_heat_change_kwh: mean_of(&g, |r| r.stored_heat_change_kwh),
+            improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
+            hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
         })
         .collect();
     Summary {

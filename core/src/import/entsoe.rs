@@ -1,11 +1,12 @@
 //! ENTSO-E Transparency Platform day-ahead price exports (CSV).
 
-use super::error::{ErrorKind, ImportError};
+use super::error::{ErrorKind, ImportError, shown};
 use super::number::{Locale, is_missing, parse_number};
 use super::prices::{At, Point, PriceOptions, PriceSeries, build_series};
 use super::smard::layout_error;
 use super::table::{
-    Ctx, Row, check_duplicates, check_field_count, column_list, find_column, read_table, strip_bom,
+    Ctx, Row, check_duplicates, check_field_count, column_list, find_column, quoted_list,
+    read_table, strip_bom,
 };
 use super::time::{Zone, join, parse_dmy, parse_hm};
 
@@ -30,7 +31,9 @@ const MTU_FORMAT: &str = "`01.01.2021 00:00 - 01.01.2021 01:00` or \
 /// are taken in file order. Missing values are `n/e`, `N/A`, `-` or empty; rows of the skipped spring
 /// hour that carry no value are dropped. Rows of other areas or sequences are left out as chosen
 /// in [`PriceOptions`]; when several are present and none is chosen, `Sequence 1` is used and
-/// several areas are an error. 15-min values become 30-min means (see [`PriceSeries`]).
+/// several areas are an error. 15-min values become 30-min means (see [`PriceSeries`]). Prices
+/// outside −1000…10000 €/MWh (far beyond the market's limits) are refused
+/// ([`ErrorKind::OutOfRange`]).
 pub fn parse_entsoe(
     text: &str,
     file: &str,
@@ -254,7 +257,11 @@ fn select<'r>(
             1,
             None,
             ErrorKind::Ambiguous {
-                what: format!("no rows of {what} `{w}` (found {})", quoted(&distinct)),
+                what: format!(
+                    "no rows of {what} `{}` (found {})",
+                    shown(w),
+                    quoted(&distinct)
+                ),
             },
         ));
     }
@@ -262,9 +269,5 @@ fn select<'r>(
 }
 
 fn quoted(values: &[String]) -> String {
-    values
-        .iter()
-        .map(|v| format!("`{v}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    quoted_list(values.iter().map(String::as_str))
 }

@@ -2,7 +2,8 @@
 
 use thiserror::Error;
 
-use crate::week::WeekError;
+use crate::scenario::LOOK_AHEAD_SLOTS;
+use crate::week::{SLOTS_PER_WEEK, WeekError};
 
 /// An import failure at one place of one file.
 ///
@@ -39,16 +40,16 @@ pub enum ErrorKind {
     NoData,
     /// The header is split by another separator than the format's. Reported at the first such
     /// separator in the header.
-    #[error("expected `{expected}` as field separator, found `{found}`")]
+    #[error("expected `{expected}` as field separator, found {}", separator(*.found))]
     WrongSeparator { expected: char, found: char },
     /// The first line looks like data, not like column names.
-    #[error("expected a header line with column names, found data `{found}`")]
+    #[error("expected a header line with column names, found data `{}`", shown(.found))]
     MissingHeader { found: String },
     /// A required column is absent. Reported at 1:1 (the header line).
-    #[error("missing column `{name}` (columns found: {found})")]
+    #[error("missing column `{}` (columns found: {found})", shown(.name))]
     MissingColumn { name: String, found: String },
     /// Two columns have the same name. Reported at the second one.
-    #[error("duplicate column `{name}` (first at field {first_field})")]
+    #[error("duplicate column `{}` (first at field {first_field})", shown(.name))]
     DuplicateColumn { name: String, first_field: usize },
     /// The header matches none of the known layouts.
     #[error("unknown layout: expected {expected}")]
@@ -61,40 +62,83 @@ pub enum ErrorKind {
         hint: &'static str,
     },
     /// A comma used as decimal separator where a point is expected.
-    #[error("expected a number with a decimal point, found `{found}` (decimal comma?)")]
+    #[error(
+        "expected a number with a decimal point, found `{}` (decimal comma?)",
+        shown(.found)
+    )]
     DecimalComma { found: String },
     /// A point used as decimal separator where a comma is expected (German files).
     #[error(
-        "expected a number with a decimal comma, found `{found}` (decimal point in a German file?)"
+        "expected a number with a decimal comma, found `{}` (decimal point in a German file?)",
+        shown(.found)
     )]
     DecimalPoint { found: String },
     /// Not a number at all.
-    #[error("expected {expected}, found `{found}`")]
+    #[error("expected {expected}, found `{}`", shown(.found))]
     NotANumber {
         expected: &'static str,
         found: String,
     },
     /// NaN or infinity.
-    #[error("expected a finite number, found `{found}`")]
+    #[error("expected a finite number, found `{}`", shown(.found))]
     NotFinite { found: String },
     /// A value that is given as missing (`-`, empty, `n/e`) where one is needed.
-    #[error("missing value in column `{column}` (found `{found}`){hint}")]
+    #[error(
+        "missing value in column `{}` (found `{}`){hint}",
+        shown(.column),
+        shown(.found)
+    )]
     MissingValue {
         column: String,
         found: String,
         hint: &'static str,
     },
-    /// A negative space-heating demand.
-    #[error("expected a space-heating demand ≥ 0 W, found {value}")]
-    NegativeDemand { value: f64 },
+    /// A value outside the range its quantity can have: a wrong unit or a wrong column (see
+    /// [`crate::import::parse_week_csv`] for the ranges). `column` is the header's name of the
+    /// column, `found` the value as written.
+    #[error(
+        "expected {expected} in column `{}`, found {}{hint}",
+        shown(.column),
+        shown(.found)
+    )]
+    OutOfRange {
+        column: String,
+        found: String,
+        expected: Plausible,
+        hint: UnitHint,
+    },
+    /// Prices whose mean no tariff has: the file's prices are in €/MWh, not ct/kWh. Reported at
+    /// the highest price.
+    #[error(
+        "the prices in column `{}` average {mean:.1} ct/kWh (highest {max} here), far above any \
+         tariff: €/MWh instead of ct/kWh? divide by 10",
+        shown(.column)
+    )]
+    PriceUnit { column: String, mean: f64, max: f64 },
+    /// More rows than one week holds. `what` says which rows were counted (all data rows, full
+    /// rows, price-only look-ahead rows). Reported at the first row too many.
+    #[error(
+        "too many rows for one week: {found} {what}, at most {max} allowed (a week is {} slots \
+         plus up to {} price-only look-ahead rows); split longer series into weeks",
+        SLOTS_PER_WEEK,
+        LOOK_AHEAD_SLOTS
+    )]
+    TooLong {
+        what: &'static str,
+        found: usize,
+        max: usize,
+    },
+    /// Bytes that are not UTF-8 text (a binary file, or text in another encoding).
+    #[error("expected UTF-8 text, found byte 0x{byte:02X}{hint}")]
+    NotText { byte: u8, hint: &'static str },
     /// A timestamp that cannot be read.
-    #[error("expected a timestamp like {expected}, found `{found}`")]
+    #[error("expected a timestamp like {expected}, found `{}`", shown(.found))]
     BadTimestamp {
         expected: &'static str,
         found: String,
     },
     /// Rows mix timestamps with and without UTC offset.
-    #[error("expected a timestamp {expected}, found `{found}`")]
+    #[error("expected a timestamp {expected}, found `{}`", shown(.found))]
     MixedOffsets {
         expected: &'static str,
         found: String,
@@ -134,13 +178,13 @@ pub enum ErrorKind {
     #[error("expected a step of {expected} minutes as before, found {found} minutes")]
     StepChange { expected: i64, found: i64 },
     /// Text the CSV reader cannot split.
-    #[error("malformed delimited text: {what}")]
+    #[error("malformed delimited text: {}", shown(.what).max(200))]
     Malformed { what: String },
     /// Rows of 15 minutes that do not pair into half hours.
     #[error("15-minute values must come in pairs aligned to :00/:30; {found}")]
     Unaligned { found: String },
     /// Slot numbers that do not count up by one.
-    #[error("expected slot {expected}, found `{found}`")]
+    #[error("expected slot {expected}, found `{}`", shown(.found))]
     SlotSequence { expected: u64, found: String },
     /// The caller asked for an exact number of slots.
     #[error("expected {expected} slots, found {found}")]
@@ -154,6 +198,131 @@ pub enum ErrorKind {
     /// The series failed [`crate::Week::new`]'s checks.
     #[error("invalid week: {0}")]
     Week(#[from] WeekError),
+}
+
+/// What an [`ErrorKind::OutOfRange`] value should have been; its `Display` is the message's
+/// "expected …" part.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Plausible {
+    /// `price_ct_kwh`: −100 … 1000 ct/kWh.
+    PriceCtKwh,
+    /// `t_out_c`: −50 … +50 °C.
+    OutsideTemperature,
+    /// `q_heat_w`: ≥ 0 W.
+    HeatDemand,
+    /// `p_el_w`: ≥ 0 W.
+    HouseholdPower,
+    /// A SMARD or ENTSO-E day-ahead price: −1000 … 10000 €/MWh.
+    MarketPrice,
+}
+
+impl std::fmt::Display for Plausible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Plausible::PriceCtKwh => "a price between -100 and 1000 ct/kWh",
+            Plausible::OutsideTemperature => "an outside temperature between -50 and 50 °C",
+            Plausible::HeatDemand => "a space-heating demand ≥ 0 W",
+            Plausible::HouseholdPower => "a household electricity demand ≥ 0 W",
+            Plausible::MarketPrice => "a day-ahead price between -1000 and 10000 €/MWh",
+        })
+    }
+}
+
+/// The likely unit mix-up behind an [`ErrorKind::OutOfRange`] value, as the message's hint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnitHint {
+    /// No guess.
+    None,
+    /// Prices in €/MWh where ct/kWh are expected: ` (€/MWh instead of ct/kWh? divide by 10)`.
+    EurPerMwh,
+    /// Temperatures in Kelvin where °C are expected: ` (Kelvin? subtract 273.15)`.
+    Kelvin,
+}
+
+impl std::fmt::Display for UnitHint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            UnitHint::None => "",
+            UnitHint::EurPerMwh => " (€/MWh instead of ct/kWh? divide by 10)",
+            UnitHint::Kelvin => " (Kelvin? subtract 273.15)",
+        })
+    }
+}
+
+/// At most this many characters of a value from the file appear in a message.
+pub(crate) const SHOWN_CHARS: usize = 60;
+
+/// A text from the file as messages quote it: cut to [`SHOWN_CHARS`] characters (on a character
+/// boundary, followed by `…`) and with control and other invisible characters (line breaks, tabs,
+/// NUL, bidirectional overrides, zero-width characters, …) replaced by `�`, so that a binary file
+/// or a 5,000-character line gives a short, printable message.
+pub(crate) fn shown(text: &str) -> Shown<'_> {
+    Shown {
+        text,
+        max: SHOWN_CHARS,
+    }
+}
+
+/// See [`shown`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Shown<'a> {
+    text: &'a str,
+    max: usize,
+}
+
+impl Shown<'_> {
+    /// With another length limit.
+    pub(crate) fn max(self, max: usize) -> Self {
+        Self { max, ..self }
+    }
+}
+
+impl std::fmt::Display for Shown<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use std::fmt::Write as _;
+        let mut chars = self.text.chars();
+        for ch in chars.by_ref().take(self.max) {
+            f.write_char(if invisible(ch) { '\u{fffd}' } else { ch })?;
+        }
+        if chars.next().is_some() {
+            f.write_char('…')?;
+        }
+        Ok(())
+    }
+}
+
+/// Characters a terminal does not show as themselves: controls (C0, DEL, C1), format characters
+/// (soft hyphen, zero-width and bidirectional marks, BOM, …), line and paragraph separators,
+/// private-use characters and non-characters.
+fn invisible(ch: char) -> bool {
+    ch.is_control()
+        || matches!(
+            ch,
+            '\u{ad}'
+                | '\u{600}'..='\u{605}'
+                | '\u{61c}'
+                | '\u{6dd}'
+                | '\u{70f}'
+                | '\u{180e}'
+                | '\u{200b}'..='\u{200f}'
+                | '\u{2028}'..='\u{202e}'
+                | '\u{2060}'..='\u{206f}'
+                | '\u{e000}'..='\u{f8ff}'
+                | '\u{fdd0}'..='\u{fdef}'
+                | '\u{feff}'
+                | '\u{fff9}'..='\u{fffb}'
+                | '\u{fffe}'..='\u{ffff}'
+                | '\u{e0000}'..='\u{e007f}'
+                | '\u{f0000}'..
+        )
+}
+
+/// A separator character for messages: `` `;` ``, or `a tab`.
+fn separator(ch: char) -> String {
+    match ch {
+        '\t' => "a tab".to_owned(),
+        ch => format!("`{}`", shown(ch.encode_utf8(&mut [0; 4]))),
+    }
 }
 
 /// The `YYYY-MM-DD` part of an ISO time, for messages.

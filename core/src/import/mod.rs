@@ -13,9 +13,17 @@
 //!   30-min slot prices in ct/kWh.
 //!
 //! Decisions:
-//! - Length: a week CSV may have any number of slots ≥ 1 (the MILP fixtures hold 48-slot days);
-//!   [`WeekCsvOptions::expected_slots`] demands an exact count ([`ErrorKind::WrongLength`]).
-//!   Price-only rows at the end are look-ahead prices.
+//! - Length: a week CSV holds 1 to 336 slots (the MILP fixtures hold 48-slot days) and up to 47
+//!   price-only look-ahead rows at the end; a longer file is refused ([`ErrorKind::TooLong`]), not
+//!   run as one long "week" with one week's start budget. [`WeekCsvOptions::expected_slots`]
+//!   demands an exact count ([`ErrorKind::WrongLength`]).
+//! - Plausible values: prices, outside temperatures and demands outside what they can be are
+//!   refused with a hint at the likely unit mix-up (€/MWh, Kelvin), see [`parse_week_csv`]; what
+//!   depends on the building (demand beyond the heat pump, a period shorter than a week) is no
+//!   error but a warning of [`week_warnings`] for the caller to show.
+//! - Messages quote at most 60 characters of a value (then `…`), with control and invisible
+//!   characters replaced by `�`, so a binary file gives a short line; [`decode_text`] turns bytes
+//!   into text or an error at the first byte that is not UTF-8.
 //! - Clock changes: a week CSV without UTC offsets is wall-clock time that must advance by 30 min,
 //!   so the repeated autumn hour and the skipped spring hour are errors that say so
 //!   ([`ErrorKind::DstDuplicate`], [`ErrorKind::DstGap`]); with offsets they load. SMARD and ENTSO-E
@@ -35,13 +43,18 @@ mod prices;
 mod smard;
 mod table;
 mod time;
+mod warnings;
 mod week_csv;
 
 pub use entsoe::parse_entsoe;
-pub use error::{ErrorKind, ImportError};
+pub use error::{ErrorKind, ImportError, Plausible, UnitHint};
 pub use prices::{PriceOptions, PriceSeries};
 pub use smard::parse_smard;
-pub use week_csv::{ImportedWeek, WEEK_CSV_COLUMNS, WeekCsvOptions, parse_week_csv, week_to_csv};
+pub use table::decode_text;
+pub use warnings::week_warnings;
+pub use week_csv::{
+    ImportedWeek, MAX_WEEK_CSV_ROWS, WEEK_CSV_COLUMNS, WeekCsvOptions, parse_week_csv, week_to_csv,
+};
 
 /// Reads a SMARD or an ENTSO-E export, chosen by its first line (ENTSO-E headers name an `MTU`
 /// column; anything else is read as SMARD, whose errors then describe what was expected).

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::error::{ErrorKind, ImportError};
+use super::error::{ErrorKind, ImportError, Plausible, UnitHint};
 use super::table::Ctx;
 use super::time::{Zone, iso_naive, iso_with_offset};
 
@@ -99,6 +99,12 @@ pub(crate) struct Point {
 
 const STEPS: [i64; 3] = [15, 30, 60];
 
+/// The range of day-ahead prices the market files may hold, €/MWh: well beyond the EU day-ahead
+/// market's harmonised limits (−500 and +4,000 €/MWh since 2022), so any real price loads and a
+/// wrong column or unit does not.
+const MIN_EUR_PER_MWH: f64 = -1000.0;
+const MAX_EUR_PER_MWH: f64 = 10_000.0;
+
 /// Checks the timeline of `points` in `zone` and resamples it (see [`PriceSeries`]).
 pub(crate) fn build_series(
     mut points: Vec<Point>,
@@ -143,6 +149,23 @@ pub(crate) fn build_series(
                 },
             },
         ));
+    }
+
+    // Plausible day-ahead prices (see `MIN_EUR_PER_MWH`).
+    for p in &points {
+        if let Some(v) = p.value
+            && !(MIN_EUR_PER_MWH..=MAX_EUR_PER_MWH).contains(&v)
+        {
+            return Err(at(
+                p.value_at,
+                ErrorKind::OutOfRange {
+                    column: p.column.clone(),
+                    found: p.value_text.trim().to_owned(),
+                    expected: Plausible::MarketPrice,
+                    hint: UnitHint::None,
+                },
+            ));
+        }
     }
 
     // Instants: the earliest reading after the previous row.

@@ -40,6 +40,8 @@ const FALLBACK: [&str; 2] = [
 /// `-` marks a missing value. The autumn hour that repeats on the clock is taken in file order
 /// (first the summer-time pass, then the standard-time pass); the spring hour the clock skips
 /// must be absent (or carry `-`). Hourly, 15-min and mixed files load (see [`PriceSeries`]).
+/// Prices outside −1000…10000 €/MWh (far beyond the market's limits) are refused
+/// ([`ErrorKind::OutOfRange`]).
 pub fn parse_smard(
     text: &str,
     file: &str,

@@ -3,7 +3,7 @@
 //! The `csv` crate splits and unquotes the records; a small scan of each record's raw text adds the
 //! line and character column of every field so that errors can point at it.
 
-use super::error::{ErrorKind, ImportError};
+use super::error::{ErrorKind, ImportError, shown};
 
 /// One field's value and where its value starts (1-based line and character column).
 #[derive(Clone, Debug)]
@@ -71,6 +71,33 @@ impl Ctx<'_> {
             None => self.at(row.end.0, row.end.1, Some(idx + 1), kind),
         }
     }
+}
+
+/// The text of a file's bytes, for the importers (which read `&str`): UTF-8, else an error at the
+/// line and column of the first byte that is not (a binary file, a UTF-16 export, or Latin-1 /
+/// Windows-1252 text, each with a hint what to do).
+pub fn decode_text<'a>(bytes: &'a [u8], file: &str) -> Result<&'a str, ImportError> {
+    let e = match std::str::from_utf8(bytes) {
+        Ok(text) => return Ok(text),
+        Err(e) => e,
+    };
+    let good = &bytes[..e.valid_up_to()];
+    // The valid prefix is UTF-8, so this cannot fail; the fallback keeps the function total.
+    let prefix = std::str::from_utf8(good).unwrap_or("");
+    let line = 1 + prefix.matches('\n').count();
+    let column = 1 + prefix
+        .rsplit('\n')
+        .next()
+        .map_or(0, |tail| tail.chars().count());
+    let byte = bytes.get(e.valid_up_to()).copied().unwrap_or(0);
+    let hint = if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+        " (a UTF-16 file, e.g. Excel's \"Unicode text\": save it as CSV UTF-8)"
+    } else if bytes.contains(&0) {
+        " (a binary file, not CSV text)"
+    } else {
+        " (not UTF-8: Latin-1 / Windows-1252 text? save it as CSV UTF-8)"
+    };
+    Err(Ctx { file }.at(line, column, None, ErrorKind::NotText { byte, hint }))
 }
 
 /// Strips a UTF-8 byte-order mark (SMARD files start with one).
@@ -241,14 +268,26 @@ pub(crate) fn find_column(header: &Row, name: &str) -> Option<usize> {
         .position(|c| c.value().eq_ignore_ascii_case(name))
 }
 
-/// The header's column names for messages.
+/// The header's column names for messages: each cut like every quoted value (see
+/// [`shown`]), at most [`LISTED`] of them.
 pub(crate) fn column_list(header: &Row) -> String {
-    header
-        .cells
-        .iter()
-        .map(|c| format!("`{}`", c.value()))
-        .collect::<Vec<_>>()
-        .join(", ")
+    quoted_list(header.cells.iter().map(Cell::value))
+}
+
+/// At most this many names of a list appear in a message.
+pub(crate) const LISTED: usize = 12;
+
+/// `` `a`, `b`, … `` of at most [`LISTED`] values, each cut (see [`shown`]); more are counted.
+pub(crate) fn quoted_list<'a>(values: impl ExactSizeIterator<Item = &'a str>) -> String {
+    let n = values.len();
+    let mut out: Vec<String> = values
+        .take(LISTED)
+        .map(|v| format!("`{}`", shown(v)))
+        .collect();
+    if n > LISTED {
+        out.push(format!("… ({n} in all)"));
+    }
+    out.join(", ")
 }
 
 /// Reports the second of two equal (trimmed, case-insensitive) column names.

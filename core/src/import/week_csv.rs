@@ -2,16 +2,29 @@
 
 use std::fmt::Write as _;
 
-use super::error::{ErrorKind, ImportError};
+use super::error::{ErrorKind, ImportError, Plausible, UnitHint};
 use super::number::{Locale, parse_number};
 use super::table::{
     Ctx, Row, check_duplicates, check_field_count, column_list, find_column, read_table, strip_bom,
 };
 use super::time::{CET, iso_naive, iso_with_offset, parse_iso};
+use crate::scenario::LOOK_AHEAD_SLOTS;
 use crate::week::{SLOTS_PER_WEEK, Week};
 
 /// Half an hour in minutes: the slot length of the project.
 const STEP: i64 = 30;
+
+/// Most data rows of a week CSV: one week of slots plus PSC's look-ahead prices.
+pub const MAX_WEEK_CSV_ROWS: usize = SLOTS_PER_WEEK + LOOK_AHEAD_SLOTS;
+
+/// Prices outside this range (ct/kWh) are refused: real tariffs of 2021–2024, day-ahead prices
+/// between −500 and +4,000 €/MWh plus surcharges and VAT, lie well inside.
+const PRICE_RANGE_CT_KWH: (f64, f64) = (-100.0, 1000.0);
+/// Above this mean price (ct/kWh) a file is taken to be in €/MWh (2022's mean day-ahead price of
+/// 235 €/MWh is about 50 ct/kWh as a dynamic tariff).
+const MAX_MEAN_PRICE_CT_KWH: f64 = 100.0;
+/// Outside temperatures outside this range (°C) are refused.
+const T_OUT_RANGE_C: (f64, f64) = (-50.0, 50.0);
 
 /// Header of the time-stamped format.
 pub const WEEK_CSV_COLUMNS: [&str; 5] = ["time", "price_ct_kwh", "t_out_c", "q_heat_w", "p_el_w"];
@@ -19,8 +32,9 @@ pub const WEEK_CSV_COLUMNS: [&str; 5] = ["time", "price_ct_kwh", "t_out_c", "q_h
 /// Options of [`parse_week_csv`].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct WeekCsvOptions {
-    /// Demand exactly this many slots (e.g. [`SLOTS_PER_WEEK`]); `None` accepts any length ≥ 1
-    /// (the MILP fixtures hold 48-slot days as well as 336-slot weeks).
+    /// Demand exactly this many slots (e.g. [`SLOTS_PER_WEEK`]); `None` accepts 1 to
+    /// [`SLOTS_PER_WEEK`] (the MILP fixtures hold 48-slot days as well as 336-slot weeks). More
+    /// than a week is refused either way (see [`parse_week_csv`]).
     pub expected_slots: Option<usize>,
 }
 
@@ -61,6 +75,20 @@ pub struct ImportedWeek {
 ///
 /// Rows at the end that carry only a price (the other three fields empty) are look-ahead prices:
 /// they extend [`Week::price_ct_kwh`] past the period, as PSC's 24-h window may read them.
+///
+/// Length: at most one week, [`SLOTS_PER_WEEK`] (336) full rows plus up to [`LOOK_AHEAD_SLOTS`]
+/// (47) look-ahead rows, [`MAX_WEEK_CSV_ROWS`] (383) data rows in all; a longer file is refused
+/// ([`ErrorKind::TooLong`], at the first row too many) rather than run as one long "week" with one
+/// week's start budget. A shorter file loads as a shorter period (a day, say) that gets the whole
+/// weekly start budget; [`super::week_warnings`] says so.
+///
+/// Plausible values ([`ErrorKind::OutOfRange`], naming the column as the header names it):
+/// `price_ct_kwh` from −100 to 1000 ct/kWh (outside, a value that fits divided by 10 gets the
+/// hint "€/MWh instead of ct/kWh? divide by 10"), and a mean of all prices above 100 ct/kWh is
+/// refused as €/MWh too ([`ErrorKind::PriceUnit`], at the highest price); `t_out_c` from −50 to
+/// +50 °C (200–400 gets the hint "Kelvin? subtract 273.15"); `q_heat_w` and `p_el_w` ≥ 0 W. A
+/// demand beyond what the heat pump can deliver is no import error (the import does not know the
+/// heat pump): [`super::week_warnings`] reports it.
 pub fn parse_week_csv(
     text: &str,
     file: &str,
@@ -91,6 +119,19 @@ pub fn parse_week_csv(
     if table.rows.is_empty() {
         return Err(ctx.at(header.end.0 + 1, 1, None, ErrorKind::NoData));
     }
+    if let Some(surplus) = table.rows.get(MAX_WEEK_CSV_ROWS) {
+        return Err(ctx.at(
+            surplus.line,
+            1,
+            None,
+            ErrorKind::TooLong {
+                what: "data rows",
+                found: table.rows.len(),
+                max: MAX_WEEK_CSV_ROWS,
+            },
+        ));
+    }
+    let column = |k: usize| header.cells[idx[k]].value().to_owned();
 
     let mut series: [Vec<f64>; 4] = Default::default();
     let mut start = None;
@@ -98,6 +139,8 @@ pub fn parse_week_csv(
     let mut prev_slot: Option<u64> = None;
     // Index in `table.rows` of the first price-only row.
     let mut lookahead_from: Option<usize> = None;
+    // The highest price and the index of its row.
+    let mut highest: Option<(f64, usize)> = None;
 
     for (r, row) in table.rows.iter().enumerate() {
         check_field_count(
@@ -162,7 +205,7 @@ pub fn parse_week_csv(
                     row,
                     idx[k],
                     ErrorKind::MissingValue {
-                        column: names[k].to_owned(),
+                        column: column(k),
                         found: String::new(),
                         hint: "",
                     },
@@ -170,8 +213,20 @@ pub fn parse_week_csv(
             }
             let v = parse_number(cell.value(), Locale::Point { thousands: false })
                 .map_err(|kind| ctx.cell(row, idx[k], kind))?;
-            if k == 2 && v < 0.0 {
-                return Err(ctx.cell(row, idx[k], ErrorKind::NegativeDemand { value: v }));
+            if let Some((expected, hint)) = implausible(k, v) {
+                return Err(ctx.cell(
+                    row,
+                    idx[k],
+                    ErrorKind::OutOfRange {
+                        column: column(k),
+                        found: cell.value().to_owned(),
+                        expected,
+                        hint,
+                    },
+                ));
+            }
+            if k == 0 && highest.is_none_or(|(h, _)| v > h) {
+                highest = Some((v, r));
             }
             series[k].push(v);
         }
@@ -200,7 +255,46 @@ pub fn parse_week_csv(
             },
         ));
     }
+    // Full rows come first, so the row at index `SLOTS_PER_WEEK` is the first full row too many.
+    if slots > SLOTS_PER_WEEK {
+        return Err(ctx.at(
+            table.rows[SLOTS_PER_WEEK].line,
+            1,
+            None,
+            ErrorKind::TooLong {
+                what: "slots (rows with all values)",
+                found: slots,
+                max: SLOTS_PER_WEEK,
+            },
+        ));
+    }
     let lookahead = series[0].len() - slots;
+    if lookahead > LOOK_AHEAD_SLOTS {
+        return Err(ctx.at(
+            table.rows[slots + LOOK_AHEAD_SLOTS].line,
+            1,
+            None,
+            ErrorKind::TooLong {
+                what: "price-only look-ahead rows",
+                found: lookahead,
+                max: LOOK_AHEAD_SLOTS,
+            },
+        ));
+    }
+    let mean = series[0].iter().sum::<f64>() / series[0].len() as f64;
+    if let Some((max, r)) = highest
+        && mean.abs() > MAX_MEAN_PRICE_CT_KWH
+    {
+        return Err(ctx.cell(
+            &table.rows[r],
+            idx[0],
+            ErrorKind::PriceUnit {
+                column: column(0),
+                mean,
+                max,
+            },
+        ));
+    }
     let [price, t_out, q_heat, p_el] = series;
     let week = Week::new(price, t_out, q_heat, p_el).map_err(|e| ctx.at(1, 1, None, e.into()))?;
     Ok(ImportedWeek {
@@ -209,6 +303,33 @@ pub fn parse_week_csv(
         slots,
         lookahead,
     })
+}
+
+/// What a value of column `k` (price, outside temperature, demand, household) must be, and a
+/// hint, when `v` is outside the plausible range (see [`parse_week_csv`]).
+fn implausible(k: usize, v: f64) -> Option<(Plausible, UnitHint)> {
+    let inside = |(lo, hi): (f64, f64), v: f64| (lo..=hi).contains(&v);
+    match k {
+        0 if !inside(PRICE_RANGE_CT_KWH, v) => Some((
+            Plausible::PriceCtKwh,
+            if inside(PRICE_RANGE_CT_KWH, v / 10.0) {
+                UnitHint::EurPerMwh
+            } else {
+                UnitHint::None
+            },
+        )),
+        1 if !inside(T_OUT_RANGE_C, v) => Some((
+            Plausible::OutsideTemperature,
+            if v > 200.0 && v < 400.0 {
+                UnitHint::Kelvin
+            } else {
+                UnitHint::None
+            },
+        )),
+        2 if v < 0.0 => Some((Plausible::HeatDemand, UnitHint::None)),
+        3 if v < 0.0 => Some((Plausible::HouseholdPower, UnitHint::None)),
+        _ => None,
+    }
 }
 
 fn missing(header: &Row, name: &str) -> ErrorKind {

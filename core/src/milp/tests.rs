@@ -3,7 +3,7 @@
 
 use super::week::{WeekCoefficients, WeekModel, WeekOptions};
 use super::*;
-use crate::building::BuildingParams;
+use crate::building::{BuildingParams, EndOfWeek};
 use crate::week::Week;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -66,11 +66,10 @@ fn week_dp_and_branch_and_bound_equal_brute_force_on_12_slots() {
         let (week, mut params) = random_week(seed, 12);
         // Also a narrow operating range and an on/off heat pump (window of width zero).
         params.min_modulation = [0.2, 0.5, 0.95, 1.0][seed as usize % 4];
-        for end_condition in [false, true] {
-            let options = WeekOptions {
-                end_condition,
-                ..WeekOptions::default()
-            };
+        // The three ends of the week: free, a linear value of the heat left, T_end ≥ T_start.
+        for end in EndOfWeek::ALL {
+            params.end_of_week = end;
+            let options = WeekOptions::default();
             let wm = WeekModel::new(&week, &params, &options);
             let brute = brute_force(&wm);
             let coef = WeekCoefficients::new(&week, &params);
@@ -240,34 +239,37 @@ fn limits_report_feasible_with_gap_and_callback_stops() {
 
 #[test]
 fn mps_round_trip_keeps_the_model_and_its_optimum() {
-    let (week, params) = random_week(3, 12);
-    let options = WeekOptions {
-        end_condition: true,
-        soft_comfort_eur_per_kh: Some(20.0),
-        ..WeekOptions::default()
-    };
-    let wm = WeekModel::new(&week, &params, &options);
-    let text = mps::write(&wm.model);
-    let back = mps::read(&text).unwrap();
-    assert_eq!(back.vars.len(), wm.model.vars.len());
-    assert_eq!(back.rows.len(), wm.model.rows.len());
-    for (a, b) in back.vars.iter().zip(&wm.model.vars) {
-        assert_eq!(
-            (a.lower, a.upper, a.obj, a.integer),
-            (b.lower, b.upper, b.obj, b.integer)
-        );
+    let (week, mut params) = random_week(3, 12);
+    // The end of the week as a bound (as-started) and as objective terms (valued).
+    for end in [EndOfWeek::AsStarted, EndOfWeek::Valued] {
+        params.end_of_week = end;
+        let options = WeekOptions {
+            soft_comfort_eur_per_kh: Some(20.0),
+            ..WeekOptions::default()
+        };
+        let wm = WeekModel::new(&week, &params, &options);
+        let text = mps::write(&wm.model);
+        let back = mps::read(&text).unwrap();
+        assert_eq!(back.vars.len(), wm.model.vars.len());
+        assert_eq!(back.rows.len(), wm.model.rows.len());
+        for (a, b) in back.vars.iter().zip(&wm.model.vars) {
+            assert_eq!(
+                (a.lower, a.upper, a.obj, a.integer),
+                (b.lower, b.upper, b.obj, b.integer)
+            );
+        }
+        for (a, b) in back.rows.iter().zip(&wm.model.rows) {
+            assert_eq!((a.lower, a.upper), (b.lower, b.upper), "{}", b.name);
+            let (mut ca, mut cb) = (a.coefs.clone(), b.coefs.clone());
+            ca.sort_by_key(|e| e.0);
+            cb.sort_by_key(|e| e.0);
+            assert_eq!(ca, cb);
+        }
+        assert_eq!(back.obj_offset, wm.model.obj_offset);
+        let r1 = solve(&wm.model, &Settings::default()).unwrap();
+        let r2 = solve(&back, &Settings::default()).unwrap();
+        assert_eq!(r1.objective, r2.objective);
     }
-    for (a, b) in back.rows.iter().zip(&wm.model.rows) {
-        assert_eq!((a.lower, a.upper), (b.lower, b.upper), "{}", b.name);
-        let (mut ca, mut cb) = (a.coefs.clone(), b.coefs.clone());
-        ca.sort_by_key(|e| e.0);
-        cb.sort_by_key(|e| e.0);
-        assert_eq!(ca, cb);
-    }
-    assert_eq!(back.obj_offset, wm.model.obj_offset);
-    let r1 = solve(&wm.model, &Settings::default()).unwrap();
-    let r2 = solve(&back, &Settings::default()).unwrap();
-    assert_eq!(r1.objective, r2.objective);
 }
 
 /// A fixed-format file in the style of older tools: names with spaces, markers, ranges on every

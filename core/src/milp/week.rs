@@ -1,11 +1,12 @@
 //! The paper's week MILP (method.md §4, Eqs. 1–11) in the sparse form of
 //! `fixtures/milp/README.md`: per slot the modulation x_t, the temperature T_t, the on/off binary
-//! y_t and the start binary s_t; Σ s_t ≤ max_starts; optional end condition T_end ≥ T_start; and a
+//! y_t and the start binary s_t; Σ s_t ≤ max_starts; the end of the week as the parameters say
+//! ([`crate::EndOfWeek`]: free, a linear value of the heat left, or T_end ≥ T_start); and a
 //! soft-comfort variant with penalised degree-hours below T_min for weeks that are infeasible.
 //! Every coefficient comes from [`BuildingParams`]' own formulas.
 
 use super::model::{Model, Sense, VarId};
-use crate::building::BuildingParams;
+use crate::building::{BuildingParams, EndOfWeek};
 use crate::week::Week;
 use serde::{Deserialize, Serialize};
 
@@ -13,8 +14,6 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct WeekOptions {
-    /// Require the storage to end the week at least at its start temperature.
-    pub end_condition: bool,
     /// Penalty in € per K·h below T_min; `None` makes T_min a hard bound.
     pub soft_comfort_eur_per_kh: Option<f64>,
     /// How far below T_min the soft variant lets the storage fall, K.
@@ -24,7 +23,6 @@ pub struct WeekOptions {
 impl Default for WeekOptions {
     fn default() -> Self {
         Self {
-            end_condition: false,
             soft_comfort_eur_per_kh: None,
             soft_floor_k: 30.0,
         }
@@ -49,6 +47,11 @@ pub struct WeekCoefficients {
     pub max_starts: u32,
     /// Slot length in hours (for K·h).
     pub slot_hours: f64,
+    /// The lowest admissible end temperature (T_start under [`crate::EndOfWeek::AsStarted`]).
+    pub end_min_c: Option<f64>,
+    /// Cost per K that the week ends below T_start (a credit above it), €/K: the terminal value
+    /// of [`crate::EndOfWeek::Valued`], 0 otherwise.
+    pub end_charge_eur_per_k: f64,
 }
 
 impl WeekCoefficients {
@@ -80,7 +83,14 @@ impl WeekCoefficients {
             t_start_c: params.t_start_c,
             max_starts: params.max_starts,
             slot_hours: params.slot_hours(),
+            end_min_c: (params.end_of_week == EndOfWeek::AsStarted).then_some(params.t_start_c),
+            end_charge_eur_per_k: params.end_charge_eur_per_k(&week.price_ct_kwh, &week.t_out_c),
         }
+    }
+
+    /// What the end temperature adds to the cost, € (see [`Self::end_charge_eur_per_k`]).
+    pub fn end_charge_eur(&self, t_end_c: f64) -> f64 {
+        self.end_charge_eur_per_k * (self.t_start_c - t_end_c)
     }
 
     pub fn slots(&self) -> usize {
@@ -116,7 +126,8 @@ impl WeekModel {
     pub fn from_coefficients(coef: WeekCoefficients, options: &WeekOptions) -> Self {
         let n = coef.slots();
         let mut m = Model::new("psc_week", Sense::Minimize);
-        m.obj_offset = coef.household_eur;
+        // The end charge k·(T_start − T_end): the constant part here, −k on T_end below.
+        m.obj_offset = coef.household_eur + coef.end_charge_eur(0.0);
         let soft = options.soft_comfort_eur_per_kh;
         let t_lo = match soft {
             Some(_) => coef.t_min_c - options.soft_floor_k,
@@ -131,11 +142,17 @@ impl WeekModel {
             x.push(m.add_var(format!("x{t}"), 0.0, 1.0, coef.cost_eur[t]));
             let mut hi = coef.t_max_c;
             let mut lo = t_lo;
-            if t + 1 == n && options.end_condition {
-                lo = lo.max(coef.t_start_c);
-                hi = hi.max(lo);
+            let mut obj = 0.0;
+            if t + 1 == n {
+                if let Some(end_min) = coef.end_min_c {
+                    lo = lo.max(end_min);
+                    hi = hi.max(lo);
+                }
+                if coef.end_charge_eur_per_k != 0.0 {
+                    obj = -coef.end_charge_eur_per_k;
+                }
             }
-            temp.push(m.add_var(format!("T{t}"), lo, hi, 0.0));
+            temp.push(m.add_var(format!("T{t}"), lo, hi, obj));
             on.push(m.add_binary(format!("y{t}"), 0.0));
             start.push(m.add_binary(format!("s{t}"), 0.0));
             if let Some(k) = soft {

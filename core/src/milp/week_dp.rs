@@ -36,6 +36,9 @@ pub struct DpResult {
     pub max_pieces: usize,
     /// Value functions computed (after sharing identical ones).
     pub functions: usize,
+    /// Why the forward pass's schedule failed its check (then `status` is not optimal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
 }
 
 type F = Rc<Pwl>;
@@ -122,11 +125,7 @@ fn solve_budget(
         None => coef.t_min_c,
     };
     let hi = coef.t_max_c;
-    let end_lo = if options.end_condition {
-        lo.max(coef.t_start_c)
-    } else {
-        lo
-    };
+    let end_lo = coef.end_min_c.map_or(lo, |end_min| lo.max(end_min));
     // Starts that can still be used when slots t.. remain, entering with the heat pump off.
     let cap_enter = |t: usize| k_max.min((n - t).div_ceil(2));
     let with_penalty = |f: &Pwl| -> Pwl {
@@ -136,7 +135,11 @@ fn solve_budget(
         }
     };
     // after[t][r][s]: cost of slots t+1.. as a function of T_t, including T_t's own penalty.
-    let terminal: F = Rc::new(with_penalty(&Pwl::constant(end_lo, hi, 0.0)));
+    // The end of the week's value: k·(T_start − T_end), 0 unless the heat left is valued.
+    let k_end = coef.end_charge_eur_per_k;
+    let terminal: F = Rc::new(with_penalty(
+        &Pwl::constant(end_lo, hi, 0.0).plus_line(k_end * coef.t_start_c, -k_end),
+    ));
     let mut after: Vec<Vec<[F; 2]>> = vec![Vec::new(); n];
     if n == 0 {
         return infeasible_or_empty(coef, 0);
@@ -287,7 +290,24 @@ fn solve_budget(
         schedule.push(x);
     }
     let hp = coef.hp_cost(&schedule);
-    let objective = hp + penalty + coef.household_eur;
+    let objective = hp + penalty + coef.household_eur + coef.end_charge_eur(temp);
+    if let Err(why) = check_schedule(coef, options, &schedule, starts, budget) {
+        // The value functions promised a schedule the forward pass could not keep: never report
+        // such a week as optimal.
+        return DpResult {
+            status: Status::Limit,
+            schedule,
+            hp_cost_eur: hp,
+            penalty_eur: penalty,
+            objective,
+            bound: best + coef.household_eur,
+            gap: f64::INFINITY,
+            starts,
+            max_pieces,
+            functions,
+            failure: Some(why),
+        };
+    }
     // With a start price the value includes it: the caller turns it into a bound.
     let bound = if start_price == 0.0 {
         (best + coef.household_eur).min(objective)
@@ -305,7 +325,52 @@ fn solve_budget(
         starts,
         max_pieces,
         functions,
+        failure: None,
     }
+}
+
+/// Replays a schedule from the coefficients alone, independently of the value functions: every
+/// modulation off or in [min, 1], every temperature within the band (the soft floor when comfort is
+/// soft), the end condition, and the start budget.
+fn check_schedule(
+    coef: &WeekCoefficients,
+    options: &WeekOptions,
+    schedule: &[f64],
+    starts_counted: u32,
+    budget: bool,
+) -> Result<(), String> {
+    const TOL_K: f64 = 1e-6;
+    let lo = match options.soft_comfort_eur_per_kh {
+        Some(_) => coef.t_min_c - options.soft_floor_k,
+        None => coef.t_min_c,
+    };
+    let mut temp = coef.t_start_c;
+    let mut running = false;
+    let mut starts = 0u32;
+    for (t, &x) in schedule.iter().enumerate() {
+        if x != 0.0 && !(coef.min_modulation - 1e-12..=1.0 + 1e-12).contains(&x) {
+            return Err(format!("slot {t}: modulation {x} is not admissible"));
+        }
+        if x > 0.0 && !running {
+            starts += 1;
+        }
+        running = x > 0.0;
+        temp += coef.gain_k[t] * x - coef.drop_k[t];
+        if temp < lo - TOL_K || temp > coef.t_max_c + TOL_K {
+            return Err(format!(
+                "slot {t}: temperature {temp:.6} °C is outside the band"
+            ));
+        }
+    }
+    if let Some(end_min) = coef.end_min_c
+        && temp < end_min - TOL_K
+    {
+        return Err(format!("the week ends at {temp:.6} °C, below {end_min} °C"));
+    }
+    if starts != starts_counted || (budget && starts > coef.max_starts) {
+        return Err(format!("{starts} starts (budget {})", coef.max_starts));
+    }
+    Ok(())
 }
 
 /// Reuses the previous function (one start fewer) when the new one equals it up to rounding, so
@@ -366,5 +431,6 @@ fn infeasible_or_empty(coef: &WeekCoefficients, n: usize) -> DpResult {
         starts: 0,
         max_pieces: 0,
         functions: 0,
+        failure: None,
     }
 }

@@ -11,6 +11,24 @@ pub(crate) const SMARD_2018: Asset = Asset {
     name: "smard_da_2018.txt",
     text: include_str!("../../assets/smard_da_2018.txt"),
 };
+pub(crate) const SMARD_2021: Asset = Asset {
+    name: "smard_da_2021.txt",
+    text: include_str!("../../assets/smard_da_2021.txt"),
+};
+pub(crate) const SMARD_2022: Asset = Asset {
+    name: "smard_da_2022.txt",
+    text: include_str!("../../assets/smard_da_2022.txt"),
+};
+pub(crate) const SMARD_2023: Asset = Asset {
+    name: "smard_da_2023.txt",
+    text: include_str!("../../assets/smard_da_2023.txt"),
+};
+/// A leap year: 8,784 hours in the file, of which the scenario year uses the first 8,760
+/// ([`super::PriceYear::day_ahead_eur_mwh`]).
+pub(crate) const SMARD_2024: Asset = Asset {
+    name: "smard_da_2024.txt",
+    text: include_str!("../../assets/smard_da_2024.txt"),
+};
 pub(crate) const TRY_AVERAGE: Asset = Asset {
     name: "try2015_hamburg_jahr.txt",
     text: include_str!("../../assets/try2015_hamburg_jahr.txt"),
@@ -28,8 +46,12 @@ pub(crate) const TABULA_MFH: Asset = Asset {
     text: include_str!("../../assets/tabula_de_mfh.csv"),
 };
 
-/// Hours of the (non-leap) years the assets cover.
+/// Hours of the scenario year: 365 days, like the TRY and the non-leap price years. Of the leap
+/// year 2024 (8,784 hours in its asset) the scenario uses the first 8,760, see
+/// [`super::calendar`].
 pub const HOURS_PER_YEAR: usize = 8760;
+/// Hours of a leap year's price asset.
+pub const HOURS_PER_LEAP_YEAR: usize = 8784;
 
 /// A malformed embedded asset (or text handed to one of the parsers).
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -83,9 +105,10 @@ impl Asset {
     }
 }
 
-/// Hourly day-ahead prices in EUR/MWh; `None` where the source has no value.
-pub(crate) fn parse_prices(asset: Asset) -> Result<Vec<Option<f64>>, AssetError> {
-    let mut out = Vec::with_capacity(HOURS_PER_YEAR);
+/// Hourly day-ahead prices in EUR/MWh; `None` where the source has no value. The file must hold
+/// exactly `hours` values (8,760, or 8,784 for a leap year).
+pub(crate) fn parse_prices(asset: Asset, hours: usize) -> Result<Vec<Option<f64>>, AssetError> {
+    let mut out = Vec::with_capacity(hours);
     for (line, text) in asset.data_lines() {
         if text == "-" {
             out.push(None);
@@ -93,7 +116,7 @@ pub(crate) fn parse_prices(asset: Asset) -> Result<Vec<Option<f64>>, AssetError>
             out.push(Some(asset.number(line, text, "price")?));
         }
     }
-    asset.check_count(out.len(), HOURS_PER_YEAR, "hourly prices")?;
+    asset.check_count(out.len(), hours, "hourly prices")?;
     Ok(out)
 }
 
@@ -344,9 +367,24 @@ mod tests {
 
     #[test]
     fn embedded_assets_parse() {
-        assert_eq!(parse_prices(SMARD_2018).unwrap().len(), HOURS_PER_YEAR);
-        let p15 = parse_prices(SMARD_2015).unwrap();
+        assert_eq!(
+            parse_prices(SMARD_2018, HOURS_PER_YEAR).unwrap().len(),
+            HOURS_PER_YEAR
+        );
+        let p15 = parse_prices(SMARD_2015, HOURS_PER_YEAR).unwrap();
         assert_eq!(p15.iter().filter(|v| v.is_none()).count(), 96);
+        // 2021–2024 have a DE-LU price in every hour; 2024 keeps its 8,784 in the file.
+        for (asset, hours) in [
+            (SMARD_2021, HOURS_PER_YEAR),
+            (SMARD_2022, HOURS_PER_YEAR),
+            (SMARD_2023, HOURS_PER_YEAR),
+            (SMARD_2024, HOURS_PER_LEAP_YEAR),
+        ] {
+            let p = parse_prices(asset, hours).unwrap();
+            assert_eq!(p.len(), hours, "{}", asset.name);
+            assert!(p.iter().all(Option::is_some), "{}", asset.name);
+        }
+        assert!(parse_prices(SMARD_2024, HOURS_PER_YEAR).is_err());
         let w = parse_weather(TRY_AVERAGE).unwrap();
         assert_eq!(w.t_air_c.len(), HOURS_PER_YEAR);
         assert_eq!(w.t_air_c[0], -3.5);
@@ -368,7 +406,7 @@ mod tests {
             name: "bad.txt",
             text: "# header\n1.0\nx\n",
         };
-        let err = parse_prices(bad).unwrap_err();
+        let err = parse_prices(bad, HOURS_PER_YEAR).unwrap_err();
         assert_eq!(err.file, "bad.txt");
         assert_eq!(err.line, 3);
         let short = Asset {
@@ -376,7 +414,7 @@ mod tests {
             text: "1.0\n2.0\n",
         };
         assert!(
-            parse_prices(short)
+            parse_prices(short, HOURS_PER_YEAR)
                 .unwrap_err()
                 .message
                 .contains("expected 8760")

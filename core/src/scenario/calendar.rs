@@ -6,6 +6,15 @@
 //! gap and the autumn duplicate cancel) and the TRY (MEZ) are in this time base already; the BDEW
 //! profile and the occupancy schedule are applied in it too, so in summer time they run one clock
 //! hour early (this matches `../shared/fixtures/milp`).
+//!
+//! Leap years: the scenario year has [`SCENARIO_DAYS`] = 365 days (8,760 hours, like the TRY). Of
+//! the leap year 2024 it keeps the *first* 365 days, 1 January 00:00 CET to 30 December 24:00 CET,
+//! and leaves out 31 December (the asset keeps all 8,784 hours). So slot s is still the half-hour
+//! starting s × 30 min after 1 January 00:00 CET, every day keeps its real date, weekday and
+//! holidays ([`scenario_day_types`]; 29 February is a Thursday, 1 March a Friday, and week 10 starts
+//! on Monday 4 March), and weeks stay seven consecutive days. Week 52 is 23–29 December 2024 and its
+//! look-ahead (30 December) is the last day of the scenario year. The weather is the TRY's typical
+//! day of the same index, one calendar day behind from 1 March on, which a typical year allows.
 
 /// Day type of the BDEW profiles: working day, Saturday, Sunday or public holiday.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,6 +107,9 @@ pub fn national_holidays(year: i32) -> [u32; 9] {
     ]
 }
 
+/// Days of the scenario year (see the module docs for leap years).
+pub const SCENARIO_DAYS: usize = 365;
+
 /// Day types of every day of the year: Sundays and national holidays are `SundayOrHoliday`.
 pub fn day_types(year: i32) -> Vec<DayType> {
     let holidays = national_holidays(year);
@@ -109,6 +121,15 @@ pub fn day_types(year: i32) -> Vec<DayType> {
             _ => DayType::Workday,
         })
         .collect()
+}
+
+/// Day types of the days of the scenario year: the first [`SCENARIO_DAYS`] of [`day_types`], so in
+/// a leap year 1 January – 30 December with their real weekdays and holidays (31 December is left
+/// out, 29 February is kept).
+pub fn scenario_day_types(year: i32) -> Vec<DayType> {
+    let mut types = day_types(year);
+    types.truncate(SCENARIO_DAYS);
+    types
 }
 
 #[cfg(test)]
@@ -141,5 +162,71 @@ mod tests {
             );
         }
         assert_eq!(t[day_of_year(2018, 10, 4) as usize], DayType::Workday);
+    }
+
+    #[test]
+    fn the_price_years_2021_to_2024() {
+        assert_eq!(weekday(2021, 0), 4, "1 Jan 2021 was a Friday");
+        assert_eq!(weekday(2022, 0), 5, "1 Jan 2022 was a Saturday");
+        assert_eq!(weekday(2023, 0), 6, "1 Jan 2023 was a Sunday");
+        assert_eq!(weekday(2024, 0), 0, "1 Jan 2024 was a Monday");
+        let t = scenario_day_types(2021);
+        assert_eq!(t.len(), SCENARIO_DAYS);
+        assert_eq!(t[0], DayType::SundayOrHoliday, "New Year (Friday)");
+        assert_eq!(
+            (t[1], t[2], t[3]),
+            (
+                DayType::Saturday,
+                DayType::SundayOrHoliday,
+                DayType::Workday
+            )
+        );
+        // Easter 2021 on 4 April: Good Friday 2 April, Easter Monday 5 April.
+        assert_eq!(month_day(2021, easter_sunday(2021)), (4, 4));
+        assert_eq!(
+            t[day_of_year(2021, 4, 2) as usize],
+            DayType::SundayOrHoliday
+        );
+        assert_eq!(t[day_of_year(2021, 4, 6) as usize], DayType::Workday);
+    }
+
+    #[test]
+    fn leap_year_2024_keeps_its_dates_after_29_february() {
+        assert!(is_leap(2024) && !is_leap(2021));
+        assert_eq!(days_in_year(2024), 366);
+        let t = scenario_day_types(2024);
+        assert_eq!(t.len(), SCENARIO_DAYS, "1 January – 30 December");
+        assert_eq!(t[..], day_types(2024)[..SCENARIO_DAYS]);
+        assert_eq!(month_day(2024, 59), (2, 29));
+        assert_eq!(weekday(2024, 59), 3, "29 February 2024 was a Thursday");
+        // Week 10 (days 63–69) is Monday 4 to Sunday 10 March 2024.
+        let start = 9 * 7;
+        assert_eq!(month_day(2024, start), (3, 4));
+        assert_eq!(weekday(2024, start), 0, "4 March 2024 was a Monday");
+        let week: Vec<DayType> = t[start as usize..start as usize + 7].to_vec();
+        assert_eq!(&week[..5], &[DayType::Workday; 5]);
+        assert_eq!(
+            (week[5], week[6]),
+            (DayType::Saturday, DayType::SundayOrHoliday)
+        );
+        // Easter 31 March 2024: Good Friday 29 March and Easter Monday 1 April are holidays.
+        assert_eq!(month_day(2024, easter_sunday(2024)), (3, 31));
+        assert_eq!(
+            t[day_of_year(2024, 3, 29) as usize],
+            DayType::SundayOrHoliday
+        );
+        assert_eq!(
+            t[day_of_year(2024, 4, 1) as usize],
+            DayType::SundayOrHoliday
+        );
+        assert_eq!(t[day_of_year(2024, 4, 2) as usize], DayType::Workday);
+        // The last scenario days: Christmas on Wednesday/Thursday, Monday 30 December a workday.
+        assert_eq!(
+            t[day_of_year(2024, 12, 25) as usize],
+            DayType::SundayOrHoliday
+        );
+        assert_eq!(t[day_of_year(2024, 12, 27) as usize], DayType::Workday);
+        assert_eq!(month_day(2024, SCENARIO_DAYS as u32 - 1), (12, 30));
+        assert_eq!(t[SCENARIO_DAYS - 1], DayType::Workday);
     }
 }

@@ -1,7 +1,7 @@
 //! Household electricity (BDEW H25) and the internal heat gains of the occupants and appliances.
 
 use super::assets::H25Table;
-use super::calendar::{DayType, day_types, month_day};
+use super::calendar::{DayType, month_day, scenario_day_types};
 
 /// Column of a day type in the H25 table (file order SA, FT, WT).
 fn h25_column(t: DayType) -> usize {
@@ -16,10 +16,12 @@ fn h25_column(t: DayType) -> usize {
 /// each day's month and day type (Sundays and national holidays of `year` count as FT). H25's
 /// values are kWh per quarter hour for 1 GWh/a and already carry the seasonal dynamisation, so they
 /// are used as they are (the year's sum is within a fraction of a percent of `annual_kwh`).
+/// Covers the 365 days of the scenario year ([`scenario_day_types`]: in a leap year 1 January –
+/// 30 December with their real dates), 17,520 slots.
 pub fn household_power_w(table: &H25Table, year: i32, annual_kwh: f64) -> Vec<f64> {
     let scale = annual_kwh / 1.0e6;
     let mut out = Vec::new();
-    for (day, &t) in day_types(year).iter().enumerate() {
+    for (day, &t) in scenario_day_types(year).iter().enumerate() {
         let (month, _) = month_day(year, day as u32);
         let profile = &table.values[month as usize - 1][h25_column(t)];
         for slot in 0..48 {
@@ -53,7 +55,7 @@ pub fn internal_gains_w(
     appliance_fraction: f64,
     household_w: &[f64],
 ) -> Vec<f64> {
-    let types = day_types(year);
+    let types = scenario_day_types(year);
     household_w
         .iter()
         .enumerate()
@@ -92,5 +94,29 @@ mod tests {
         assert_eq!(g[10 * 2], 24.0 * 70.0 * PRESENCE_WEEKEND[10]);
         assert_eq!(g[48 + 10 * 2], 24.0 * 70.0 * PRESENCE_WORKDAY[10]);
         assert_eq!(g[48 + 3 * 2], 24.0 * 70.0);
+    }
+
+    #[test]
+    fn leap_year_2024_follows_the_real_dates() {
+        let t = parse_h25(H25).unwrap();
+        let p = household_power_w(&t, 2024, 1.0e6);
+        assert_eq!(p.len(), 17_520, "365 days: 1 January – 30 December");
+        // Per slot: two quarter hours of kWh (for 1 GWh/a) → W.
+        let slot_w = |month: usize, column: usize, slot: usize| {
+            (t.values[month][column][2 * slot] + t.values[month][column][2 * slot + 1]) * 2000.0
+        };
+        // Thursday 29 February (day 59) is a February workday; Saturday 2 March (day 61) a March
+        // Saturday, Sunday 3 March a Sunday, Monday 4 March (week 10) a March workday.
+        for (day, month, column) in [(59, 1, 2), (61, 2, 0), (62, 2, 1), (63, 2, 2)] {
+            for slot in [0, 17, 40] {
+                assert_eq!(p[day * 48 + slot], slot_w(month, column, slot), "day {day}");
+            }
+        }
+        // Good Friday 29 March 2024 (day 88) is a holiday.
+        assert_eq!(p[88 * 48 + 20], slot_w(2, 1, 20));
+        let g = internal_gains_w(2024, 24.0, 70.0, 0.0, &p);
+        assert_eq!(g.len(), 17_520);
+        assert_eq!(g[88 * 48 + 20], 24.0 * 70.0 * PRESENCE_WEEKEND[10]);
+        assert_eq!(g[63 * 48 + 20], 24.0 * 70.0 * PRESENCE_WORKDAY[10]);
     }
 }

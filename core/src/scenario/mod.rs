@@ -1,7 +1,8 @@
 //! Scenario data from real sources, embedded in the build so the app works offline.
 //!
-//! - Prices: SMARD day-ahead 2018 (default) or 2015, German bidding zone, as a residential tariff
-//!   ([`TariffKind`]); hourly prices hold for both half-hours.
+//! - Prices: SMARD day-ahead 2021 (the paper's year, default), 2015, 2018, 2022, 2023 or 2024
+//!   ([`PriceYear`]), German bidding zone, as a residential tariff ([`TariffKind`]); hourly prices
+//!   hold for both half-hours.
 //! - Weather: DWD TRY 2015 region 3 (Hamburg), average or extreme-winter year, at 30 min.
 //! - Space heating: a 5R1C model ([`demand`]) of a TABULA multi-family variant at the scenario's
 //!   floor area, with solar gains through the windows and internal gains from an occupancy
@@ -10,9 +11,11 @@
 //! - Buildings: per cluster building 0 (training) and 1–20 (evaluation), which differ by a temporal
 //!   shift of the demand series and a constant factor ([`BuildingVariant`]).
 //!
-//! Time: slot 0 starts on 1 January 00:00 CET of the price year; see [`calendar`] for DST and
+//! Time: slot 0 starts on 1 January 00:00 CET of the price year; see [`calendar`] for DST, the
+//! leap year 2024 (the scenario year is its first 365 days, 1 January – 30 December) and
 //! [`weather`] for the TRY hour convention. Week w (paper numbering) is slots (w−1)·336 .. w·336,
-//! so week 1 starts on 1 January whatever its weekday (a Monday in 2018, a Thursday in 2015).
+//! so week 1 starts on 1 January whatever its weekday (a Friday in 2021, a Monday in 2018 and
+//! 2024, a Thursday in 2015).
 
 pub mod assets;
 pub mod calendar;
@@ -48,41 +51,117 @@ pub const LOOK_AHEAD_SLOTS: usize = SLOTS_PER_DAY - 1;
 /// for 25, 50 and 80 kWh/(m²·a)).
 pub const DEFAULT_TABULA_VARIANT: &str = "DE.N.MFH.09.Gen.ReEx.001.001";
 
-/// Year of the day-ahead prices; also the calendar (weekdays, holidays) of the scenario.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// Year of the day-ahead prices; also the calendar (weekdays, holidays) of the scenario. Serialised
+/// as the year number (`2021`); 2021, the year of the paper's experiments, is the default.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "u32", into = "u32")]
 pub enum PriceYear {
     Y2015,
     Y2018,
+    #[default]
+    Y2021,
+    Y2022,
+    Y2023,
+    /// A leap year: the scenario uses its first 8,760 hours (1 January – 30 December), see
+    /// [`calendar`].
+    Y2024,
 }
 
 impl PriceYear {
+    /// Every price year, in chronological order.
+    pub const ALL: [PriceYear; 6] = [
+        PriceYear::Y2015,
+        PriceYear::Y2018,
+        PriceYear::Y2021,
+        PriceYear::Y2022,
+        PriceYear::Y2023,
+        PriceYear::Y2024,
+    ];
+
+    /// The years [`TryFrom<u32>`] and [`std::str::FromStr`] accept, for error messages.
+    pub const EXPECTED: &'static str = "one of 2015, 2018, 2021, 2022, 2023, 2024";
+
     pub fn year(self) -> i32 {
         match self {
             PriceYear::Y2015 => 2015,
             PriceYear::Y2018 => 2018,
+            PriceYear::Y2021 => 2021,
+            PriceYear::Y2022 => 2022,
+            PriceYear::Y2023 => 2023,
+            PriceYear::Y2024 => 2024,
         }
+    }
+
+    fn asset(self) -> assets::Asset {
+        match self {
+            PriceYear::Y2015 => assets::SMARD_2015,
+            PriceYear::Y2018 => assets::SMARD_2018,
+            PriceYear::Y2021 => assets::SMARD_2021,
+            PriceYear::Y2022 => assets::SMARD_2022,
+            PriceYear::Y2023 => assets::SMARD_2023,
+            PriceYear::Y2024 => assets::SMARD_2024,
+        }
+    }
+
+    /// The hourly day-ahead prices of the scenario year in EUR/MWh, `None` where the source has no
+    /// value (2015: 1–4 January): [`assets::HOURS_PER_YEAR`] values from 1 January 00:00 CET.
+    ///
+    /// Leap-year rule: of 2024 (8,784 hours in its asset) the first 8,760 are used, 1 January
+    /// 00:00 CET to 30 December 24:00 CET; 31 December is left out. Slot and date stay in step, so
+    /// the weekdays and holidays of [`calendar::scenario_day_types`] are those of the dates the
+    /// prices belong to (29 February included).
+    pub fn day_ahead_eur_mwh(self) -> Result<Vec<Option<f64>>, AssetError> {
+        let hours = if calendar::is_leap(self.year()) {
+            assets::HOURS_PER_LEAP_YEAR
+        } else {
+            assets::HOURS_PER_YEAR
+        };
+        let mut prices = assets::parse_prices(self.asset(), hours)?;
+        prices.truncate(assets::HOURS_PER_YEAR);
+        Ok(prices)
     }
 }
 
 impl TryFrom<u32> for PriceYear {
     type Error = ScenarioError;
     fn try_from(value: u32) -> Result<Self, Self::Error> {
-        match value {
-            2015 => Ok(PriceYear::Y2015),
-            2018 => Ok(PriceYear::Y2018),
-            other => Err(ScenarioError::BadConfig {
+        PriceYear::ALL
+            .into_iter()
+            .find(|y| y.year() as u32 == value)
+            .ok_or(ScenarioError::BadConfig {
                 name: "price_year",
-                value: f64::from(other),
-                expected: "2015 or 2018",
-            }),
-        }
+                value: f64::from(value),
+                expected: PriceYear::EXPECTED,
+            })
     }
 }
 
 impl From<PriceYear> for u32 {
     fn from(value: PriceYear) -> Self {
         value.year() as u32
+    }
+}
+
+impl std::fmt::Display for PriceYear {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.year())
+    }
+}
+
+/// A text that is not one of the price years.
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+#[error("unknown price year {0:?}: expected {expected}", expected = PriceYear::EXPECTED)]
+pub struct ParsePriceYearError(pub String);
+
+impl std::str::FromStr for PriceYear {
+    type Err = ParsePriceYearError;
+    /// The year number, `"2021"` (surrounding spaces allowed).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        s.trim()
+            .parse::<u32>()
+            .ok()
+            .and_then(|v| PriceYear::try_from(v).ok())
+            .ok_or_else(|| ParsePriceYearError(s.to_owned()))
     }
 }
 
@@ -105,8 +184,11 @@ pub struct ScenarioConfig {
     /// Target annual mean of [`TariffKind::ScaledDayAhead`] in ct/kWh.
     pub mean_price_ct_kwh: f64,
     /// Fixed net surcharges of [`TariffKind::DayAheadPlusSurcharges`] in ct/kWh (grid fees,
-    /// levies, electricity tax, margin). The default 22.44 ct/kWh with 19 % VAT gives a 2018 mean
-    /// of 32.0 ct/kWh, comparable with the scaled tariff (2015: 30.5 ct/kWh).
+    /// levies, electricity tax, margin). The default 22.44 ct/kWh with 19 % VAT was chosen on the
+    /// 2018 prices, where it gives a mean of 32.0 ct/kWh, comparable with the scaled tariff
+    /// (2015: 30.5 ct/kWh). On the default 2021 prices (day-ahead mean 96.85 €/MWh) it gives
+    /// 38.2 ct/kWh, on 2022's 54.7, 2023's 38.0 and 2024's 36.0 ct/kWh: with this tariff the
+    /// price level follows the market, only the scaled tariff has the same mean in every year.
     pub surcharges_ct_kwh: f64,
     /// Value-added tax as a fraction.
     pub vat: f64,
@@ -134,7 +216,7 @@ pub struct ScenarioConfig {
 impl Default for ScenarioConfig {
     fn default() -> Self {
         Self {
-            price_year: PriceYear::Y2018,
+            price_year: PriceYear::default(),
             tariff: TariffKind::ScaledDayAhead,
             mean_price_ct_kwh: 32.0,
             surcharges_ct_kwh: 22.44,
@@ -314,10 +396,7 @@ impl ScenarioSet {
         config.validate()?;
         let year = config.price_year.year();
 
-        let raw = assets::parse_prices(match config.price_year {
-            PriceYear::Y2015 => assets::SMARD_2015,
-            PriceYear::Y2018 => assets::SMARD_2018,
-        })?;
+        let raw = config.price_year.day_ahead_eur_mwh()?;
         let day_ahead = prices::fill_missing(&raw).ok_or(ScenarioError::Prices("no values"))?;
         let hourly_price = prices::tariff_ct_kwh(
             &day_ahead,
@@ -530,7 +609,7 @@ mod tests {
     fn config_round_trips_through_json() {
         let c = ScenarioConfig::default();
         let json = serde_json::to_string(&c).unwrap();
-        assert!(json.contains("\"price_year\":2018"));
+        assert!(json.contains("\"price_year\":2021"), "{json}");
         let back: ScenarioConfig = serde_json::from_str(&json).unwrap();
         assert_eq!(back, c);
         let partial: ScenarioConfig =
@@ -538,6 +617,77 @@ mod tests {
         assert_eq!(partial.price_year, PriceYear::Y2015);
         assert_eq!(partial.floor_area_m2, 900.0);
         assert!(serde_json::from_str::<ScenarioConfig>(r#"{"price_year": 2016}"#).is_err());
+    }
+
+    #[test]
+    fn the_default_price_year_is_2021() {
+        assert_eq!(ScenarioConfig::default().price_year, PriceYear::Y2021);
+        assert_eq!(PriceYear::default(), PriceYear::Y2021);
+        let partial: ScenarioConfig = serde_json::from_str(r#"{"seed": 3}"#).unwrap();
+        assert_eq!(partial.price_year, PriceYear::Y2021);
+    }
+
+    #[test]
+    fn every_price_year_round_trips() {
+        let years: Vec<i32> = PriceYear::ALL.iter().map(|y| y.year()).collect();
+        assert_eq!(years, [2015, 2018, 2021, 2022, 2023, 2024], "chronological");
+        for y in PriceYear::ALL {
+            let json = serde_json::to_string(&y).unwrap();
+            assert_eq!(json, y.year().to_string());
+            assert_eq!(serde_json::from_str::<PriceYear>(&json).unwrap(), y);
+            assert_eq!(y.to_string(), json, "Display is the year");
+            assert_eq!(y.to_string().parse::<PriceYear>().unwrap(), y);
+            assert_eq!(PriceYear::try_from(u32::from(y)).unwrap(), y);
+            let c = ScenarioConfig {
+                price_year: y,
+                ..Default::default()
+            };
+            let back: ScenarioConfig =
+                serde_json::from_str(&serde_json::to_string(&c).unwrap()).unwrap();
+            assert_eq!(back, c);
+        }
+        assert_eq!(" 2024 ".parse::<PriceYear>(), Ok(PriceYear::Y2024));
+        for bad in ["2016", "2025", "", "twenty", "2021.0"] {
+            let err = bad.parse::<PriceYear>().unwrap_err();
+            assert!(
+                err.to_string()
+                    .contains("2015, 2018, 2021, 2022, 2023, 2024"),
+                "{err}"
+            );
+        }
+        let err = PriceYear::try_from(2020).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("expected one of 2015, 2018, 2021, 2022, 2023, 2024"),
+            "{err}"
+        );
+    }
+
+    /// Every year gives 8,760 hourly prices with a positive mean (the scaled tariff needs one).
+    #[test]
+    fn every_price_year_has_8760_hours_and_a_positive_mean() {
+        let mut means = Vec::new();
+        for y in PriceYear::ALL {
+            let p = y.day_ahead_eur_mwh().unwrap();
+            assert_eq!(p.len(), assets::HOURS_PER_YEAR, "{y}");
+            let filled = prices::fill_missing(&p).unwrap();
+            let mean = filled.iter().sum::<f64>() / filled.len() as f64;
+            assert!(mean > 0.0, "{y}: mean {mean}");
+            means.push(mean);
+        }
+        // 2021–2023 are whole years (the raw data's checks: 96.85, 235.45, 95.18 €/MWh).
+        for (mean, expected) in means[2..5].iter().zip([96.85, 235.45, 95.18]) {
+            assert!((mean - expected).abs() < 0.005, "{mean}");
+        }
+        // 2024 without 31 December: the first 8,760 of the file's 8,784 hours.
+        let all_2024 =
+            assets::parse_prices(assets::SMARD_2024, assets::HOURS_PER_LEAP_YEAR).unwrap();
+        let first: Vec<Option<f64>> = all_2024[..assets::HOURS_PER_YEAR].to_vec();
+        assert_eq!(PriceYear::Y2024.day_ahead_eur_mwh().unwrap(), first);
+        eprintln!(
+            "day-ahead means (EUR/MWh) of {:?}: {means:.2?}",
+            PriceYear::ALL
+        );
     }
 
     #[test]

@@ -1,13 +1,13 @@
 //! `psclab experiment`: runs an experiment preset or config natively and writes `records.csv`,
 //! `table2.csv` (mean weekly cost per week and method) and JSON summaries into a directory.
 
+use crate::pool::{Slice, run_tasks};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use psc_core::EndOfWeek;
-use psc_core::experiment::{
-    Experiment, ExperimentConfig, Flow, PRESETS, Progress, preset_or_error,
-};
+use psc_core::experiment::{Experiment, ExperimentConfig, PRESETS, TaskOutput, preset_or_error};
 use psc_core::scenario::{PriceYear, ScenarioSet};
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -41,6 +41,15 @@ pub struct ExperimentArgs {
     /// No progress lines on standard error.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Threads to run the tasks on (default: all cores; 1 runs them one after another). The records
+    /// are the same for any count, except the wall-clock column `training_seconds`.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Run only the K-th of N deterministic slices of the tasks (e.g. `--shard 2/3`, one per
+    /// machine or array job) and write `shard.json`; `psclab merge` joins the shards into the files
+    /// an unsharded run writes.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Slice>,
 }
 
 fn resolve(args: &ExperimentArgs) -> Result<ExperimentConfig> {
@@ -85,29 +94,116 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let started = Instant::now();
     let scenarios = ScenarioSet::new(&config.scenario).context("building the scenario data")?;
-    let clock_start = Instant::now();
-    let mut experiment = Experiment::new(config.clone(), &scenarios)?
-        .with_clock(move || clock_start.elapsed().as_secs_f64());
-    let tasks = experiment.tasks().len();
-    let quiet = args.quiet;
-    let mut last_line = Instant::now();
-    let mut progress = |p: &Progress| {
-        // One line per task start and at most two per second within a task.
-        if !quiet && (last_line.elapsed().as_secs_f64() > 0.5 || p.message.ends_with("done")) {
-            last_line = Instant::now();
-            eprintln!(
-                "[{:5.1} % | task {}/{} | {:6.1} s] {}",
-                100.0 * p.fraction,
-                p.task + 1,
-                p.tasks,
-                started.elapsed().as_secs_f64(),
-                p.message
-            );
-        }
-        Flow::Continue
-    };
-    experiment.run(&mut progress)?;
+    let threads = args.threads.map_or_else(default_threads, usize::from);
+    let slice = args.shard.unwrap_or(Slice::ALL);
+    let outputs = run_tasks(&config, &scenarios, threads, slice, args.quiet)?;
+    if slice != Slice::ALL {
+        let shard = Shard {
+            config: config.clone(),
+            shard: format!("{}/{}", slice.index + 1, slice.count),
+            outputs: outputs.into_iter().collect(),
+        };
+        write_json(&out.join(SHARD_FILE), &shard)?;
+        println!(
+            "{}: shard {} ({} tasks) in {:.1} s → {}; join the shards with `psclab merge DIR… --out DIR`",
+            config.name,
+            shard.shard,
+            shard.outputs.len(),
+            started.elapsed().as_secs_f64(),
+            out.join(SHARD_FILE).display()
+        );
+        return Ok(());
+    }
+    write_results(&config, &scenarios, outputs, &out, started)
+}
 
+/// `psclab merge`: joins the shards of one experiment into the outputs an unsharded run writes.
+#[derive(Args, Debug, Clone)]
+pub struct MergeArgs {
+    /// The output directories of `psclab experiment --shard K/N`, one per shard, in any order.
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Where to write records.csv, table2.csv, summary.json, loss_curves.json and config.json.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn merge(args: MergeArgs) -> Result<()> {
+    let started = Instant::now();
+    let mut config: Option<ExperimentConfig> = None;
+    let mut outputs = BTreeMap::new();
+    let mut counts = Vec::new();
+    for dir in &args.shards {
+        let path = dir.join(SHARD_FILE);
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {} (is it a shard directory?)", path.display()))?;
+        let shard: Shard =
+            serde_json::from_str(&text).with_context(|| format!("{}", path.display()))?;
+        match &config {
+            None => config = Some(shard.config.clone()),
+            Some(c) if *c != shard.config => bail!(
+                "{}: the shard belongs to another experiment (its config differs from the first shard's)",
+                path.display()
+            ),
+            Some(_) => {}
+        }
+        let slice: Slice = shard
+            .shard
+            .parse()
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        counts.push(slice.count);
+        for (index, output) in shard.outputs {
+            if !slice.contains(index) || outputs.insert(index, output).is_some() {
+                bail!("{}: task {index} is in more than one shard", path.display());
+            }
+        }
+    }
+    let Some(config) = config else {
+        bail!("no shards given");
+    };
+    let scenarios = ScenarioSet::new(&config.scenario).context("building the scenario data")?;
+    let tasks = Experiment::new(config.clone(), &scenarios)?.tasks().len();
+    if let Some(missing) = (0..tasks).find(|i| !outputs.contains_key(i)) {
+        let count = counts.first().copied().unwrap_or(1);
+        bail!(
+            "task {missing} is missing: give all {count} shards ({} given)",
+            args.shards.len()
+        );
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    write_results(&config, &scenarios, outputs, &args.out, started)
+}
+
+/// What a shard writes: its tasks' outputs by task index, and the experiment they belong to.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Shard {
+    config: ExperimentConfig,
+    shard: String,
+    outputs: Vec<(usize, TaskOutput)>,
+}
+
+const SHARD_FILE: &str = "shard.json";
+
+/// All cores by default (the tasks are independent; the records do not depend on the count).
+fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Absorbs the task outputs in task order and writes the files and the summary table.
+fn write_results(
+    config: &ExperimentConfig,
+    scenarios: &ScenarioSet,
+    outputs: BTreeMap<usize, TaskOutput>,
+    out: &std::path::Path,
+    started: Instant,
+) -> Result<()> {
+    let mut experiment = Experiment::new(config.clone(), scenarios)?;
+    let tasks = experiment.tasks().len();
+    let solved: usize = outputs.values().map(|o| o.solved.len()).sum();
+    for output in outputs.into_values() {
+        experiment.absorb(output);
+    }
     write_csv(&out.join("records.csv"), experiment.records())?;
     let summary = experiment.summary();
     write_csv(&out.join("table2.csv"), &summary.table2)?;
@@ -122,7 +218,7 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
         config.name,
         tasks,
         experiment.records().len(),
-        experiment.cache().solved,
+        solved,
         started.elapsed().as_secs_f64(),
         out.display()
     )?;

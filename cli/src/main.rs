@@ -3,6 +3,7 @@
 mod experiment;
 mod milp;
 mod output;
+mod pool;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
@@ -70,6 +71,8 @@ enum Command {
     Milp(milp::MilpCommand),
     /// The paper's experiment protocol: train PSC-ML models and evaluate them on unseen weeks.
     Experiment(experiment::ExperimentArgs),
+    /// Join the output directories of `experiment --shard K/N` into one experiment's outputs.
+    Merge(experiment::MergeArgs),
 }
 
 #[derive(Args, Clone)]
@@ -209,6 +212,7 @@ fn run(cli: Cli) -> Result<()> {
         } => sweep(&cluster, &methods, out, &data),
         Command::Milp(cmd) => milp::run(cmd),
         Command::Experiment(args) => experiment::run(args),
+        Command::Merge(args) => experiment::merge(args),
     }
 }
 

@@ -370,3 +370,110 @@ fn run_csv_on_binary_or_long_lines_prints_one_short_line() {
     assert!(err.contains(&format!("`{}…`", "y".repeat(60))), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `records.csv` without the wall-clock column, the part that must not depend on how it was run.
+fn records_without_clock(dir: &std::path::Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("records.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let clock = header
+        .iter()
+        .position(|c| *c == "training_seconds")
+        .unwrap();
+    text.lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(clock);
+            cells.join(",")
+        })
+        .collect()
+}
+
+/// The same experiment on 1 and 3 threads, and as 3 shards merged: identical records (but the
+/// wall clock), identical Table 2 and summary tables.
+#[test]
+fn threads_and_merged_shards_give_the_records_of_one_run() {
+    let dir = scratch("parallel");
+    let config = dir.join("small.json");
+    // 3 weeks × (reference + 2 runs) = 9 tasks, every method kind, models small enough for a test.
+    std::fs::write(
+        &config,
+        r#"{"name": "small", "clusters": ["25"], "evaluation_buildings": [1, 2], "test_weeks": [3, 6, 44],
+            "training_weeks": 3, "runs": 2,
+            "methods": ["optimal", "conventional", "psc", "psc-ann", "psc-rf"],
+            "mlp": {"hidden_layers": 1, "neurons": 8, "epochs": 2},
+            "forest": {"trees": 5}}"#,
+    )
+    .unwrap();
+    let experiment = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec![
+            "experiment",
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        let run = psclab(&args);
+        assert!(
+            run.status.success(),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        String::from_utf8(run.stdout).unwrap()
+    };
+    let one = dir.join("one");
+    let three = dir.join("three");
+    experiment(&one, &["--threads", "1"]);
+    experiment(&three, &["--threads", "3"]);
+    let reference = records_without_clock(&one);
+    assert_eq!(
+        reference.len(),
+        1 + 3 * 2 * 2 * 5,
+        "one record per building, week, run, method"
+    );
+    assert_eq!(records_without_clock(&three), reference);
+
+    let mut shard_dirs = Vec::new();
+    for k in 1..=3 {
+        let d = dir.join(format!("shard{k}"));
+        let said = experiment(&d, &["--shard", &format!("{k}/3"), "--threads", "2"]);
+        assert!(said.contains(&format!("shard {k}/3 (3 tasks)")), "{said}");
+        shard_dirs.push(d);
+    }
+    let merged = dir.join("merged");
+    let mut args = vec!["merge"];
+    // In any order.
+    args.extend(shard_dirs.iter().rev().map(|d| d.to_str().unwrap()));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    let run = psclab(&args);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert_eq!(records_without_clock(&merged), reference);
+    for file in ["table2.csv", "config.json"] {
+        assert_eq!(
+            std::fs::read_to_string(merged.join(file)).unwrap(),
+            std::fs::read_to_string(one.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    // A missing shard is named, not merged into a partial result.
+    let partial = psclab(&[
+        "merge",
+        shard_dirs[0].to_str().unwrap(),
+        shard_dirs[2].to_str().unwrap(),
+        "--out",
+        dir.join("partial").to_str().unwrap(),
+    ]);
+    assert!(!partial.status.success());
+    let message = String::from_utf8(partial.stderr).unwrap();
+    assert!(
+        message.contains("missing: give all 3 shards (2 given)"),
+        "{message}"
+    );
+    assert!(!dir.join("partial").join("records.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,6 +4,7 @@ mod experiment;
 mod milp;
 mod output;
 mod pool;
+mod train;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
@@ -50,6 +51,10 @@ enum Command {
         /// Print a JSON object keyed by method, with the per-slot trajectory.
         #[arg(long)]
         json: bool,
+        /// Also run PSC-ML with this trained model (JSON from `psclab train` or the app's Train
+        /// page); it is reported as psc-ann, psc-rf or psc-gbdt by the model's kind.
+        #[arg(long)]
+        model: Option<PathBuf>,
         #[command(flatten)]
         data: DataArgs,
     },
@@ -71,6 +76,8 @@ enum Command {
     Milp(milp::MilpCommand),
     /// The paper's experiment protocol: train PSC-ML models and evaluate them on unseen weeks.
     Experiment(experiment::ExperimentArgs),
+    /// Train a PSC-ML model on optimal schedules and write it as JSON (what the app's Train page does).
+    Train(train::TrainArgs),
     /// Join the output directories of `experiment --shard K/N` into one experiment's outputs.
     Merge(experiment::MergeArgs),
 }
@@ -107,7 +114,7 @@ struct WeekSource {
     csv: Option<PathBuf>,
 }
 
-#[derive(Args)]
+#[derive(Args, Debug, Clone)]
 struct DataArgs {
     /// Scenario configuration as JSON (prices, tariff, weather, seed, …); defaults otherwise.
     #[arg(long)]
@@ -183,6 +190,7 @@ fn run(cli: Cli) -> Result<()> {
             methods,
             source,
             json,
+            model,
             data,
         } => {
             let (week, cluster, label) = load_week(&source, &data)?;
@@ -195,6 +203,9 @@ fn run(cli: Cli) -> Result<()> {
             let mut results = Vec::new();
             for method in methods {
                 results.push(run_method(method, &week, &params)?);
+            }
+            if let Some(path) = &model {
+                results.push(run_model(path, &week, &params)?);
             }
             if json {
                 println!("{}", output::run_json(&results)?);
@@ -213,6 +224,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Milp(cmd) => milp::run(cmd),
         Command::Experiment(args) => experiment::run(args),
         Command::Merge(args) => experiment::merge(args),
+        Command::Train(args) => train::run(args),
     }
 }
 
@@ -230,6 +242,22 @@ fn run_method(method: Method, week: &Week, params: &BuildingParams) -> Result<Me
         SimError::Control { .. } => anyhow::Error::new(e),
         other => anyhow::Error::new(other).context(format!("method {}", method.name())),
     })?;
+    Ok(MethodRun {
+        trajectory,
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// PSC-ML with a model loaded from a file (the shapes are checked when it is read).
+fn run_model(path: &std::path::Path, week: &Week, params: &BuildingParams) -> Result<MethodRun> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let model = psc_core::learning::TrainedModel::from_json(&text)
+        .with_context(|| format!("{}: not a model file", path.display()))?;
+    let method = psc_core::experiment::ExperimentMethod::of_model(&model);
+    let mut controller = psc_core::controller::psc_ml::PscMl::new(method.name(), &model);
+    let started = Instant::now();
+    let trajectory = simulate(week, params, &mut controller)?;
     Ok(MethodRun {
         trajectory,
         seconds: started.elapsed().as_secs_f64(),

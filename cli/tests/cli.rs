@@ -477,3 +477,147 @@ fn threads_and_merged_shards_give_the_records_of_one_run() {
     assert!(!dir.join("partial").join("records.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `psclab train` writes the model JSON the app downloads, and `run --model` applies it to a week
+/// (here the trees too); a malformed model file is refused with a message, not a panic.
+#[test]
+fn train_writes_a_model_that_run_applies() {
+    let dir = scratch("train");
+    let mlp = dir.join("mlp.json");
+    let out = psclab(&[
+        "train",
+        "--cluster",
+        "25",
+        "--weeks",
+        "2,3",
+        "--epochs",
+        "2",
+        "--hidden-layers",
+        "1",
+        "--neurons",
+        "8",
+        "--seed",
+        "7",
+        "--out",
+        mlp.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let said = String::from_utf8(out.stdout).unwrap();
+    assert!(said.starts_with("mlp model on 672 rows"), "{said}");
+    let model: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&mlp).unwrap()).unwrap();
+    assert_eq!(model["kind"], "mlp");
+    assert_eq!(model["config"]["epochs"], 2);
+
+    let forest = dir.join("forest.json");
+    let out = psclab(&[
+        "train",
+        "--cluster",
+        "25",
+        "--weeks",
+        "2",
+        "--model",
+        "forest",
+        "--trees",
+        "3",
+        "--out",
+        forest.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    for (file, method) in [(&mlp, "psc-ann"), (&forest, "psc-rf")] {
+        let out = psclab(&[
+            "run",
+            "--method",
+            "conventional",
+            "--cluster",
+            "25",
+            "--building",
+            "4",
+            "--week",
+            "44",
+            "--model",
+            file.to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let runs: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let cost = runs[method]["cost_eur"].as_f64().unwrap();
+        assert!(cost > 0.0 && runs[method]["comfort_kh"].as_f64().unwrap() < 1e-9);
+        assert_eq!(
+            runs[method]["trajectory"]["modulation"]
+                .as_array()
+                .unwrap()
+                .len(),
+            336
+        );
+    }
+    // Training is seeded: the same command writes the same model.
+    let again = dir.join("again.json");
+    let out = psclab(&[
+        "train",
+        "--cluster",
+        "25",
+        "--weeks",
+        "2,3",
+        "--epochs",
+        "2",
+        "--hidden-layers",
+        "1",
+        "--neurons",
+        "8",
+        "--seed",
+        "7",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert_eq!(std::fs::read(&again).unwrap(), std::fs::read(&mlp).unwrap());
+
+    let mut broken = model.clone();
+    broken["layers"][0]["bias"] = serde_json::json!([0.0]);
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, broken.to_string()).unwrap();
+    let out = psclab(&[
+        "run",
+        "--cluster",
+        "25",
+        "--week",
+        "44",
+        "--model",
+        bad.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let message = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        message.contains("not a model file") && message.contains("layer 1"),
+        "{message}"
+    );
+    let out = psclab(&[
+        "train",
+        "--cluster",
+        "25",
+        "--weeks",
+        "2",
+        "--model",
+        "forest",
+        "--epochs",
+        "3",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

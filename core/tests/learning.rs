@@ -103,6 +103,37 @@ fn every_model_survives_a_save_load_round_trip() {
     assert!(TrainedModel::from_json("{\"kind\":\"mlp\"}").is_err());
 }
 
+/// A valid JSON model whose weights do not fit its layers is refused when it is read (it used to
+/// load and then panic when applied).
+#[test]
+fn a_model_whose_weights_do_not_fit_its_layers_is_refused() {
+    let data = psc_training_data(&[5]);
+    let outcome = train(&ModelConfig::Mlp(tiny_mlp()), &data, 3, &mut |_| {
+        TrainControl::Continue
+    })
+    .unwrap();
+    let mut json: serde_json::Value =
+        serde_json::from_str(&outcome.model.to_json().unwrap()).unwrap();
+    json["layers"][1]["weight"]
+        .as_array_mut()
+        .unwrap()
+        .truncate(7);
+    let err = TrainedModel::from_json(&json.to_string()).unwrap_err();
+    assert!(
+        err.to_string().contains("layer 2 (16 × 16) has 7 weights"),
+        "{err}"
+    );
+    let mut json: serde_json::Value =
+        serde_json::from_str(&outcome.model.to_json().unwrap()).unwrap();
+    json["layers"][0]["inputs"] = 4.into();
+    let err = TrainedModel::from_json(&json.to_string()).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("layer 1 takes 4 inputs, expected 5"),
+        "{err}"
+    );
+}
+
 fn small_config() -> ExperimentConfig {
     ExperimentConfig {
         name: "test".into(),

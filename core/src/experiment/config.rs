@@ -2,7 +2,7 @@
 
 use super::ExperimentError;
 use crate::building::{Cluster, EndOfWeek};
-use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig};
+use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig, TrainedModel};
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig};
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +41,15 @@ impl ExperimentMethod {
 
     pub fn parse(text: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|m| m.name() == text.trim())
+    }
+
+    /// The PSC-ML method that runs a trained model (PSC-ANN for an MLP, …).
+    pub fn of_model(model: &TrainedModel) -> Self {
+        match model {
+            TrainedModel::Mlp(_) => ExperimentMethod::PscAnn,
+            TrainedModel::Forest(_) => ExperimentMethod::PscRf,
+            TrainedModel::Boosting(_) => ExperimentMethod::PscGbdt,
+        }
     }
 
     /// PSC-ML methods need a trained model; the others run as they are.

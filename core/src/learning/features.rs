@@ -84,6 +84,23 @@ pub fn features_along(
     Ok((trajectory, recorder.rows))
 }
 
+/// The training data of imitation learning: for each week, the features along the expert's
+/// trajectory and the expert's modulation as the label (the expert runs in the common simulator, so
+/// its schedule is the one the records report). The CLI's `train` and the app's Train page use it.
+pub fn expert_dataset(
+    weeks: &[Week],
+    params: &BuildingParams,
+    expert: &mut dyn Controller,
+) -> Result<(Vec<Features>, Vec<f64>), SimError> {
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for week in weeks {
+        let (trajectory, rows) = features_along(week, params, expert)?;
+        x.extend(rows);
+        y.extend(trajectory.modulation);
+    }
+    Ok((x, y))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -147,6 +147,45 @@ pub struct MlpModel {
 }
 
 impl MlpModel {
+    /// Every layer's weights and biases fit its sizes, the layers chain from the five features to
+    /// one output, and every number is finite.
+    pub fn check_shapes(&self) -> Result<(), String> {
+        if self.layers.is_empty() {
+            return Err("the network has no layers".into());
+        }
+        let mut inputs = N_FEATURES;
+        for (k, l) in self.layers.iter().enumerate() {
+            let n = k + 1;
+            if l.inputs != inputs {
+                return Err(format!(
+                    "layer {n} takes {} inputs, expected {inputs}",
+                    l.inputs
+                ));
+            }
+            if l.weight.len() != l.inputs.saturating_mul(l.outputs) || l.bias.len() != l.outputs {
+                return Err(format!(
+                    "layer {n} ({} × {}) has {} weights and {} biases, expected {} and {}",
+                    l.inputs,
+                    l.outputs,
+                    l.weight.len(),
+                    l.bias.len(),
+                    l.inputs.saturating_mul(l.outputs),
+                    l.outputs
+                ));
+            }
+            if l.weight.iter().chain(&l.bias).any(|v| !v.is_finite()) {
+                return Err(format!(
+                    "layer {n} has a weight that is not a finite number"
+                ));
+            }
+            inputs = l.outputs;
+        }
+        if inputs != 1 {
+            return Err(format!("the last layer has {inputs} outputs, expected 1"));
+        }
+        Ok(())
+    }
+
     /// Network output in standardised label units.
     fn forward_standardised(&self, z: &[f32; N_FEATURES]) -> f32 {
         let mut a: Vec<f32> = z.to_vec();

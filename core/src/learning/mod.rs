@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub use dataset::{Dataset, Scale, Standardizer};
-pub use features::{FEATURE_NAMES, Features, N_FEATURES, features, features_along};
+pub use features::{FEATURE_NAMES, Features, N_FEATURES, expert_dataset, features, features_along};
 pub use mlp::{EpochReport, MlpConfig, MlpModel, TrainControl};
 pub use trees::{BoostingConfig, BoostingModel, ForestConfig, ForestModel};
 
@@ -81,8 +81,15 @@ impl TrainedModel {
         serde_json::to_string(self).map_err(|e| LearnError::Serde(e.to_string()))
     }
 
+    /// Reads a model and checks its shapes, so that a file edited or cut short is refused here
+    /// instead of failing when the model is applied.
     pub fn from_json(text: &str) -> Result<Self, LearnError> {
-        serde_json::from_str(text).map_err(|e| LearnError::Serde(e.to_string()))
+        let model: Self =
+            serde_json::from_str(text).map_err(|e| LearnError::Serde(e.to_string()))?;
+        if let TrainedModel::Mlp(m) = &model {
+            m.check_shapes().map_err(LearnError::Serde)?;
+        }
+        Ok(model)
     }
 }
 

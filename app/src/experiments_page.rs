@@ -150,6 +150,8 @@ fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), Str
     let lo = values().fold(0.0f64, f64::min);
     let hi = values().fold(0.0f64, f64::max);
     let pad = ((hi - lo) * 0.1).max(0.5);
+    // Room above the bars for the legend in the upper right.
+    let top = hi + pad + (hi - lo) * 0.25;
     let n = bars.len().max(1);
     let labels: Vec<String> = bars.iter().map(|b| b.name.clone()).collect();
     let mut chart = ChartBuilder::on(&root)
@@ -160,7 +162,7 @@ fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), Str
         .margin(8)
         .x_label_area_size(60)
         .y_label_area_size(48)
-        .build_cartesian_2d(0.0..n as f64, (lo - pad)..(hi + pad))
+        .build_cartesian_2d(0.0..n as f64, (lo - pad)..top)
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
@@ -446,13 +448,14 @@ pub fn ExperimentsPage() -> impl IntoView {
     let runs = RwSignal::new(String::new());
     let epochs = RwSignal::new(String::new());
     let clusters = RwSignal::new(Vec::<Cluster>::new());
-    // The scenario of every preset and the custom form (kept when the preset changes): from the
-    // link, else the preset's (the paper's year and end of the week).
-    let price_year =
-        RwSignal::new(price_year_in(&hash).unwrap_or_else(|| base().scenario.price_year));
-    let end_of_week = RwSignal::new(end_of_week_in(&hash).unwrap_or_else(|| base().end_of_week));
+    // The scenario: the preset's price year (the `figure1-2015` … presets have their own) and end
+    // of the week, unless the form or the link says otherwise.
+    let price_year = RwSignal::new(PriceYear::default());
+    let end_of_week = RwSignal::new(EndOfWeek::default());
     let fill = move || {
         let c = base();
+        price_year.set(c.scenario.price_year);
+        end_of_week.set(c.end_of_week);
         weeks.set(
             c.test_weeks
                 .iter()
@@ -484,6 +487,12 @@ pub fn ExperimentsPage() -> impl IntoView {
         if let Some(v) = hash_value(&hash, key) {
             signal.set(v);
         }
+    }
+    if let Some(y) = price_year_in(&hash) {
+        price_year.set(y);
+    }
+    if let Some(e) = end_of_week_in(&hash) {
+        end_of_week.set(e);
     }
     if let Some(v) = hash_value(&hash, "clusters") {
         clusters.set(
@@ -810,14 +819,18 @@ pub fn ExperimentsPage() -> impl IntoView {
             view! {
                 // Wide tables scroll sideways in a region that takes the focus (keyboard scrolling).
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-table2-caption">
-                <table class="results" id="exp-table2">
-                    <caption id="exp-table2-caption">{format!("Mean weekly cost per test week and method (€), as in the paper's Table 2 ({scenario}); under each cost the improvement over conventional control on the total cost and on the heat pump's cost alone (HP), positive: cheaper")}</caption>
+                <table class="results" id="exp-table2" aria-describedby="exp-table2-note">
+                    <caption id="exp-table2-caption">{format!("Mean weekly cost per test week and method (€), as in the paper's Table 2 ({scenario})")}</caption>
                     <thead><tr><th scope="col">"Week"</th>{head}</tr></thead>
                     <tbody>{body}</tbody>
                 </table>
                 </div>
+                <p class="hint" id="exp-table2-note">
+                    "Under each cost: the improvement over conventional control on the total cost, then on "
+                    "the heat pump's cost alone (HP); 1 − cost ÷ cost of conventional control, positive: cheaper."
+                </p>
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
-                <table class="results" id="exp-results">
+                <table class="results" id="exp-results" aria-describedby="exp-results-note">
                     <caption id="exp-results-caption">{format!("{}: mean weekly results, {scenario} ({} records, {} with {} worker(s))", o.config.name, o.records.len(), format_seconds(o.seconds), o.workers)}</caption>
                     <thead><tr>
                         <th scope="col">"Cluster"</th><th scope="col">"Method"</th>{method_head}
@@ -825,6 +838,11 @@ pub fn ExperimentsPage() -> impl IntoView {
                     <tbody>{rows}</tbody>
                 </table>
                 </div>
+                <p class="hint" id="exp-results-note">
+                    "“vs. conventional” and “vs. PSC” are 1 − mean cost ÷ the reference's (positive: cheaper); "
+                    "“HP saving” is the same on the heat pump's cost alone. T_end is the storage temperature at "
+                    "the end of the week, Δ stored heat the heat at the end minus at the start (negative: drained)."
+                </p>
                 <p>
                     <button id="exp-csv" class="btn" type="button" on:click=move |_| {
                         if let Err(e) = workers::download_text("records.csv", "text/csv", &records_csv(&for_csv)) { status.set(e) }
@@ -844,14 +862,14 @@ pub fn ExperimentsPage() -> impl IntoView {
             <div class="controls">
                 <label for="exp-preset">"Preset"</label>
                 <select id="exp-preset" on:change=move |ev| { preset_name.set(event_target_value(&ev)); fill(); }>{preset_options}</select>
-                <label for="exp-prices">"Price year"</label>
+                <span class="field"><label for="exp-prices">"Price year"</label>
                 <select id="exp-prices" on:change=move |ev| {
                     if let Ok(y) = event_target_value(&ev).parse::<PriceYear>() { price_year.set(y) }
-                }>{price_year_options(price_year.into())}</select>
-                <label for="exp-end-of-week">"End of week"</label>
+                }>{price_year_options(price_year.into())}</select></span>
+                <span class="field"><label for="exp-end-of-week">"End of week"</label>
                 <select id="exp-end-of-week" aria-describedby="exp-end-of-week-hint" on:change=move |ev| {
                     if let Ok(e) = event_target_value(&ev).parse::<EndOfWeek>() { end_of_week.set(e) }
-                }>{end_of_week_options(end_of_week.into())}</select>
+                }>{end_of_week_options(end_of_week.into())}</select></span>
                 {end_of_week_hint("exp-end-of-week-hint", end_of_week.into())}
             </div>
             <fieldset class="params">

@@ -508,10 +508,10 @@ pub fn TrainPage() -> impl IntoView {
                     <select id="apply-week" on:change=move |ev| {
                         if let Ok(w) = event_target_value(&ev).parse() { apply_week.set(w) }
                     }>{week_options()}</select>
-                    <label for="apply-end-of-week">"End of week"</label>
+                    <span class="field"><label for="apply-end-of-week">"End of week"</label>
                     <select id="apply-end-of-week" aria-describedby="apply-end-of-week-hint" on:change=move |ev| {
                         if let Ok(e) = event_target_value(&ev).parse::<EndOfWeek>() { end_of_week.set(e) }
-                    }>{end_of_week_options(end_of_week.into())}</select>
+                    }>{end_of_week_options(end_of_week.into())}</select></span>
                     <button id="apply-run" type="button" on:click=apply>"Run PSC-ML on this week"</button>
                     {end_of_week_hint("apply-end-of-week-hint", end_of_week.into())}
                 </div>

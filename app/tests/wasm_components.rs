@@ -945,6 +945,23 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     let desc = text(&find(&root, "#exp-chart-desc"));
     assert!(desc.contains("25 psc +3.3 % (HP +10.0 %)"), "{desc}");
 
+    // A preset brings its own scenario (the price-year study's presets their year), the link's
+    // choice gives way to it.
+    choose(&root, "exp-preset", "figure1-2015");
+    sleep(0).await;
+    assert_eq!(select("exp-prices").value(), "2015");
+    assert_eq!(select("exp-end-of-week").value(), "free");
+    assert_eq!(
+        select_parts(&root, "exp-end-of-week").2,
+        end_of_week_note(EndOfWeek::Free)
+    );
+    choose(&root, "exp-preset", "smoke");
+    sleep(0).await;
+    assert_eq!(
+        select("exp-prices").value(),
+        PriceYear::default().to_string()
+    );
+
     // Starting writes the form into the link (here refused before any worker starts: week 20 is
     // no heating week).
     choose(&root, "exp-prices", "2022");

@@ -23,6 +23,7 @@ use web_sys::Worker;
 use crate::chart::{Figure, METHOD_COLORS, Panel, Series, method_color};
 use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
 use crate::data::scenarios_for;
+use crate::price_years::PriceYearsSection;
 use crate::protocol::{Request, Response};
 use crate::route::{
     compact_list, end_of_week_in, hash_value, location_hash, price_year_in, replace_hash,
@@ -911,6 +912,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                     on:click=move |_| { let _ = workers::download_canvas("exp-chart", "improvement.png"); }>"PNG"</button>
             </figure>
         </Show>
+        <PriceYearsSection/>
     }
 }
 

@@ -10,6 +10,7 @@ pub mod controls;
 pub mod data;
 pub mod data_page;
 pub mod experiments_page;
+pub mod price_years;
 pub mod protocol;
 pub mod results;
 pub mod route;

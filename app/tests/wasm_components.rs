@@ -20,6 +20,7 @@ use psc_app::data_page::{DataPage, ImportKind, Imported, error_context, import_t
 use psc_app::experiments_page::{
     ExperimentsPage, Outcome, STORE_KEY as EXPERIMENT_STORE_KEY, method_headers,
 };
+use psc_app::price_years::{PriceYearsSection, describe as describe_price_years, study};
 use psc_app::results::ResultsTable;
 use psc_app::route::Page;
 use psc_app::settings::{Settings, TARIFFS, end_of_week_note, tariff_key};
@@ -985,4 +986,51 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     root.remove();
     workers::forget(EXPERIMENT_STORE_KEY);
     set_hash("");
+}
+
+#[wasm_bindgen_test]
+async fn the_price_year_study_draws_its_chart_with_a_description_and_a_table() {
+    let root = container();
+    let handle = mount_to(root.clone(), PriceYearsSection);
+    let s = study().expect("the embedded study parses");
+    assert_eq!(
+        text(&find(&root, "#price-years-title")),
+        "Price years: does PSC-ANN's edge hold?"
+    );
+    let note = text(&find(&root, "#price-years-note"));
+    assert!(
+        note.contains("psclab experiment --preset figure1-YYYY"),
+        "{note}"
+    );
+    let canvas: HtmlCanvasElement = find(&root, "canvas#price-years-chart").unchecked_into();
+    assert_eq!(canvas.get_attribute("role").as_deref(), Some("img"));
+    let desc = text(&find(&root, "#price-years-chart-desc"));
+    assert_eq!(desc, describe_price_years(s));
+    assert!(desc.contains("2015: cluster 25 +2.9 %"), "{desc}");
+    let rows = children(&find(&root, "#price-years-table tbody")).len();
+    assert_eq!(rows, s.years.len(), "a row per price year");
+    let first = find(&root, "#price-years-table tbody tr[data-year='2015']");
+    assert!(
+        text(&first).contains("+2.9 % (HP +16.3 %)"),
+        "{}",
+        text(&first)
+    );
+    sleep(0).await;
+    let blank: HtmlCanvasElement = document()
+        .create_element("canvas")
+        .expect("a canvas")
+        .unchecked_into();
+    blank.set_width(canvas.width());
+    blank.set_height(canvas.height());
+    assert_ne!(
+        canvas.to_data_url().expect("a PNG"),
+        blank.to_data_url().expect("a PNG"),
+        "the chart is drawn"
+    );
+    assert!(
+        try_find(&root, "[role='alert']").is_none(),
+        "no drawing or parse error"
+    );
+    drop(handle);
+    root.remove();
 }

@@ -5,6 +5,7 @@
 mod bench_app;
 mod bench_learn;
 mod bench_milp;
+mod bench_threads;
 mod cmd;
 mod data;
 mod serve;
@@ -24,7 +25,8 @@ const HELP: &str = "usage: cargo xtask <command>
   data [--shared DIR]             regenerate core/assets from DIR/data (default ../shared)
   bench milp [...]                our week solver vs HiGHS (highspy in a venv), native and in headless Chromium; `bench milp --help`
   bench learn [...]               MLP training natively, in headless Chromium and with PyTorch; control time
-  bench app [--figure1] [--no-build]  first paint, interactive, wasm sizes; Figure 1 at full scale in the worker pool";
+  bench app [--figure1] [--no-build]  first paint, interactive, wasm sizes; Figure 1 at full scale in the worker pool
+  bench threads [--preset NAME] [--max N]  psclab experiment on 1..N threads: speed-up and efficiency";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -36,6 +38,9 @@ fn main() -> ExitCode {
         "serve" => serve_cli(rest),
         "bench" if rest.first().is_some_and(|w| w == "learn") => bench_learn::run_cli(&rest[1..]),
         "bench" if rest.first().is_some_and(|w| w == "app") => bench_app::run_cli(&rest[1..]),
+        "bench" if rest.first().is_some_and(|w| w == "threads") => {
+            bench_threads::run_cli(&rest[1..])
+        }
         "bench" => bench_milp::run_cli(rest),
         "test" => test::run_cli(rest),
         "install" => tools::ensure_all(),

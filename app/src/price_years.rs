@@ -1,0 +1,379 @@
+//! The price-year study on the Experiments page: the Figure 1 preset at full scale (free end of
+//! week) for six price years, precomputed with `psclab experiment --preset figure1-YYYY` and
+//! embedded as `price_years.json`. A grouped bar chart of PSC-ANN's saving over PSC on the total
+//! cost per year and cluster, its description in words, and a table with the heat pump's savings
+//! and optimal control's saving over conventional control.
+
+use std::sync::OnceLock;
+
+use leptos::html;
+use leptos::prelude::*;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use serde::Deserialize;
+
+use crate::chart::method_color;
+use crate::workers;
+
+/// The embedded results (`psc_core::experiment::MethodSummary` does not fit: the rows carry only
+/// the costs and savings, without variant, weeks, comfort …).
+const JSON: &str = include_str!("../price_years.json");
+
+/// The clusters of the study, in the order of the bars.
+pub const CLUSTERS: [&str; 3] = ["25", "50", "80"];
+
+/// One method of one cluster in one price year (savings as fractions, positive: cheaper).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct StudyRow {
+    pub cluster: String,
+    pub method: String,
+    #[serde(default)]
+    pub mean_cost_eur: f64,
+    #[serde(default)]
+    pub mean_hp_cost_eur: f64,
+    #[serde(default)]
+    pub improvement_vs_conventional: Option<f64>,
+    #[serde(default)]
+    pub hp_improvement_vs_conventional: Option<f64>,
+    #[serde(default)]
+    pub improvement_vs_psc: Option<f64>,
+    #[serde(default)]
+    pub hp_improvement_vs_psc: Option<f64>,
+}
+
+/// The results of one price year.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct StudyYear {
+    pub price_year: u16,
+    pub methods: Vec<StudyRow>,
+}
+
+/// The whole study.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct Study {
+    #[serde(default)]
+    pub source: String,
+    pub years: Vec<StudyYear>,
+}
+
+impl StudyYear {
+    /// The row of `method` in `cluster`.
+    pub fn row(&self, cluster: &str, method: &str) -> Option<&StudyRow> {
+        self.methods
+            .iter()
+            .find(|r| r.cluster == cluster && r.method == method)
+    }
+}
+
+/// Parses a study.
+pub fn parse(text: &str) -> Result<Study, String> {
+    serde_json::from_str(text).map_err(|e| e.to_string())
+}
+
+/// The embedded study, parsed once.
+pub fn study() -> Result<&'static Study, &'static str> {
+    static STUDY: OnceLock<Result<Study, String>> = OnceLock::new();
+    STUDY
+        .get_or_init(|| parse(JSON))
+        .as_ref()
+        .map_err(|e| e.as_str())
+}
+
+/// The colour of a cluster's bars.
+fn cluster_color(k: usize) -> RGBColor {
+    method_color(k)
+}
+
+/// A signed percentage of a fraction, `+2.9 %`, or `–` when missing.
+fn pct(f: Option<f64>) -> String {
+    f.map_or_else(|| "–".to_string(), |f| format!("{:+.1} %", 100.0 * f))
+}
+
+/// A saving on the total cost with the heat pump's in parentheses: `+2.9 % (HP +16.3 %)`.
+fn with_hp(total: Option<f64>, hp: Option<f64>) -> String {
+    format!("{} (HP {})", pct(total), pct(hp))
+}
+
+/// PSC-ANN's saving over PSC on the total cost, per year (rows) and cluster (columns), in %.
+pub fn psc_ann_bars(study: &Study) -> Vec<(u16, [Option<f64>; 3])> {
+    study
+        .years
+        .iter()
+        .map(|y| {
+            let v = CLUSTERS.map(|c| {
+                y.row(c, "psc-ann")
+                    .and_then(|r| r.improvement_vs_psc)
+                    .map(|f| 100.0 * f)
+            });
+            (y.price_year, v)
+        })
+        .collect()
+}
+
+/// The chart in words, for screen readers.
+pub fn describe(study: &Study) -> String {
+    let years: Vec<String> = study
+        .years
+        .iter()
+        .map(|y| {
+            let cells: Vec<String> = CLUSTERS
+                .iter()
+                .map(|c| {
+                    let r = y.row(c, "psc-ann");
+                    format!("cluster {c} {}", pct(r.and_then(|r| r.improvement_vs_psc)))
+                })
+                .collect();
+            format!("{}: {}", y.price_year, cells.join(", "))
+        })
+        .collect();
+    format!(
+        "PSC-ANN's saving over PSC on the total cost per price year and cluster (positive: \
+         cheaper): {}.",
+        years.join("; ")
+    )
+}
+
+/// The table's header.
+pub fn table_headers() -> Vec<String> {
+    let mut h = vec!["Price year".to_string()];
+    h.extend(CLUSTERS.iter().map(|c| format!("PSC-ANN vs PSC, {c}")));
+    h.extend(CLUSTERS.iter().map(|c| format!("Optimal vs CC, {c}")));
+    h
+}
+
+/// The table's rows: the year, then PSC-ANN's saving over PSC per cluster, then optimal control's
+/// over conventional control, each with the heat pump's saving in parentheses.
+pub fn table_rows(study: &Study) -> Vec<(u16, Vec<String>)> {
+    study
+        .years
+        .iter()
+        .map(|y| {
+            let ann = CLUSTERS.iter().map(|c| {
+                let r = y.row(c, "psc-ann");
+                with_hp(
+                    r.and_then(|r| r.improvement_vs_psc),
+                    r.and_then(|r| r.hp_improvement_vs_psc),
+                )
+            });
+            let opt = CLUSTERS.iter().map(|c| {
+                let r = y.row(c, "optimal");
+                with_hp(
+                    r.and_then(|r| r.improvement_vs_conventional),
+                    r.and_then(|r| r.hp_improvement_vs_conventional),
+                )
+            });
+            (y.price_year, ann.chain(opt).collect())
+        })
+        .collect()
+}
+
+/// Draws the grouped bar chart: per year three bars, one per cluster.
+fn draw(canvas: web_sys::HtmlCanvasElement, study: &Study) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Debug| format!("price-year chart: {e:?}");
+    let backend =
+        CanvasBackend::with_canvas_object(canvas).ok_or("price-year chart: no 2D context")?;
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let bars = psc_ann_bars(study);
+    let values = || bars.iter().flat_map(|(_, v)| v.iter().flatten().copied());
+    let lo = values().fold(0.0f64, f64::min);
+    let hi = values().fold(0.0f64, f64::max);
+    let pad = ((hi - lo) * 0.1).max(0.2);
+    // Room above the bars for the legend in the upper right.
+    let top = hi + pad + (hi - lo) * 0.35;
+    let n = bars.len().max(1);
+    let labels: Vec<String> = bars.iter().map(|(y, _)| y.to_string()).collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "PSC-ANN's saving over PSC on the total cost (%, positive: cheaper)",
+            ("sans-serif", 16),
+        )
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(48)
+        .build_cartesian_2d(0.0..n as f64, (lo - pad)..top)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n * 2 + 1)
+        .x_label_formatter(&|x| {
+            let i = x.floor() as usize;
+            if (x - i as f64 - 0.5).abs() < 0.26 {
+                labels.get(i).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .x_desc("price year")
+        .y_desc("%")
+        .y_label_formatter(&|v| format!("{v:.1}"))
+        .draw()
+        .map_err(|e| err(&e))?;
+    for (k, cluster) in CLUSTERS.iter().enumerate() {
+        let color = cluster_color(k);
+        let x0 = |i: usize| i as f64 + 0.125 + 0.25 * k as f64;
+        chart
+            .draw_series(bars.iter().enumerate().filter_map(|(i, (_, v))| {
+                v[k].map(|v| Rectangle::new([(x0(i), 0.0), (x0(i) + 0.22, v)], color.filled()))
+            }))
+            .map_err(|e| err(&e))?
+            .label(format!("cluster {cluster} kWh/(m²·a)"))
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// The section: heading, what it is, the chart with its description and PNG download, the table.
+#[component]
+pub fn PriceYearsSection() -> impl IntoView {
+    let heading = view! {
+        <h3 id="price-years-title">"Price years: does PSC-ANN's edge hold?"</h3>
+        <p id="price-years-note">
+            "Precomputed with "<code>"psclab experiment --preset figure1-YYYY"</code>
+            " at full scale (free end of week); run any year live with the preset list above."
+        </p>
+    };
+    let body = match study() {
+        Err(e) => view! {
+            <p class="error" id="price-years-error" role="alert">
+                {format!("The precomputed price-year results could not be read: {e}")}
+            </p>
+        }
+        .into_any(),
+        Ok(study) => {
+            let canvas = NodeRef::<html::Canvas>::new();
+            let (error, set_error) = signal(None::<String>);
+            Effect::new(move |_| {
+                if let Some(c) = canvas.get() {
+                    set_error.set(draw(c, study).err());
+                }
+            });
+            let head = table_headers()
+                .into_iter()
+                .map(|h| view! { <th scope="col">{h}</th> })
+                .collect_view();
+            let rows = table_rows(study)
+                .into_iter()
+                .map(|(year, cells)| {
+                    let tds = cells
+                        .into_iter()
+                        .map(|c| view! { <td>{c}</td> })
+                        .collect_view();
+                    view! { <tr data-year=year.to_string()><th scope="row">{year.to_string()}</th>{tds}</tr> }
+                })
+                .collect_view();
+            view! {
+                <figure class="panel">
+                    <canvas id="price-years-chart" node_ref=canvas width="960" height="320" role="img"
+                        aria-label="Bar chart of PSC-ANN's saving over PSC on the total cost per price year, one bar per cluster"
+                        aria-describedby="price-years-chart-desc">
+                        "PSC-ANN's saving over PSC per price year and cluster (described below)"
+                    </canvas>
+                    <figcaption id="price-years-chart-desc" class="sr-only">{describe(study)}</figcaption>
+                    <button type="button" class="png" id="price-years-chart-png"
+                        aria-label="Download the bar chart of the price years as PNG"
+                        on:click=move |_| set_error.set(workers::download_canvas("price-years-chart", "price-years.png").err())>
+                        "PNG"
+                    </button>
+                    <Show when=move || error.get().is_some()>
+                        <p class="error" role="alert">{move || error.get()}</p>
+                    </Show>
+                </figure>
+                <div class="table-scroll" role="region" tabindex="0" aria-labelledby="price-years-caption">
+                <table class="results" id="price-years-table" aria-describedby="price-years-table-note">
+                    <caption id="price-years-caption">"Savings per price year and cluster, on the total cost (heat pump's cost alone in parentheses)"</caption>
+                    <thead><tr>{head}</tr></thead>
+                    <tbody>{rows}</tbody>
+                </table>
+                </div>
+                <p class="hint" id="price-years-table-note">
+                    "PSC-ANN vs PSC: 1 − PSC-ANN's mean cost ÷ PSC's; Optimal vs CC: 1 − optimal control's mean "
+                    "cost ÷ conventional control's (positive: cheaper; HP: the heat pump's cost alone)."
+                </p>
+            }
+            .into_any()
+        }
+    };
+    view! {
+        <section id="price-years" aria-labelledby="price-years-title">
+            {heading}
+            {body}
+        </section>
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_study_parses_with_six_years_of_twelve_rows() {
+        let s = study().expect("price_years.json parses");
+        let years: Vec<u16> = s.years.iter().map(|y| y.price_year).collect();
+        assert_eq!(years, [2015, 2018, 2021, 2022, 2023, 2024]);
+        for y in &s.years {
+            assert_eq!(y.methods.len(), 12, "{}", y.price_year);
+            for c in CLUSTERS {
+                for m in ["optimal", "conventional", "psc", "psc-ann"] {
+                    assert!(y.row(c, m).is_some(), "{} {c} {m}", y.price_year);
+                }
+                assert!(y.row(c, "psc-ann").unwrap().improvement_vs_psc.is_some());
+            }
+        }
+        assert!(
+            psc_ann_bars(s)
+                .iter()
+                .all(|(_, v)| v.iter().all(Option::is_some))
+        );
+    }
+
+    #[test]
+    fn the_description_and_the_table_give_the_2015_values() {
+        let s = study().unwrap();
+        let y = &s.years[0];
+        let ann = y.row("25", "psc-ann").unwrap();
+        let opt = y.row("25", "optimal").unwrap();
+        let expected = format!("{:+.1} %", 100.0 * ann.improvement_vs_psc.unwrap());
+        assert_eq!(expected, "+2.9 %");
+        let desc = describe(s);
+        assert!(
+            desc.contains("2015: cluster 25 +2.9 %, cluster 50 +1.8 %"),
+            "{desc}"
+        );
+        let rows = table_rows(s);
+        assert_eq!(rows.len(), 6);
+        let (year, cells) = &rows[0];
+        assert_eq!(*year, 2015);
+        assert_eq!(cells.len(), table_headers().len() - 1);
+        assert_eq!(cells[0], "+2.9 % (HP +16.3 %)");
+        assert_eq!(
+            cells[3],
+            with_hp(
+                opt.improvement_vs_conventional,
+                opt.hp_improvement_vs_conventional
+            )
+        );
+        assert_eq!(cells[3], "+8.6 % (HP +43.0 %)");
+    }
+
+    #[test]
+    fn a_bad_file_is_an_error_and_missing_savings_read_as_a_dash() {
+        assert!(parse("{").is_err());
+        let s = parse(
+            r#"{"years":[{"price_year":2015,"methods":[{"cluster":"25","method":"psc-ann"}]}]}"#,
+        )
+        .unwrap();
+        assert!(describe(&s).contains("2015: cluster 25 –, cluster 50 –"));
+        assert_eq!(table_rows(&s)[0].1[0], "– (HP –)");
+    }
+}

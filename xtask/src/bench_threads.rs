@@ -1,0 +1,96 @@
+//! `cargo xtask bench threads [--preset NAME] [--max N]`: `psclab experiment` on 1, 2, … N threads
+//! (default: every core), the wall time, the speed-up over one thread measured in the same run, and
+//! the efficiency (speed-up / threads). It also checks that every run wrote the same records but for
+//! the wall-clock column.
+
+use anyhow::{Context, Result, bail};
+use std::path::Path;
+use std::time::Instant;
+
+use crate::cmd::{cmd, root, run};
+
+const USAGE: &str = "usage: cargo xtask bench threads [--preset NAME] [--max N]
+  --preset NAME   the experiment preset (default table2-small)
+  --max N         the largest thread count (default: the machine's cores)";
+
+pub fn run_cli(args: &[String]) -> Result<()> {
+    let mut preset = "table2-small".to_string();
+    let mut max = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = || {
+            it.next()
+                .with_context(|| format!("{a} needs a value\n{USAGE}"))
+        };
+        match a.as_str() {
+            "--preset" => preset = value()?.clone(),
+            "--max" => max = value()?.parse().context("--max")?,
+            "--help" | "-h" => {
+                println!("{USAGE}");
+                return Ok(());
+            }
+            other => bail!("unexpected argument `{other}`\n{USAGE}"),
+        }
+    }
+    run(cmd("cargo").args(["build", "--release", "--quiet", "-p", "psclab-cli"]))?;
+    let psclab = root().join("target/release/psclab");
+    let out = root().join("target/bench-threads");
+    let mut rows: Vec<(usize, f64)> = Vec::new();
+    let mut reference: Option<Vec<String>> = None;
+    for threads in 1..=max.max(1) {
+        let dir = out.join(format!("{preset}-t{threads}"));
+        let started = Instant::now();
+        run(cmd(psclab.to_str().unwrap_or("psclab"))
+            .args([
+                "experiment",
+                "--preset",
+                &preset,
+                "--threads",
+                &threads.to_string(),
+                "--quiet",
+                "--out",
+                dir.to_str().unwrap_or("."),
+            ])
+            .stdout(std::process::Stdio::null()))?;
+        let seconds = started.elapsed().as_secs_f64();
+        let records = records_without_clock(&dir)?;
+        match &reference {
+            None => reference = Some(records),
+            Some(r) if *r != records => {
+                bail!("{threads} threads wrote other records than 1 thread")
+            }
+            Some(_) => {}
+        }
+        rows.push((threads, seconds));
+    }
+    let one = rows.first().map_or(f64::NAN, |r| r.1);
+    println!("`psclab experiment --preset {preset}`, records identical for every thread count:\n");
+    println!("| threads | wall time | speed-up vs 1 thread | efficiency |");
+    println!("|---|---|---|---|");
+    for (threads, seconds) in rows {
+        let speedup = one / seconds;
+        println!(
+            "| {threads} | {seconds:.1} s | {speedup:.2} × | {:.0} % |",
+            100.0 * speedup / threads as f64
+        );
+    }
+    Ok(())
+}
+
+/// The records without the `training_seconds` column.
+fn records_without_clock(dir: &Path) -> Result<Vec<String>> {
+    let text = std::fs::read_to_string(dir.join("records.csv"))
+        .with_context(|| format!("reading {}", dir.display()))?;
+    let header: Vec<&str> = text.lines().next().unwrap_or("").split(',').collect();
+    let clock = header.iter().position(|c| *c == "training_seconds");
+    Ok(text
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            if let Some(i) = clock.filter(|&i| i < cells.len()) {
+                cells.remove(i);
+            }
+            cells.join(",")
+        })
+        .collect())
+}

@@ -356,15 +356,88 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<(), Str
         }
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| err(&e))?;
+        draw_legend(&mut chart).map_err(|e| err(&e))?;
     }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// A chart on a canvas in percent, as the bar charts draw on.
+pub type PercentChart<'a> = ChartContext<
+    'a,
+    CanvasBackend,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The series legend of every chart: upper right, on a light box.
+fn draw_legend(chart: &mut PercentChart<'_>) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map(|_| ())
+        .map_err(|e| format!("{e:?}"))
+}
+
+/// What a grouped bar chart shows: groups 0..n labelled in their middle on the x axis, a
+/// percentage y axis through `values` (and 0) with room above for the legend.
+pub struct BarAxes<'a> {
+    pub caption: &'a str,
+    pub x_desc: Option<&'a str>,
+    pub labels: &'a [String],
+    pub values: Vec<f64>,
+    /// The least padding below and above the bars, in percentage points.
+    pub min_pad: f64,
+    /// Room for the legend above the bars, as a share of the values' range.
+    pub legend_room: f64,
+    pub x_label_area: u32,
+}
+
+/// Draws the axes, lets `bars` draw the series (with legend entries), then the legend.
+pub fn grouped_bars(
+    canvas: web_sys::HtmlCanvasElement,
+    axes: &BarAxes<'_>,
+    bars: impl FnOnce(&mut PercentChart<'_>) -> Result<(), String>,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", axes.caption);
+    let backend = CanvasBackend::with_canvas_object(canvas).ok_or("a chart: no 2D context")?;
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let lo = axes.values.iter().copied().fold(0.0f64, f64::min);
+    let hi = axes.values.iter().copied().fold(0.0f64, f64::max);
+    let pad = ((hi - lo) * 0.1).max(axes.min_pad);
+    let top = hi + pad + (hi - lo) * axes.legend_room;
+    let n = axes.labels.len().max(1);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(axes.caption, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(axes.x_label_area)
+        .y_label_area_size(48)
+        .build_cartesian_2d(0.0..n as f64, (lo - pad)..top)
+        .map_err(|e| err(&e))?;
+    let label = |x: &f64| {
+        let i = x.floor() as usize;
+        if (x - i as f64 - 0.5).abs() < 0.26 {
+            axes.labels.get(i).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    let mut mesh = chart.configure_mesh();
+    mesh.disable_x_mesh()
+        .x_labels(n * 2 + 1)
+        .x_label_formatter(&label)
+        .y_desc("%")
+        .y_label_formatter(&|v| format!("{v:.1}"));
+    if let Some(x_desc) = axes.x_desc {
+        mesh.x_desc(x_desc);
+    }
+    mesh.draw().map_err(|e| err(&e))?;
+    bars(&mut chart)?;
+    draw_legend(&mut chart)?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }

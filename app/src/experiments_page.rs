@@ -10,7 +10,7 @@ use std::rc::Rc;
 use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
+
 use psc_core::experiment::{
     Experiment, ExperimentConfig, ExperimentMethod, MethodSummary, PRESETS, Record, Summary, Task,
     TaskOutput, WeekRow, preset,
@@ -20,7 +20,7 @@ use psc_core::{Cluster, EndOfWeek};
 use serde::{Deserialize, Serialize};
 use web_sys::Worker;
 
-use crate::chart::{Figure, METHOD_COLORS, Panel, Series, method_color};
+use crate::chart::{BarAxes, Figure, METHOD_COLORS, Panel, Series, grouped_bars, method_color};
 use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
 use crate::data::scenarios_for;
 use crate::price_years::PriceYearsSection;
@@ -141,84 +141,50 @@ const LEGEND_INK: RGBColor = RGBColor(60, 60, 60);
 
 fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("bar chart: {e:?}");
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or("bar chart: no 2D context")?;
-    let root = backend.into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let values = || {
-        bars.iter()
-            .flat_map(|b| std::iter::once(b.total_pct).chain(b.hp_pct))
-    };
-    let lo = values().fold(0.0f64, f64::min);
-    let hi = values().fold(0.0f64, f64::max);
-    let pad = ((hi - lo) * 0.1).max(0.5);
-    // Room above the bars for the legend in the upper right.
-    let top = hi + pad + (hi - lo) * 0.25;
-    let n = bars.len().max(1);
     let labels: Vec<String> = bars.iter().map(|b| b.name.clone()).collect();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Cost improvement over conventional control (%, positive: cheaper)",
-            ("sans-serif", 16),
-        )
-        .margin(8)
-        .x_label_area_size(60)
-        .y_label_area_size(48)
-        .build_cartesian_2d(0.0..n as f64, (lo - pad)..top)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(n * 2 + 1)
-        .x_label_formatter(&|x| {
-            let i = x.floor() as usize;
-            if (x - i as f64 - 0.5).abs() < 0.26 {
-                labels.get(i).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        })
-        .y_desc("%")
-        .y_label_formatter(&|v| format!("{v:.1}"))
-        .draw()
-        .map_err(|e| err(&e))?;
-    // Per group: the total cost's bar (solid), then the heat pump's alone (light, outlined).
-    chart
-        .draw_series(bars.iter().enumerate().map(|(i, b)| {
-            Rectangle::new(
-                [(i as f64 + 0.1, 0.0), (i as f64 + 0.5, b.total_pct)],
-                b.color.filled(),
-            )
-        }))
-        .map_err(|e| err(&e))?
-        .label("total cost (solid)")
-        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], LEGEND_INK.filled()));
-    let hp_bar = |i: usize, v: f64| [(i as f64 + 0.5, 0.0), (i as f64 + 0.9, v)];
-    chart
-        .draw_series(bars.iter().enumerate().filter_map(|(i, b)| {
-            b.hp_pct
-                .map(|v| Rectangle::new(hp_bar(i, v), b.color.mix(0.35).filled()))
-        }))
-        .map_err(|e| err(&e))?
-        .label("heat pump's cost alone (light)")
-        .legend(|(x, y)| {
-            Rectangle::new([(x, y - 5), (x + 14, y + 5)], LEGEND_INK.mix(0.35).filled())
-        });
-    chart
-        .draw_series(bars.iter().enumerate().filter_map(|(i, b)| {
-            b.hp_pct
-                .map(|v| Rectangle::new(hp_bar(i, v), b.color.stroke_width(2)))
-        }))
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+    let axes = BarAxes {
+        caption: "Cost improvement over conventional control (%, positive: cheaper)",
+        x_desc: None,
+        labels: &labels,
+        values: bars
+            .iter()
+            .flat_map(|b| std::iter::once(b.total_pct).chain(b.hp_pct))
+            .collect(),
+        min_pad: 0.5,
+        legend_room: 0.25,
+        x_label_area: 60,
+    };
+    grouped_bars(canvas, &axes, |chart| {
+        // Per group: the total cost's bar (solid), then the heat pump's alone (light, outlined).
+        chart
+            .draw_series(bars.iter().enumerate().map(|(i, b)| {
+                Rectangle::new(
+                    [(i as f64 + 0.1, 0.0), (i as f64 + 0.5, b.total_pct)],
+                    b.color.filled(),
+                )
+            }))
+            .map_err(|e| err(&e))?
+            .label("total cost (solid)")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], LEGEND_INK.filled()));
+        let hp_bar = |i: usize, v: f64| [(i as f64 + 0.5, 0.0), (i as f64 + 0.9, v)];
+        chart
+            .draw_series(bars.iter().enumerate().filter_map(|(i, b)| {
+                b.hp_pct
+                    .map(|v| Rectangle::new(hp_bar(i, v), b.color.mix(0.35).filled()))
+            }))
+            .map_err(|e| err(&e))?
+            .label("heat pump's cost alone (light)")
+            .legend(|(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 14, y + 5)], LEGEND_INK.mix(0.35).filled())
+            });
+        chart
+            .draw_series(bars.iter().enumerate().filter_map(|(i, b)| {
+                b.hp_pct
+                    .map(|v| Rectangle::new(hp_bar(i, v), b.color.stroke_width(2)))
+            }))
+            .map_err(|e| err(&e))?;
+        Ok(())
+    })
 }
 
 /// The name of a method (variant) in the tables and the chart: `psc`, `psc-ann (h3)`.

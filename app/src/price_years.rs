@@ -9,10 +9,10 @@ use std::sync::OnceLock;
 use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
+
 use serde::Deserialize;
 
-use crate::chart::method_color;
+use crate::chart::{BarAxes, grouped_bars, method_color};
 use crate::workers;
 
 /// The embedded results (`psc_core::experiment::MethodSummary` does not fit: the rows carry only
@@ -170,67 +170,36 @@ pub fn table_rows(study: &Study) -> Vec<(u16, Vec<String>)> {
 /// Draws the grouped bar chart: per year three bars, one per cluster.
 fn draw(canvas: web_sys::HtmlCanvasElement, study: &Study) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Debug| format!("price-year chart: {e:?}");
-    let backend =
-        CanvasBackend::with_canvas_object(canvas).ok_or("price-year chart: no 2D context")?;
-    let root = backend.into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
     let bars = psc_ann_bars(study);
-    let values = || bars.iter().flat_map(|(_, v)| v.iter().flatten().copied());
-    let lo = values().fold(0.0f64, f64::min);
-    let hi = values().fold(0.0f64, f64::max);
-    let pad = ((hi - lo) * 0.1).max(0.2);
-    // Room above the bars for the legend in the upper right.
-    let top = hi + pad + (hi - lo) * 0.35;
-    let n = bars.len().max(1);
     let labels: Vec<String> = bars.iter().map(|(y, _)| y.to_string()).collect();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "PSC-ANN's saving over PSC on the total cost (%, positive: cheaper)",
-            ("sans-serif", 16),
-        )
-        .margin(8)
-        .x_label_area_size(40)
-        .y_label_area_size(48)
-        .build_cartesian_2d(0.0..n as f64, (lo - pad)..top)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(n * 2 + 1)
-        .x_label_formatter(&|x| {
-            let i = x.floor() as usize;
-            if (x - i as f64 - 0.5).abs() < 0.26 {
-                labels.get(i).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        })
-        .x_desc("price year")
-        .y_desc("%")
-        .y_label_formatter(&|v| format!("{v:.1}"))
-        .draw()
-        .map_err(|e| err(&e))?;
-    for (k, cluster) in CLUSTERS.iter().enumerate() {
-        let color = cluster_color(k);
-        let x0 = |i: usize| i as f64 + 0.125 + 0.25 * k as f64;
-        chart
-            .draw_series(bars.iter().enumerate().filter_map(|(i, (_, v))| {
-                v[k].map(|v| Rectangle::new([(x0(i), 0.0), (x0(i) + 0.22, v)], color.filled()))
-            }))
-            .map_err(|e| err(&e))?
-            .label(format!("cluster {cluster} kWh/(m²·a)"))
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.filled()));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+    let axes = BarAxes {
+        caption: "PSC-ANN's saving over PSC on the total cost (%, positive: cheaper)",
+        x_desc: Some("price year"),
+        labels: &labels,
+        values: bars
+            .iter()
+            .flat_map(|(_, v)| v.iter().flatten().copied())
+            .collect(),
+        min_pad: 0.2,
+        legend_room: 0.35,
+        x_label_area: 40,
+    };
+    grouped_bars(canvas, &axes, |chart| {
+        for (k, cluster) in CLUSTERS.iter().enumerate() {
+            let color = cluster_color(k);
+            let x0 = |i: usize| i as f64 + 0.125 + 0.25 * k as f64;
+            chart
+                .draw_series(bars.iter().enumerate().filter_map(|(i, (_, v))| {
+                    v[k].map(|v| Rectangle::new([(x0(i), 0.0), (x0(i) + 0.22, v)], color.filled()))
+                }))
+                .map_err(|e| err(&e))?
+                .label(format!("cluster {cluster} kWh/(m²·a)"))
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.filled())
+                });
+        }
+        Ok(())
+    })
 }
 
 /// The section: heading, what it is, the chart with its description and PNG download, the table.

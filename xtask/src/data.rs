@@ -125,17 +125,8 @@ fn smard_month(date: &str) -> Result<u32> {
 /// chronological: the spring DST gap and the autumn duplicate hour cancel, so row i is the hour
 /// starting i hours after 1 January 00:00 CET.
 fn smard_prices(path: &Path, year: i32) -> Result<String> {
-    let text = read_text(path)?;
-    let mut reader = csv::ReaderBuilder::new()
-        .delimiter(b';')
-        .from_reader(text.as_bytes());
-    let headers = reader.headers()?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| anyhow!("{}: no column {name:?}", path.display()))
-    };
+    let (headers, records) = semicolon_csv(path)?;
+    let col = |name: &str| column(&headers, name, path);
     let de_at_lu = col("Germany/Austria/Luxembourg[€/MWh]")?;
     let de_lu = col("Germany/Luxembourg[€/MWh]")?;
     let mut out = String::new();
@@ -153,8 +144,7 @@ fn smard_prices(path: &Path, year: i32) -> Result<String> {
     )?;
     let mut rows = 0usize;
     let mut missing = 0usize;
-    for (i, record) in reader.records().enumerate() {
-        let record = record.with_context(|| format!("{}: row {}", path.display(), i + 2))?;
+    for (i, record) in records.iter().enumerate() {
         let date = record.get(0).unwrap_or("");
         ensure!(
             date.trim_end().ends_with(&year.to_string()),
@@ -176,15 +166,7 @@ fn smard_prices(path: &Path, year: i32) -> Result<String> {
             path.display(),
             i + 2
         );
-        if value == "-" {
-            missing += 1;
-            out.push_str("-\n");
-        } else {
-            let v: f64 = value.parse().with_context(|| {
-                format!("{}: row {}: bad price {value:?}", path.display(), i + 2)
-            })?;
-            writeln!(out, "{v:.2}")?;
-        }
+        missing += usize::from(push_price(&mut out, value, path, i + 2)?);
         rows += 1;
     }
     ensure!(
@@ -194,6 +176,41 @@ fn smard_prices(path: &Path, year: i32) -> Result<String> {
     );
     eprintln!("{}: {rows} hours, {missing} missing", path.display());
     Ok(out)
+}
+
+/// A `;`-separated SMARD export: its header and its rows.
+fn semicolon_csv(path: &Path) -> Result<(csv::StringRecord, Vec<csv::StringRecord>)> {
+    let text = read_text(path)?;
+    let mut reader = csv::ReaderBuilder::new()
+        .delimiter(b';')
+        .from_reader(text.as_bytes());
+    let headers = reader.headers()?.clone();
+    let records = reader
+        .records()
+        .enumerate()
+        .map(|(i, r)| r.with_context(|| format!("{}: row {}", path.display(), i + 2)))
+        .collect::<Result<_>>()?;
+    Ok((headers, records))
+}
+
+fn column(headers: &csv::StringRecord, name: &str, path: &Path) -> Result<usize> {
+    headers
+        .iter()
+        .position(|h| h == name)
+        .ok_or_else(|| anyhow!("{}: no column {name:?}", path.display()))
+}
+
+/// Appends one price line (2 decimals, or `-` for a missing value); returns whether it was missing.
+fn push_price(out: &mut String, value: &str, path: &Path, line: usize) -> Result<bool> {
+    if value == "-" {
+        out.push_str("-\n");
+        return Ok(true);
+    }
+    let v: f64 = value
+        .parse()
+        .with_context(|| format!("{}: row {line}: bad price {value:?}", path.display()))?;
+    writeln!(out, "{v:.2}")?;
+    Ok(false)
 }
 
 /// Column of the DE-LU price in SMARD's newer English export.
@@ -248,17 +265,8 @@ fn local_hour_of_year(year: i32, elapsed: usize) -> usize {
 /// missing, repeated or misplaced hour is an error instead of a silent shift. A leap year keeps all
 /// its 8,784 hours.
 fn smard_de_lu_prices(path: &Path, year: i32) -> Result<String> {
-    let text = read_text(path)?;
-    let mut reader = csv::ReaderBuilder::new()
-        .delimiter(b';')
-        .from_reader(text.as_bytes());
-    let headers = reader.headers()?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| anyhow!("{}: no column {name:?}", path.display()))
-    };
+    let (headers, records) = semicolon_csv(path)?;
+    let col = |name: &str| column(&headers, name, path);
     let start = col("Start date")?;
     let de_lu = col(DE_LU_COLUMN)?;
     let hours = hours_of_year(year);
@@ -278,9 +286,8 @@ fn smard_de_lu_prices(path: &Path, year: i32) -> Result<String> {
     )?;
     let mut rows = 0usize;
     let mut missing = 0usize;
-    for (i, record) in reader.records().enumerate() {
+    for (i, record) in records.iter().enumerate() {
         let line = i + 2;
-        let record = record.with_context(|| format!("{}: row {line}", path.display()))?;
         let stamp = record.get(start).unwrap_or("").trim();
         let (y, day, hour) =
             smard_local_start(stamp).with_context(|| format!("{}: row {line}", path.display()))?;
@@ -293,15 +300,7 @@ fn smard_de_lu_prices(path: &Path, year: i32) -> Result<String> {
             expected % 24
         );
         let value = record.get(de_lu).unwrap_or("-").trim();
-        if value == "-" {
-            missing += 1;
-            out.push_str("-\n");
-        } else {
-            let v: f64 = value
-                .parse()
-                .with_context(|| format!("{}: row {line}: bad price {value:?}", path.display()))?;
-            writeln!(out, "{v:.2}")?;
-        }
+        missing += usize::from(push_price(&mut out, value, path, line)?);
         rows += 1;
     }
     ensure!(

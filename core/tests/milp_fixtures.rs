@@ -1,5 +1,5 @@
 #![cfg(not(target_arch = "wasm32"))]
-//! The week MILP against the reference optima of `shared/fixtures/milp` (solved with HiGHS): the
+//! The week MILP against the reference optima of `tests/data/milp/fixtures` (solved with HiGHS): the
 //! exact dynamic program on every instance, the generic branch-and-bound on the easy ones.
 
 use psc_core::building::{BuildingParams, EndOfWeek};
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 fn fixtures_dir() -> PathBuf {
     match std::env::var_os("PSC_MILP_FIXTURES") {
         Some(p) => PathBuf::from(p),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/fixtures/milp"),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/milp/fixtures"),
     }
 }
 

@@ -1,5 +1,5 @@
 //! The real-data scenarios: shape, calibration, prices, determinism, errors, the demand model's
-//! response, and agreement with the independent fixtures in `../shared/fixtures/milp`.
+//! response, and agreement with the independent fixtures in `tests/data/milp/fixtures`.
 #![cfg(not(target_arch = "wasm32"))]
 
 use psc_core::building::{BuildingParams, Cluster};
@@ -16,7 +16,7 @@ fn default_set() -> &'static ScenarioSet {
     SET.get_or_init(|| ScenarioSet::new(&ScenarioConfig::default()).expect("default scenario"))
 }
 
-/// The default scenario on the 2018 prices, from which `../shared/fixtures/milp` was made.
+/// The default scenario on the 2018 prices, from which `tests/data/milp/fixtures` was made.
 fn set_2018() -> &'static ScenarioSet {
     static SET: OnceLock<ScenarioSet> = OnceLock::new();
     SET.get_or_init(|| {
@@ -197,7 +197,7 @@ fn surcharge_tariff_has_a_comparable_mean_and_a_smaller_spread() {
 }
 
 fn fixture_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/fixtures/milp")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/milp/fixtures")
 }
 
 /// Columns `slot, price_ct_kwh, t_out_c, q_heat_w, p_el_w` of a fixture week.

@@ -11,11 +11,11 @@ use psc_core::simulate;
 use psc_core::week::Week;
 use wasm_bindgen_test::{console_log, wasm_bindgen_test};
 
-const INDEX: &str = include_str!("../../../shared/fixtures/milp/index.json");
+const INDEX: &str = include_str!("data/milp/fixtures/index.json");
 
 macro_rules! fixtures {
     ($($name:literal),*) => {
-        &[$(($name, include_str!(concat!("../../../shared/fixtures/milp/", $name, ".csv")))),*]
+        &[$(($name, include_str!(concat!("data/milp/fixtures/", $name, ".csv")))),*]
     };
 }
 

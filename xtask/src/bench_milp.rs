@@ -5,7 +5,7 @@
 //! objectives must equal the native ones).
 //!
 //! Weeks come from the scenario module (default: the 26 heating weeks of building 0 of every
-//! cluster) or from `shared/fixtures/milp` (`--fixtures`). The bench re-runs itself as a release
+//! cluster) or from `core/tests/data/milp/fixtures` (`--fixtures`). The bench re-runs itself as a release
 //! build, because timing a debug build of the solver would mean nothing.
 
 use crate::cmd::{median, python_with};
@@ -23,7 +23,7 @@ use std::time::Instant;
 
 const USAGE: &str = "usage: cargo xtask bench milp [--fixtures [DIR]] [--clusters 25,50,80] [--weeks 1,2,...]
        [--building N] [--end-of-week free|valued|as-started] [--rel-gap G] [--time-limit S] [--repeat N] [--no-highs] [--no-wasm] [--out FILE]
-  --fixtures      the weeks of ../shared/fixtures/milp instead of the scenario's (no wasm column)
+  --fixtures      the weeks of core/tests/data/milp/fixtures instead of the scenario's (no wasm column)
   --repeat N      native and wasm times are the fastest of N solves (default 5)
   --no-highs      skip HiGHS (no venv, no Python)
   --no-wasm       skip the headless-Chromium run (it builds psc-core for wasm32 in release)";
@@ -302,7 +302,7 @@ fn parse(args: &[String]) -> Result<Options> {
         };
         match a.as_str() {
             "--fixtures" => {
-                o.fixtures = Some(root().join("../shared/fixtures/milp"));
+                o.fixtures = Some(root().join("core/tests/data/milp/fixtures"));
             }
             "--fixtures-dir" => o.fixtures = Some(PathBuf::from(value(a)?)),
             "--clusters" => {

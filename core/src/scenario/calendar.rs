@@ -5,7 +5,7 @@
 //! follow in elapsed time, without daylight-saving changes. The SMARD rows (chronological, the spring
 //! gap and the autumn duplicate cancel) and the TRY (MEZ) are in this time base already; the BDEW
 //! profile and the occupancy schedule are applied in it too, so in summer time they run one clock
-//! hour early (this matches `../shared/fixtures/milp`).
+//! hour early (this matches `core/tests/data/milp/fixtures`).
 //!
 //! Leap years: the scenario year has [`SCENARIO_DAYS`] = 365 days (8,760 hours, like the TRY). Of
 //! the leap year 2024 it keeps the *first* 365 days, 1 January 00:00 CET to 30 December 24:00 CET,

@@ -83,7 +83,7 @@ mod tests {
         assert_eq!(p.len(), 17_520);
         let annual_kwh = p.iter().sum::<f64>() * 0.5 / 1000.0;
         assert!((annual_kwh / 30_000.0 - 1.0).abs() < 0.01, "{annual_kwh}");
-        // Monday 8 January 2018 00:00–00:30, as in ../shared/fixtures/milp/c50_w02.csv.
+        // Monday 8 January 2018 00:00–00:30, as in core/tests/data/milp/fixtures/c50_w02.csv.
         assert!((p[7 * 48] - 2342.5).abs() < 0.05, "{}", p[7 * 48]);
     }
 

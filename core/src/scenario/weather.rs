@@ -1,7 +1,7 @@
 //! Weather of a scenario: the hourly TRY interpolated to 30 min, and the solar irradiance on the
 //! windows of each orientation from the horizontal direct and diffuse radiation.
 //!
-//! Hour convention (checked against `../shared/fixtures/milp` and against the sun): TRY row k
+//! Hour convention (checked against `core/tests/data/milp/fixtures` and against the sun): TRY row k
 //! (`HH = k mod 24 + 1`, MEZ) covers the hour from k h to k+1 h after 1 January 00:00 CET. The
 //! temperature of row k is placed at the start of that hour (slot 2k) and the half-hour in between is
 //! the mean of rows k and k+1 (the last half-hour of the year wraps to 1 January: a typical year is

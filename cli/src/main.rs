@@ -150,28 +150,10 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {}", error_line(&err));
+            eprintln!("error: {err:#}");
             ExitCode::FAILURE
         }
     }
-}
-
-/// The error and its causes in one line, `outer: inner: …`, leaving out a cause whose message its
-/// parent's already ends with (errors that both print their source and return it as `source()`,
-/// like the simulator's `{method}: {source}`), so that nothing is said twice.
-fn error_line(err: &anyhow::Error) -> String {
-    let mut line = String::new();
-    for cause in err.chain() {
-        let text = cause.to_string();
-        if !line.is_empty() && line.ends_with(&text) {
-            continue;
-        }
-        if !line.is_empty() {
-            line.push_str(": ");
-        }
-        line.push_str(&text);
-    }
-    line
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -442,20 +424,12 @@ mod tests {
         use psc_core::controller::ControlError;
         let err = anyhow::Error::new(SimError::Control {
             method: "optimal".into(),
-            source: ControlError::Infeasible("the heating demand exceeds the heat pump".into()),
+            error: ControlError::Infeasible("the heating demand exceeds the heat pump".into()),
         });
-        // anyhow's `{:#}` prints the source twice: in `SimError`'s message and as its cause.
         assert_eq!(
-            format!("{err:#}").matches("cannot be controlled").count(),
-            2
-        );
-        assert_eq!(
-            error_line(&err),
+            format!("{err:#}"),
             "optimal: the week cannot be controlled: the heating demand exceeds the heat pump"
         );
-        // Context and plain causes are all kept.
-        let err = anyhow::anyhow!("inner").context("outer");
-        assert_eq!(error_line(&err), "outer: inner");
     }
 
     #[test]

@@ -13,11 +13,10 @@ pub enum SimError {
     Week(#[from] WeekError),
     #[error(transparent)]
     Params(#[from] ParamError),
-    #[error("{method}: {source}")]
-    Control {
-        method: String,
-        source: ControlError,
-    },
+    /// The message already says the controller's error, so it is not also a `source` (error
+    /// chains would print it twice).
+    #[error("{method}: {error}")]
+    Control { method: String, error: ControlError },
 }
 
 /// Everything that happened in one simulated week, per slot and in total.
@@ -71,9 +70,9 @@ pub fn simulate(
     let method = controller.name().to_string();
     controller
         .begin_week(week, params)
-        .map_err(|source| SimError::Control {
+        .map_err(|error| SimError::Control {
             method: method.clone(),
-            source,
+            error,
         })?;
     let n = week.slots();
     let mut traj = Trajectory {

@@ -293,7 +293,7 @@ mod tests {
         assert!(matches!(
             simulate(&week, &params, &mut hard),
             Err(crate::simulation::SimError::Control {
-                source: ControlError::Infeasible(_),
+                error: ControlError::Infeasible(_),
                 ..
             })
         ));

@@ -173,10 +173,10 @@ const checkWeek = async (label) => {
     const row = rows.find((r) => r.method === m);
     check(row && row.cost > 0 && Number.isFinite(row.cost), `${label}: ${m} weekly cost ${row?.cost} €`);
     check(row && row.comfort >= 0 && Number.isInteger(row.starts), `${label}: ${m} comfort ${row?.comfort} K·h, ${row?.starts} starts`);
-    check(row && Number.isFinite(row.tEnd) && Number.isFinite(row.heatChange) && /^[+-]\d+\.\d %$/.test(row.hpSaving), `${label}: ${m} T_end ${row?.tEnd} °C, Δ stored heat ${row?.heatChange} kWh, HP saving vs CC ${row?.hpSaving}`);
+    check(row && Number.isFinite(row.tEnd) && Number.isFinite(row.heatChange) && /^[+-]\d+\.\d %$/.test(row.hpSaving), `${label}: ${m} T_end ${row?.tEnd} °C, Δ stored heat ${row?.heatChange} kWh, HP saving vs. conventional ${row?.hpSaving}`);
   }
   const headers = await readHeaders('#results');
-  check(['T_end (°C)', 'Δ stored heat (kWh)', 'HP saving vs CC (+ = cheaper)'].every((h) => headers.includes(h)), `${label}: the table shows T_end, the stored-heat change and the heat pump's saving (${headers.join(' | ')})`);
+  check(['T_end (°C)', 'Δ stored heat (kWh)', 'saving vs. conventional', 'HP saving vs. conventional'].every((h) => headers.includes(h)), `${label}: the table shows T_end, the stored-heat change and the heat pump's saving (${headers.join(' | ')})`);
   const valued = /end of week valued\)?$/.test(await page.$eval('#results caption', (c) => c.textContent));
   check(headers.includes('End-of-week charge (€)') === valued && rows.every((r) => (r.charge !== null) === valued), `${label}: the end-of-week charge shows exactly when the stored heat is valued (${valued})`);
   const canvases = await readCanvases(rows.map((r) => r.color));
@@ -431,27 +431,28 @@ try {
   console.log(`training (2 weeks solved + 4 epochs) took ${Date.now() - tTrain} ms in the worker`);
   check(page.url().includes('page=train&cluster=') && page.url().includes('weeks=1,2') && page.url().includes('epochs=4') && page.url().includes('prices=2018'), `the training settings are in the URL (${new URL(page.url()).hash})`);
   check(true, `the model is trained (${await page.$eval('#train-status', (e) => e.textContent)})`);
-  const [loss] = await readCanvases(['#0072b2', '#d55e00'], ['loss-chart']);
+  // PSC-ANN's colour (validation) and its darker shade (training).
+  const [loss] = await readCanvases(['#5c364b', '#cc79a7'], ['loss-chart']);
   check(loss.ink > 0.02 && loss.near[0] > 50 && loss.near[1] > 50, `the loss chart shows training and validation loss (${loss.near})`);
   await page.selectOption('#apply-end-of-week', 'as-started');
   await page.click('#apply-run');
-  await page.waitForSelector('#results tbody tr[data-method="psc-ml"]', { timeout: 60_000 });
+  await page.waitForSelector('#results tbody tr[data-method="psc-ann"]', { timeout: 60_000 });
   const applyCaption = await page.$eval('#results caption', (c) => c.textContent);
   check(/\(2018 prices .*end of week as-started\)/.test(applyCaption), `the model runs on the chosen price year and end of week (${applyCaption})`);
   check(page.url().includes('prices=2018&end=as-started'), `the applied end of week is in the URL (${new URL(page.url()).hash})`);
   const withModel = await checkWeek('PSC-ML applied');
-  check(withModel.some((r) => r.method === 'psc-ml' && r.cost > 0), `PSC-ML controls the week (${withModel.find((r) => r.method === 'psc-ml')?.cost} €)`);
+  check(withModel.some((r) => r.method === 'psc-ann' && r.cost > 0), `PSC-ANN controls the week (${withModel.find((r) => r.method === 'psc-ann')?.cost} €)`);
   const [modelDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#model-download')]);
   const modelJson = JSON.parse(readFileSync(await modelDownload.path(), 'utf8'));
   check(modelJson.kind === 'mlp', `the model downloads as JSON (kind ${modelJson.kind})`);
   await page.setInputFiles('#train-load', await modelDownload.path());
-  await page.waitForFunction(() => /^Loaded the mlp model/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 10_000 });
+  await page.waitForFunction(() => /^Loaded the neural network model/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 10_000 });
   check(true, 'a downloaded model loads again');
   await page.setInputFiles('#train-load', { name: 'junk.json', mimeType: 'application/json', buffer: Buffer.from('{"kind":"tree"}') });
   await page.waitForFunction(() => /junk\.json is no model/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 10_000 });
   check(true, `a bad model file is refused (${await page.$eval('#train-status', (e) => e.textContent)})`);
   await page.click('#apply-run');
-  await page.waitForSelector('#results tbody tr[data-method="psc-ml"]', { timeout: 60_000 });
+  await page.waitForSelector('#results tbody tr[data-method="psc-ann"]', { timeout: 60_000 });
   check(true, 'the loaded model controls a week');
   await page.screenshot({ path: join(artifacts, 'train.png'), fullPage: true });
   await axeCheck('train');
@@ -481,7 +482,7 @@ try {
   const methods = await page.$$eval('#exp-results tbody tr', (rows) => rows.map((r) => r.dataset.method));
   check(methods.includes('conventional') && methods.includes('psc') && methods.includes('psc-ann'), `the results table has the methods (${methods})`);
   const expHeaders = await readHeaders('#exp-results');
-  check(['vs. conventional', 'HP saving vs CC (+ = cheaper)', 'Mean T_end (°C)', 'Mean Δ stored heat (kWh)', 'Mean end-of-week charge (€)'].every((h) => expHeaders.includes(h)), `the method table shows both savings and the end of the week (${expHeaders.join(' | ')})`);
+  check(['saving vs. conventional', 'HP saving vs. conventional', 'Mean T_end (°C)', 'Mean Δ stored heat (kWh)', 'Mean end-of-week charge (€)'].every((h) => expHeaders.includes(h)), `the method table shows both savings and the end of the week (${expHeaders.join(' | ')})`);
   const expCaption = await page.$eval('#exp-results caption', (c) => c.textContent);
   check(/2018 prices, end of week valued/.test(expCaption) && page.url().includes('prices=2018&end=valued'), `the experiment ran the chosen price year and end of week (${expCaption}; ${new URL(page.url()).hash})`);
   const savings = await page.$$eval('#exp-table2 .savings', (s) => s.map((e) => e.textContent));
@@ -493,6 +494,9 @@ try {
   check(csvDownload.suggestedFilename() === 'records.csv' && csv.startsWith('cluster,building,week,run,method') && csv.trim().split('\n').length > methods.length, `records.csv downloads (${csv.trim().split('\n').length} lines)`);
   const csvHeader = csv.split('\n')[0].split(',');
   check(['t_end_c', 'stored_heat_change_kwh', 'end_of_week_eur'].every((h) => csvHeader.includes(h)), `records.csv has the end of the week (${csvHeader.join(',')})`);
+  const [t2Download] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#exp-table2-csv')]);
+  const t2csv = readFileSync(await t2Download.path(), 'utf8');
+  check(t2Download.suggestedFilename() === 'table2.csv' && t2csv.startsWith('cluster,week,method,variant') && t2csv.trim().split('\n').length > 1, `table2.csv downloads (${t2csv.trim().split('\n').length} lines)`);
   const [jsonDownload] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#exp-json')]);
   const json = JSON.parse(readFileSync(await jsonDownload.path(), 'utf8'));
   check(json.summary?.methods?.length === methods.length && json.records.length > 0, `experiment.json downloads (${json.records.length} records)`);

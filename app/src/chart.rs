@@ -7,24 +7,38 @@ use leptos::prelude::*;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 
-use crate::data::{WeekRun, method_label};
+use psc_core::{Method, ModelKind};
 
-/// Line colours of the methods, in the order of `Method::ALL` (colour-blind-safe Okabe–Ito set; its
-/// orange and sky blue darkened so every line has at least 3:1 contrast on white, WCAG 1.4.11).
-pub const METHOD_COLORS: [RGBColor; 6] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(184, 120, 0),
-    RGBColor(43, 140, 196),
-];
+use crate::data::WeekRun;
+
 const INPUT_COLOR: RGBColor = RGBColor(60, 60, 60);
 const BAND_COLOR: RGBColor = RGBColor(0, 128, 0);
 
-/// The colour of the `index`-th method.
-pub fn method_color(index: usize) -> RGBColor {
-    METHOD_COLORS[index % METHOD_COLORS.len()]
+/// The colour of a method, the same on every page, chart, legend and table swatch
+/// (colour-blind-safe Okabe–Ito set; its orange and sky blue darkened so every line has at least
+/// 3:1 contrast on white, WCAG 1.4.11).
+pub fn method_color(method: Method) -> RGBColor {
+    match method {
+        Method::Conventional => RGBColor(0, 114, 178),
+        Method::Psc => RGBColor(213, 94, 0),
+        Method::Optimal => RGBColor(0, 158, 115),
+        Method::PscMl(ModelKind::Mlp) => RGBColor(204, 121, 167),
+        Method::PscMl(ModelKind::Forest) => RGBColor(184, 120, 0),
+        Method::PscMl(ModelKind::Boosting) => RGBColor(43, 140, 196),
+    }
+}
+
+/// The `k`-th of `n` shades of a method's colour, from the colour itself (`k = 0`) to about half
+/// its brightness: lines and bars of one method that differ in something else (the clusters, the
+/// runs, training and validation) keep the method's hue, and a darker shade keeps the contrast.
+pub fn shade(color: RGBColor, k: usize, n: usize) -> RGBColor {
+    let f = if n > 1 {
+        1.0 - 0.55 * (k.min(n - 1) as f64) / ((n - 1) as f64)
+    } else {
+        1.0
+    };
+    let s = |c: u8| (f64::from(c) * f).round() as u8;
+    RGBColor(s(color.0), s(color.1), s(color.2))
 }
 
 /// `#rrggbb` of a colour, for the legend swatches in HTML.
@@ -108,10 +122,9 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
     let per_method = |f: &dyn Fn(&psc_core::Trajectory) -> Vec<f64>, steps: bool| {
         run.trajectories
             .iter()
-            .enumerate()
-            .map(|(i, t)| Series {
-                name: method_label(&t.method),
-                color: method_color(i),
+            .map(|t| Series {
+                name: t.method.label().to_string(),
+                color: method_color(t.method),
                 values: f(t),
                 steps,
             })
@@ -562,9 +575,9 @@ mod tests {
             "{storage}"
         );
         for t in &run.trajectories {
-            assert!(storage.contains(&method_label(&t.method)), "{storage}");
+            assert!(storage.contains(t.method.label()), "{storage}");
             // Each line names where it ends and what that did to the stored heat.
-            let name = storage_line_name(&method_label(&t.method), t);
+            let name = storage_line_name(t.method.label(), t);
             assert!(
                 name.contains(&format!("T_end {:.2} °C", t.t_end_c)),
                 "{name}"
@@ -601,6 +614,23 @@ mod tests {
     }
 
     #[test]
+    fn every_method_has_its_own_colour_on_every_chart() {
+        let colors: Vec<RGBColor> = Method::ALL.map(method_color).to_vec();
+        for (i, c) in colors.iter().enumerate() {
+            assert!(!colors[..i].contains(c), "{} is taken", css_color(*c));
+        }
+        // The lines of a run take their method's colour whatever else ran.
+        let run = run_week(&Settings::default(), None).unwrap();
+        for (s, t) in panels(&run)[3].series.iter().zip(&run.trajectories) {
+            assert_eq!(s.color, method_color(t.method));
+        }
+        let c = method_color(Method::PSC_ANN);
+        assert_eq!(shade(c, 0, 3), c);
+        assert_eq!(shade(c, 0, 1), c);
+        assert_ne!(shade(c, 1, 3), shade(c, 2, 3));
+    }
+
+    #[test]
     fn method_lines_contrast_with_white() {
         // WCAG relative luminance; graphics need 3:1 (1.4.11).
         let lin = |c: u8| {
@@ -611,7 +641,8 @@ mod tests {
                 ((v + 0.055) / 1.055).powf(2.4)
             }
         };
-        for c in METHOD_COLORS {
+        let shades = (0..6).map(|k| shade(method_color(Method::PSC_ANN), k, 6));
+        for c in Method::ALL.map(method_color).into_iter().chain(shades) {
             let l = 0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2);
             assert!(
                 1.05 / (l + 0.05) >= 3.0,

@@ -4,13 +4,13 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use psc_core::controller::Method;
+use psc_core::controller::reference_controller;
 use psc_core::import::PriceSeries;
 use psc_core::scenario::prices::imported_week_prices;
 use psc_core::scenario::{
     EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig, ScenarioSet, TariffKind,
 };
-use psc_core::{BuildingParams, Trajectory, Week, simulate};
+use psc_core::{BuildingParams, Method, Trajectory, Week, simulate};
 use serde::{Deserialize, Serialize};
 
 use crate::settings::{Settings, building_label, tariff_label, weather_label};
@@ -115,10 +115,11 @@ pub struct WeekRun {
     pub title: String,
     pub week: Week,
     pub params: BuildingParams,
-    /// In the order of [`Method::ALL`], without the methods that failed.
+    /// In the order of [`Method::REFERENCE`] (then PSC-ML when a model was applied), without the
+    /// methods that failed.
     pub trajectories: Vec<Trajectory>,
     /// Methods that could not run this week, with the reason.
-    pub failures: Vec<(String, String)>,
+    pub failures: Vec<(Method, String)>,
 }
 
 /// The week the settings name, priced by the imported series when there is one (weather, demand
@@ -130,17 +131,18 @@ pub fn load_week_with(
     let week = load_week(settings)?;
     match prices {
         None => Ok(week),
-        Some(p) => Week::new(
-            p.week_prices(settings)?,
-            week.t_out_c,
-            week.q_heat_w,
-            week.p_el_w,
-        )
+        Some(p) => Week {
+            price_ct_kwh: p.week_prices(settings)?,
+            t_out_c: week.t_out_c,
+            q_heat_w: week.q_heat_w,
+            p_el_w: week.p_el_w,
+        }
+        .checked()
         .map_err(|e| format!("{}: {e}", p.file)),
     }
 }
 
-/// Loads the week and runs all of [`Method::ALL`] on it in the one closed loop of the core, with the
+/// Loads the week and runs every method without a model ([`Method::REFERENCE`]) on it in the one closed loop of the core, with the
 /// cluster's default parameters or the user's `custom` ones (edited on the Data page), and the
 /// settings' end of the week ([`Settings::building_params`]).
 pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<WeekRun, String> {
@@ -158,14 +160,17 @@ pub fn run_week_with(
     Ok(run_methods(run_title(settings, prices), week, params))
 }
 
-/// Runs all of [`Method::ALL`] on any week (embedded or imported).
+/// Runs every method without a model ([`Method::REFERENCE`]) on any week (embedded or imported).
 pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun {
     let mut trajectories = Vec::new();
     let mut failures = Vec::new();
-    for method in Method::ALL {
-        match simulate(&week, &params, &mut *method.controller()) {
+    let controllers = Method::REFERENCE
+        .into_iter()
+        .filter_map(|m| reference_controller(m).map(|c| (m, c)));
+    for (method, mut controller) in controllers {
+        match simulate(&week, &params, &mut *controller) {
             Ok(t) => trajectories.push(t),
-            Err(e) => failures.push((method.name().to_string(), e.to_string())),
+            Err(e) => failures.push((method, e.to_string())),
         }
     }
     WeekRun {
@@ -174,17 +179,6 @@ pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun
         params,
         trajectories,
         failures,
-    }
-}
-
-/// A readable name for a method's machine name.
-pub fn method_label(name: &str) -> String {
-    match name {
-        "conventional" => "Conventional control".to_string(),
-        "psc" => "PSC".to_string(),
-        "optimal" => "Optimal control".to_string(),
-        "psc-ml" => "PSC-ML".to_string(),
-        other => other.to_string(),
     }
 }
 
@@ -335,7 +329,10 @@ mod tests {
             if end_of_week == EndOfWeek::Valued {
                 assert!(run.trajectories.iter().any(|t| t.end_of_week_eur != 0.0));
             }
-            let optimal = run.trajectories.iter().find(|t| t.method == "optimal");
+            let optimal = run
+                .trajectories
+                .iter()
+                .find(|t| t.method == Method::Optimal);
             if end_of_week == EndOfWeek::AsStarted {
                 let o = optimal.expect("optimal control runs");
                 assert!(o.t_end_c >= run.params.t_start_c - 1e-6, "{}", o.t_end_c);
@@ -353,7 +350,13 @@ mod tests {
             };
             let run = run_week(&s, None).expect("week loads");
             assert_eq!(run.failures, vec![]);
-            assert_eq!(run.trajectories.len(), Method::ALL.len());
+            assert_eq!(
+                run.trajectories
+                    .iter()
+                    .map(|t| t.method)
+                    .collect::<Vec<_>>(),
+                Method::REFERENCE
+            );
             for t in &run.trajectories {
                 assert_eq!(t.temperature_c.len(), run.week.slots());
                 assert!(t.total_cost_eur.is_finite() && t.total_cost_eur > 0.0);

@@ -12,15 +12,15 @@ use leptos::prelude::*;
 use plotters::prelude::*;
 
 use psc_core::experiment::{
-    Experiment, ExperimentConfig, ExperimentMethod, MethodSummary, PRESETS, Record, Summary, Task,
-    TaskOutput, WeekRow, preset,
+    Experiment, ExperimentConfig, MethodSummary, PRESETS, Record, Summary, Task, TaskOutput,
+    WeekRow, preset, to_csv,
 };
 use psc_core::scenario::PriceYear;
-use psc_core::{Cluster, EndOfWeek};
+use psc_core::{Cluster, EndOfWeek, Method};
 use serde::{Deserialize, Serialize};
 use web_sys::Worker;
 
-use crate::chart::{BarAxes, Figure, METHOD_COLORS, Panel, Series, grouped_bars, method_color};
+use crate::chart::{BarAxes, Figure, Panel, Series, grouped_bars, method_color, shade};
 use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
 use crate::data::scenarios_for;
 use crate::price_years::PriceYearsSection;
@@ -45,33 +45,11 @@ pub struct Outcome {
     pub workers: usize,
 }
 
-/// `records.csv`: one row per evaluated (cluster, building, week, run, method).
-pub fn records_csv(records: &[Record]) -> String {
-    let mut out = String::from(
-        "cluster,building,week,run,method,variant,cost_eur,hp_cost_eur,comfort_kh,starts,t_end_c,stored_heat_change_kwh,end_of_week_eur,validation_mse\n",
-    );
-    for r in records {
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{:.6},{:.6},{}\n",
-            r.cluster,
-            r.building,
-            r.week,
-            r.run,
-            r.method.name(),
-            r.variant.replace(',', ";"),
-            r.cost_eur,
-            r.hp_cost_eur,
-            r.comfort_kh,
-            r.starts,
-            r.t_end_c,
-            r.stored_heat_change_kwh,
-            r.end_of_week_eur,
-            r.validation_mse
-                .map(|v| format!("{v:.6}"))
-                .unwrap_or_default()
-        ));
-    }
-    out
+/// A CSV download of the results, with the columns the CLI writes (the core's [`to_csv`]):
+/// `records.csv` (one row per [`Record`]) and `table2.csv` (one per [`WeekRow`]).
+fn download_csv<T: Serialize>(file: &str, rows: &[T]) -> Result<(), String> {
+    let text = to_csv(rows).map_err(|e| e.to_string())?;
+    workers::download_text(file, "text/csv", &text)
 }
 
 /// Merges the tasks' outputs in task order into the core's summary.
@@ -188,11 +166,11 @@ fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), Str
 }
 
 /// The name of a method (variant) in the tables and the chart: `psc`, `psc-ann (h3)`.
-fn method_name(m: &MethodSummary) -> String {
-    if m.variant.is_empty() {
-        m.method.name().to_string()
+pub fn method_name(method: Method, variant: &str) -> String {
+    if variant.is_empty() {
+        method.name().to_string()
     } else {
-        m.variant.clone()
+        format!("{method} ({variant})")
     }
 }
 
@@ -202,19 +180,13 @@ pub fn bars(summary: &Summary) -> Vec<Bar> {
     summary
         .methods
         .iter()
-        .filter(|m| m.method != ExperimentMethod::Conventional)
+        .filter(|m| m.method != Method::Conventional)
         .filter_map(|m| {
-            m.improvement_vs_conventional.map(|f| {
-                let k = ExperimentMethod::ALL
-                    .iter()
-                    .position(|x| *x == m.method)
-                    .unwrap_or(0);
-                Bar {
-                    name: format!("{} {}", m.cluster, method_name(m)),
-                    total_pct: 100.0 * f,
-                    hp_pct: m.hp_improvement_vs_conventional.map(|h| 100.0 * h),
-                    color: method_color(k),
-                }
+            m.improvement_vs_conventional.map(|f| Bar {
+                name: format!("{} {}", m.cluster, method_name(m.method, &m.variant)),
+                total_pct: 100.0 * f,
+                hp_pct: m.hp_improvement_vs_conventional.map(|h| 100.0 * h),
+                color: method_color(m.method),
             })
         })
         .collect()
@@ -239,16 +211,21 @@ pub fn describe_bars(bars: &[Bar]) -> String {
     )
 }
 
-/// Figure 4: the validation loss per epoch of every trained network (at most 6 curves).
+/// The most loss curves Figure 4 draws.
+const LOSS_CURVES: usize = 6;
+
+/// Figure 4: the validation loss per epoch of every trained network (at most [`LOSS_CURVES`]), in
+/// shades of PSC-ANN's colour (every curve is one of its networks).
 pub fn loss_figure(summary: &Summary) -> Option<Panel> {
+    let n = summary.loss_curves.len().min(LOSS_CURVES);
     let series: Vec<Series> = summary
         .loss_curves
         .iter()
-        .take(METHOD_COLORS.len())
+        .take(n)
         .enumerate()
         .map(|(i, c)| Series {
             name: format!("{} wk {} run {}", c.cluster, c.week, c.run + 1),
-            color: method_color(i),
+            color: shade(method_color(Method::PSC_ANN), i, n),
             values: c.epochs.iter().map(|e| e.validation_loss).collect(),
             steps: false,
         })
@@ -272,18 +249,13 @@ pub type Table2Row = (String, Vec<Option<WeekRow>>);
 /// The paper's Table 2 layout: one row per (cluster, week), one column per method (variant), the
 /// mean weekly results in each cell (see [`table2_cell`]).
 pub fn table2(summary: &Summary) -> (Vec<String>, Vec<Table2Row>) {
-    let label = |r: &WeekRow| {
-        if r.variant.is_empty() {
-            r.method.name().to_string()
-        } else {
-            r.variant.clone()
-        }
-    };
-    let mut columns: Vec<String> = Vec::new();
+    // A column per method and variant, named as in the method table's name column.
+    let column = |r: &WeekRow| (r.method, r.variant.clone());
+    let mut columns: Vec<(Method, String)> = Vec::new();
     let mut keys: Vec<(Cluster, u32)> = Vec::new();
     for r in &summary.table2 {
-        if !columns.contains(&label(r)) {
-            columns.push(label(r));
+        if !columns.contains(&column(r)) {
+            columns.push(column(r));
         }
         if !keys.contains(&(r.cluster, r.week)) {
             keys.push((r.cluster, r.week));
@@ -298,14 +270,18 @@ pub fn table2(summary: &Summary) -> (Vec<String>, Vec<Table2Row>) {
                     summary
                         .table2
                         .iter()
-                        .find(|r| r.cluster == c && r.week == w && &label(r) == col)
+                        .find(|r| r.cluster == c && r.week == w && column(r) == *col)
                         .cloned()
                 })
                 .collect();
             (format!("{c} kWh/(m²·a), week {w}"), cells)
         })
         .collect();
-    (columns, rows)
+    let names = columns
+        .iter()
+        .map(|(method, variant)| method_name(*method, variant))
+        .collect();
+    (names, rows)
 }
 
 /// A Table 2 cell in words: the mean weekly cost (€), and for a method other than conventional
@@ -313,7 +289,7 @@ pub fn table2(summary: &Summary) -> (Vec<String>, Vec<Table2Row>) {
 /// cost alone (positive: cheaper), e.g. `("9.00", Some("+10.0 % · HP +14.2 %"))`.
 pub fn table2_cell(r: &WeekRow) -> (String, Option<String>) {
     let cost = format!("{:.2}", r.mean_cost_eur);
-    if r.method == ExperimentMethod::Conventional {
+    if r.method == Method::Conventional {
         return (cost, None);
     }
     let pct = |f: Option<f64>| {
@@ -341,10 +317,10 @@ pub fn method_headers(valued: bool) -> Vec<&'static str> {
         "of which heat pump (€)",
         "Comfort (K·h)",
         "Starts",
-        "vs. conventional",
-        "HP saving vs CC (+ = cheaper)",
-        "vs. PSC",
-        "HP saving vs PSC (+ = cheaper)",
+        "saving vs. conventional",
+        "HP saving vs. conventional",
+        "saving vs. PSC",
+        "HP saving vs. PSC",
         "Mean T_end (°C)",
         "Mean Δ stored heat (kWh)",
     ];
@@ -751,7 +727,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                 view! {
                     <tr data-method=m.method.name()>
                         <td>{m.cluster.to_string()}</td>
-                        <th scope="row">{if m.variant.is_empty() { m.method.name().to_string() } else { format!("{} ({})", m.method.name(), m.variant) }}</th>
+                        <th scope="row">{method_name(m.method, &m.variant)}</th>
                         {tds}
                     </tr>
                 }
@@ -762,6 +738,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                 .collect_view();
             let scenario = scenario_words(&o.config);
             let for_csv = o.records.clone();
+            let for_table2 = o.summary.table2.clone();
             let for_json = o.clone();
             let (columns, t2rows) = table2(&o.summary);
             let head = columns.iter().map(|c| view! { <th scope="col">{c.clone()}</th> }).collect_view();
@@ -806,14 +783,17 @@ pub fn ExperimentsPage() -> impl IntoView {
                 </table>
                 </div>
                 <p class="hint" id="exp-results-note">
-                    "“vs. conventional” and “vs. PSC” are 1 − mean cost ÷ the reference's (positive: cheaper); "
+                    "“saving vs. conventional” and “saving vs. PSC” are 1 − mean cost ÷ the reference's (positive: cheaper); "
                     "“HP saving” is the same on the heat pump's cost alone. T_end is the storage temperature at "
                     "the end of the week, Δ stored heat the heat at the end minus at the start (negative: drained)."
                 </p>
                 <p>
                     <button id="exp-csv" class="btn" type="button" on:click=move |_| {
-                        if let Err(e) = workers::download_text("records.csv", "text/csv", &records_csv(&for_csv)) { status.set(e) }
+                        if let Err(e) = download_csv("records.csv", &for_csv) { status.set(e) }
                     }>"Download records.csv"</button>
+                    <button id="exp-table2-csv" class="btn" type="button" on:click=move |_| {
+                        if let Err(e) = download_csv("table2.csv", &for_table2) { status.set(e) }
+                    }>"Download table2.csv"</button>
                     <button id="exp-json" class="btn" type="button" on:click=move |_| {
                         let text = serde_json::to_string_pretty(&for_json).unwrap_or_default();
                         if let Err(e) = workers::download_text("experiment.json", "application/json", &text) { status.set(e) }
@@ -885,6 +865,7 @@ pub fn ExperimentsPage() -> impl IntoView {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use psc_core::ModelKind;
 
     #[test]
     fn seconds_read_well() {
@@ -893,7 +874,7 @@ mod tests {
         assert_eq!(format_seconds(65.0), "1 min 05 s");
     }
 
-    fn week_row(week: u32, method: ExperimentMethod, cost: f64) -> WeekRow {
+    fn week_row(week: u32, method: Method, cost: f64) -> WeekRow {
         WeekRow {
             cluster: Cluster::C50,
             week,
@@ -921,7 +902,7 @@ mod tests {
     }
 
     /// A method's summary with distinct numbers in every column.
-    fn method_summary(method: ExperimentMethod) -> MethodSummary {
+    fn method_summary(method: Method) -> MethodSummary {
         MethodSummary {
             cluster: Cluster::C25,
             method,
@@ -948,14 +929,31 @@ mod tests {
     fn table2_has_a_cell_per_week_and_method() {
         let summary = summary_with(
             vec![
-                week_row(2, ExperimentMethod::Conventional, 10.0),
-                week_row(2, ExperimentMethod::Psc, 9.0),
-                week_row(3, ExperimentMethod::Psc, 8.0),
+                week_row(2, Method::Conventional, 10.0),
+                week_row(2, Method::Psc, 9.0),
+                week_row(3, Method::Psc, 8.0),
             ],
             vec![],
         );
         let (cols, rows) = table2(&summary);
-        assert_eq!(cols, ["conventional", "psc"]);
+        assert_eq!(cols, [Method::Conventional.name(), Method::Psc.name()]);
+        // A variant of two methods (`self`) is two columns.
+        let own = |method| WeekRow {
+            variant: "self".into(),
+            ..week_row(2, method, 9.0)
+        };
+        let (cols, _) = table2(&summary_with(
+            vec![own(Method::PSC_ANN), own(Method::PscMl(ModelKind::Forest))],
+            vec![],
+        ));
+        let rf = Method::PscMl(ModelKind::Forest);
+        assert_eq!(
+            cols,
+            [
+                format!("{} (self)", Method::PSC_ANN.name()),
+                format!("{rf} (self)")
+            ]
+        );
         let costs = |cells: &[Option<WeekRow>]| -> Vec<Option<f64>> {
             cells
                 .iter()
@@ -981,7 +979,7 @@ mod tests {
 
     #[test]
     fn the_method_table_shows_the_heat_pump_saving_and_the_end_of_the_week() {
-        let m = method_summary(ExperimentMethod::PscAnn);
+        let m = method_summary(Method::PSC_ANN);
         for valued in [false, true] {
             let h = method_headers(valued);
             let c = method_cells(&m, valued);
@@ -993,10 +991,10 @@ mod tests {
                     .unwrap_or_else(|| panic!("{header}"));
                 c[k].1.clone()
             };
-            assert_eq!(cell("vs. conventional"), "+3.10 %");
-            assert_eq!(cell("HP saving vs CC (+ = cheaper)"), "+8.20 %");
-            assert_eq!(cell("vs. PSC"), "+1.20 %");
-            assert_eq!(cell("HP saving vs PSC (+ = cheaper)"), "+2.70 %");
+            assert_eq!(cell("saving vs. conventional"), "+3.10 %");
+            assert_eq!(cell("HP saving vs. conventional"), "+8.20 %");
+            assert_eq!(cell("saving vs. PSC"), "+1.20 %");
+            assert_eq!(cell("HP saving vs. PSC"), "+2.70 %");
             assert_eq!(cell("Mean T_end (°C)"), "21.12");
             assert_eq!(cell("Mean Δ stored heat (kWh)"), "-12.5");
             assert_eq!(cell("of which heat pump (€)"), "12.25");
@@ -1010,19 +1008,22 @@ mod tests {
 
     #[test]
     fn bars_show_both_savings() {
-        let mut psc = method_summary(ExperimentMethod::Psc);
+        let mut psc = method_summary(Method::Psc);
         psc.hp_improvement_vs_conventional = None;
         let summary = summary_with(
             vec![],
             vec![
-                method_summary(ExperimentMethod::Conventional),
+                method_summary(Method::Conventional),
                 psc,
-                method_summary(ExperimentMethod::PscAnn),
+                method_summary(Method::PSC_ANN),
             ],
         );
         let b = bars(&summary);
         assert_eq!(b.len(), 2, "no bar for the reference itself");
         assert_eq!(b[0].name, "25 psc");
+        // Each bar in its method's colour, whatever else is in the summary.
+        assert_eq!(b[0].color, method_color(Method::Psc));
+        assert_eq!(b[1].color, method_color(Method::PSC_ANN));
         assert!((b[1].total_pct - 3.1).abs() < 1e-9);
         assert!((b[1].hp_pct.unwrap() - 8.2).abs() < 1e-9);
         assert_eq!(b[0].hp_pct, None);
@@ -1043,14 +1044,13 @@ mod tests {
     }
 
     #[test]
-    fn csv_has_a_row_per_record_with_the_end_of_the_week() {
-        assert_eq!(records_csv(&[]).lines().count(), 1);
+    fn the_csv_downloads_have_the_columns_of_the_cli() {
         let r = Record {
             cluster: Cluster::C50,
             building: 3,
             week: 2,
             run: 0,
-            method: ExperimentMethod::Optimal,
+            method: Method::Optimal,
             variant: String::new(),
             cost_eur: 30.0,
             hp_cost_eur: 12.0,
@@ -1073,16 +1073,34 @@ mod tests {
             overrule_start_budget: None,
             overrule_start_budget_overridden: None,
         };
-        let csv = records_csv(&[r]);
+        // The core's writer, as `psclab experiment` writes records.csv: every field of a record.
+        let csv = to_csv(&[r.clone(), r]).unwrap();
         let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 3, "a header and a row per record");
         let header: Vec<&str> = lines[0].split(',').collect();
         let row: Vec<&str> = lines[1].split(',').collect();
         assert_eq!(header.len(), row.len());
+        assert_eq!(
+            header[..5],
+            ["cluster", "building", "week", "run", "method"]
+        );
+        assert_eq!(header.last(), Some(&"overrule_start_budget_overridden"));
         let value = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
-        assert_eq!(value("t_end_c"), "20.750000");
-        assert_eq!(value("stored_heat_change_kwh"), "-14.500000");
-        assert_eq!(value("end_of_week_eur"), "1.250000");
-        assert_eq!(value("method"), "optimal");
+        assert_eq!(value("t_end_c"), "20.75");
+        assert_eq!(value("stored_heat_change_kwh"), "-14.5");
+        assert_eq!(value("end_of_week_eur"), "1.25");
+        assert_eq!(value("method"), Method::Optimal.name());
         assert_eq!(value("validation_mse"), "");
+        // Table 2 the same way.
+        let t2 = to_csv(&[week_row(2, Method::Psc, 9.0)]).unwrap();
+        let header = t2.lines().next().unwrap();
+        assert!(
+            header.starts_with("cluster,week,method,variant,"),
+            "{header}"
+        );
+        assert!(
+            header.ends_with(",hp_improvement_vs_conventional"),
+            "{header}"
+        );
     }
 }

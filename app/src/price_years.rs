@@ -10,9 +10,10 @@ use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::*;
 
+use psc_core::Method;
 use serde::Deserialize;
 
-use crate::chart::{BarAxes, grouped_bars, method_color};
+use crate::chart::{BarAxes, grouped_bars, method_color, shade};
 use crate::workers;
 
 /// The embedded results (`psc_core::experiment::MethodSummary` does not fit: the rows carry only
@@ -26,7 +27,7 @@ pub const CLUSTERS: [&str; 3] = ["25", "50", "80"];
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct StudyRow {
     pub cluster: String,
-    pub method: String,
+    pub method: Method,
     #[serde(default)]
     pub mean_cost_eur: f64,
     #[serde(default)]
@@ -58,7 +59,7 @@ pub struct Study {
 
 impl StudyYear {
     /// The row of `method` in `cluster`.
-    pub fn row(&self, cluster: &str, method: &str) -> Option<&StudyRow> {
+    pub fn row(&self, cluster: &str, method: Method) -> Option<&StudyRow> {
         self.methods
             .iter()
             .find(|r| r.cluster == cluster && r.method == method)
@@ -79,9 +80,9 @@ pub fn study() -> Result<&'static Study, &'static str> {
         .map_err(|e| e.as_str())
 }
 
-/// The colour of a cluster's bars.
+/// The colour of a cluster's bars: the bars are PSC-ANN's savings, so shades of PSC-ANN's colour.
 fn cluster_color(k: usize) -> RGBColor {
-    method_color(k)
+    shade(method_color(Method::PSC_ANN), k, CLUSTERS.len())
 }
 
 /// A signed percentage of a fraction, `+2.9 %`, or `–` when missing.
@@ -101,7 +102,7 @@ pub fn psc_ann_bars(study: &Study) -> Vec<(u16, [Option<f64>; 3])> {
         .iter()
         .map(|y| {
             let v = CLUSTERS.map(|c| {
-                y.row(c, "psc-ann")
+                y.row(c, Method::PSC_ANN)
                     .and_then(|r| r.improvement_vs_psc)
                     .map(|f| 100.0 * f)
             });
@@ -119,7 +120,7 @@ pub fn describe(study: &Study) -> String {
             let cells: Vec<String> = CLUSTERS
                 .iter()
                 .map(|c| {
-                    let r = y.row(c, "psc-ann");
+                    let r = y.row(c, Method::PSC_ANN);
                     format!("cluster {c} {}", pct(r.and_then(|r| r.improvement_vs_psc)))
                 })
                 .collect();
@@ -149,14 +150,14 @@ pub fn table_rows(study: &Study) -> Vec<(u16, Vec<String>)> {
         .iter()
         .map(|y| {
             let ann = CLUSTERS.iter().map(|c| {
-                let r = y.row(c, "psc-ann");
+                let r = y.row(c, Method::PSC_ANN);
                 with_hp(
                     r.and_then(|r| r.improvement_vs_psc),
                     r.and_then(|r| r.hp_improvement_vs_psc),
                 )
             });
             let opt = CLUSTERS.iter().map(|c| {
-                let r = y.row(c, "optimal");
+                let r = y.row(c, Method::Optimal);
                 with_hp(
                     r.and_then(|r| r.improvement_vs_conventional),
                     r.and_then(|r| r.hp_improvement_vs_conventional),
@@ -293,10 +294,15 @@ mod tests {
         for y in &s.years {
             assert_eq!(y.methods.len(), 12, "{}", y.price_year);
             for c in CLUSTERS {
-                for m in ["optimal", "conventional", "psc", "psc-ann"] {
+                for m in Method::REFERENCE.into_iter().chain([Method::PSC_ANN]) {
                     assert!(y.row(c, m).is_some(), "{} {c} {m}", y.price_year);
                 }
-                assert!(y.row(c, "psc-ann").unwrap().improvement_vs_psc.is_some());
+                assert!(
+                    y.row(c, Method::PSC_ANN)
+                        .unwrap()
+                        .improvement_vs_psc
+                        .is_some()
+                );
             }
         }
         assert!(
@@ -310,8 +316,8 @@ mod tests {
     fn the_description_and_the_table_give_the_2015_values() {
         let s = study().unwrap();
         let y = &s.years[0];
-        let ann = y.row("25", "psc-ann").unwrap();
-        let opt = y.row("25", "optimal").unwrap();
+        let ann = y.row("25", Method::PSC_ANN).unwrap();
+        let opt = y.row("25", Method::Optimal).unwrap();
         let expected = format!("{:+.1} %", 100.0 * ann.improvement_vs_psc.unwrap());
         assert_eq!(expected, "+2.9 %");
         let desc = describe(s);

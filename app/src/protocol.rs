@@ -7,15 +7,17 @@
 //! and one final [`Response::Trained`], [`Response::TaskDone`] or [`Response::Failed`]. Cancel is
 //! `Worker.terminate()`: a worker busy in a synchronous training loop cannot read messages.
 
-use psc_core::controller::OptimalControl;
 use std::cell::RefCell;
 
+use psc_core::controller::OptimalControl;
 use psc_core::experiment::runner::SolvedWeek;
-use psc_core::experiment::{Experiment, ExperimentConfig, Flow, Task, TaskOutput};
-use psc_core::learning::{Dataset, EpochReport, ModelConfig, TrainControl, features_along, train};
+use psc_core::experiment::{Experiment, ExperimentConfig, Task, TaskOutput};
+use psc_core::imitation::expert_week;
+use psc_core::learning::{Dataset, EpochReport, ModelConfig, train};
 use psc_core::scenario::ScenarioConfig;
 use psc_core::{BuildingParams, Cluster};
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 use crate::data::scenarios_for;
 
@@ -114,7 +116,7 @@ fn train_job(job: &TrainJob, send: &mut dyn FnMut(Response)) -> Result<Response,
         .clone()
         .unwrap_or_else(|| BuildingParams::for_cluster(job.cluster));
     let n = job.weeks.len();
-    let (mut x, mut y) = (Vec::new(), Vec::new());
+    let mut data = Dataset::default();
     for (k, &w) in job.weeks.iter().enumerate() {
         send(Response::Progress {
             fraction: k as f64 / (n as f64 + 1.0),
@@ -123,19 +125,17 @@ fn train_job(job: &TrainJob, send: &mut dyn FnMut(Response)) -> Result<Response,
         let week = set
             .week(job.cluster, job.building, w)
             .map_err(|e| e.to_string())?;
-        let (trajectory, rows) = features_along(&week, &params, &mut OptimalControl::default())
+        let (rows, _) = expert_week(&week, &params, &mut OptimalControl::default())
             .map_err(|e| e.to_string())?;
-        x.extend(rows);
-        y.extend(trajectory.modulation);
+        data.extend(rows);
     }
-    let data = Dataset::new(x, y).map_err(|e| e.to_string())?;
     send(Response::Progress {
         fraction: n as f64 / (n as f64 + 1.0),
         message: format!("training on {} rows", data.len()),
     });
     let outcome = train(&job.model, &data, job.seed, &mut |e| {
         send(Response::Epoch(e.clone()));
-        TrainControl::Continue
+        ControlFlow::Continue(())
     })
     .map_err(|e| e.to_string())?;
     Ok(Response::Trained {
@@ -179,7 +179,7 @@ fn run_task(
                 fraction: p.fraction,
                 message: p.message.clone(),
             });
-            Flow::Continue
+            ControlFlow::Continue(())
         })
         .map_err(|e| e.to_string())?;
     EXPERT_CACHE.with_borrow_mut(|c| {
@@ -263,9 +263,10 @@ mod tests {
 
     #[test]
     fn a_worker_solves_each_expert_week_once_per_experiment() {
-        use psc_core::experiment::{ExperimentMethod, preset};
+        use psc_core::experiment::preset;
+        use psc_core::{Method, ModelKind};
         let mut config = preset("smoke").unwrap();
-        config.methods = vec![ExperimentMethod::PscRf];
+        config.methods = vec![Method::PscMl(ModelKind::Forest)];
         config.runs = 1;
         config.training_weeks = 2;
         let set = scenarios_for(&config.scenario).unwrap();

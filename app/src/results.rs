@@ -3,22 +3,23 @@
 use std::sync::Arc;
 
 use leptos::prelude::*;
-use psc_core::EndOfWeek;
+use psc_core::experiment::saving;
+use psc_core::{EndOfWeek, Method};
 
 use crate::chart::{css_color, method_color};
-use crate::data::{WeekRun, method_label};
+use crate::data::WeekRun;
 
 /// One row of the table, computed from a trajectory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
-    pub method: String,
+    pub method: Method,
     pub color: String,
     pub cost_eur: f64,
     pub hp_cost_eur: f64,
-    /// Cost relative to conventional control (negative: cheaper), when conventional ran.
-    pub vs_conventional_pct: Option<f64>,
-    /// Saving on the heat pump's cost alone, `1 − hp cost / hp cost of conventional control`
-    /// (positive: cheaper), when conventional ran.
+    /// Saving on the weekly cost, `1 − cost / cost of conventional control` in % (positive:
+    /// cheaper, the core's [`saving`]), when conventional control ran.
+    pub saving_vs_conventional_pct: Option<f64>,
+    /// The same on the heat pump's cost alone.
     pub hp_saving_vs_conventional_pct: Option<f64>,
     pub comfort_kh: f64,
     pub starts: u32,
@@ -32,9 +33,9 @@ pub struct Row {
 
 impl Row {
     /// Rows are static once drawn, so the key must change whenever the numbers do.
-    fn key(&self, valued: bool) -> (String, [u64; 5], u32, bool) {
+    fn key(&self, valued: bool) -> (Method, [u64; 5], u32, bool) {
         (
-            self.method.clone(),
+            self.method,
             [
                 self.cost_eur.to_bits(),
                 self.hp_cost_eur.to_bits(),
@@ -53,21 +54,24 @@ pub fn valued(run: &WeekRun) -> bool {
     run.params.end_of_week == EndOfWeek::Valued
 }
 
-/// The rows of a run, in the order of `Method::ALL`.
+/// The rows of a run, in the order of its trajectories.
 pub fn rows(run: &WeekRun) -> Vec<Row> {
-    let reference = run.trajectories.iter().find(|t| t.method == "conventional");
-    let total_ref = reference.map(|t| t.total_cost_eur).filter(|r| *r > 0.0);
-    let hp_ref = reference.map(|t| t.hp_cost_eur).filter(|r| *r > 0.0);
+    let reference = run
+        .trajectories
+        .iter()
+        .find(|t| t.method == Method::Conventional);
+    let pct = |cost: f64, reference: Option<f64>| {
+        reference.and_then(|r| saving(cost, r)).map(|s| 100.0 * s)
+    };
     run.trajectories
         .iter()
-        .enumerate()
-        .map(|(i, t)| Row {
-            method: t.method.clone(),
-            color: css_color(method_color(i)),
+        .map(|t| Row {
+            method: t.method,
+            color: css_color(method_color(t.method)),
             cost_eur: t.total_cost_eur,
             hp_cost_eur: t.hp_cost_eur,
-            vs_conventional_pct: total_ref.map(|r| 100.0 * (t.total_cost_eur / r - 1.0)),
-            hp_saving_vs_conventional_pct: hp_ref.map(|r| 100.0 * (1.0 - t.hp_cost_eur / r)),
+            saving_vs_conventional_pct: pct(t.total_cost_eur, reference.map(|r| r.total_cost_eur)),
+            hp_saving_vs_conventional_pct: pct(t.hp_cost_eur, reference.map(|r| r.hp_cost_eur)),
             comfort_kh: t.comfort_kh,
             starts: t.starts,
             t_end_c: t.t_end_c,
@@ -83,8 +87,8 @@ pub fn headers(valued: bool) -> Vec<&'static str> {
         "Method",
         "Weekly cost (€)",
         "of which heat pump (€)",
-        "vs. conventional",
-        "HP saving vs CC (+ = cheaper)",
+        "saving vs. conventional",
+        "HP saving vs. conventional",
         "Comfort violation (K·h)",
         "Starts",
         "T_end (°C)",
@@ -106,7 +110,7 @@ pub fn cells(row: &Row, valued: bool) -> Vec<String> {
     let mut c = vec![
         format!("{:.2}", row.cost_eur),
         format!("{:.2}", row.hp_cost_eur),
-        pct(row.vs_conventional_pct),
+        pct(row.saving_vs_conventional_pct),
         pct(row.hp_saving_vs_conventional_pct),
         format!("{:.2}", row.comfort_kh),
         row.starts.to_string(),
@@ -167,11 +171,11 @@ pub fn ResultsTable(run: Signal<Option<Arc<WeekRun>>>) -> impl IntoView {
             </thead>
             <tbody>
                 <For each=table_rows key=|(v, row)| row.key(*v) let:item>
-                    <tr data-method=item.1.method.clone()>
+                    <tr data-method=item.1.method.name()>
                         <th scope="row">
                             <span class="swatch" style:background-color=item.1.color.clone()
                                 data-color=item.1.color.clone() aria-hidden="true"></span>
-                            {method_label(&item.1.method)}
+                            {item.1.method.label()}
                         </th>
                         {cells(&item.1, item.0)
                             .into_iter()
@@ -184,14 +188,14 @@ pub fn ResultsTable(run: Signal<Option<Arc<WeekRun>>>) -> impl IntoView {
         </table>
         </div>
         <p class="hint" id="results-note">
-            "“vs. conventional” is the change of the weekly cost (negative: cheaper); “HP saving vs CC” is "
-            "the saving on the heat pump's cost alone, 1 − cost ÷ cost of conventional control "
-            "(positive: cheaper). T_end is the storage temperature at the end of the week, Δ stored heat "
-            "the heat in the storage at the end minus at the start (negative: drained)."
+            "“saving vs. conventional” is 1 − weekly cost ÷ weekly cost of conventional control "
+            "(positive: cheaper); “HP saving” is the same on the heat pump's cost alone. T_end is the "
+            "storage temperature at the end of the week, Δ stored heat the heat in the storage at the "
+            "end minus at the start (negative: drained)."
         </p>
         <ul class="failures">
             {move || failures().into_iter().map(|(m, e)| view! {
-                <li role="alert">{format!("{} could not run: {e}", method_label(&m))}</li>
+                <li role="alert">{format!("{} could not run: {e}", m.label())}</li>
             }).collect_view()}
         </ul>
     }
@@ -208,17 +212,25 @@ mod tests {
         let run = run_week(&Settings::default(), None).unwrap();
         let r = rows(&run);
         assert_eq!(r.len(), run.trajectories.len());
-        assert_eq!(r[0].method, "conventional");
-        assert_eq!(r[0].vs_conventional_pct, Some(0.0));
+        assert_eq!(r[0].method, Method::Conventional);
+        assert_eq!(r[0].saving_vs_conventional_pct, Some(0.0));
         assert_eq!(r[0].hp_saving_vs_conventional_pct, Some(0.0));
-        let psc = r.iter().find(|r| r.method == "psc").unwrap();
-        let expected = 100.0 * (psc.cost_eur / r[0].cost_eur - 1.0);
-        assert!((psc.vs_conventional_pct.unwrap() - expected).abs() < 1e-12);
+        let psc = r.iter().find(|r| r.method == Method::Psc).unwrap();
+        let expected = 100.0 * (1.0 - psc.cost_eur / r[0].cost_eur);
+        assert!((psc.saving_vs_conventional_pct.unwrap() - expected).abs() < 1e-12);
         let hp = 100.0 * (1.0 - psc.hp_cost_eur / r[0].hp_cost_eur);
         assert!((psc.hp_saving_vs_conventional_pct.unwrap() - hp).abs() < 1e-12);
-        // Positive = cheaper: the saving has the opposite sign of a cheaper cost change.
-        if psc.hp_cost_eur < r[0].hp_cost_eur {
-            assert!(psc.hp_saving_vs_conventional_pct.unwrap() > 0.0);
+        // Positive = cheaper, on the total and on the heat pump's cost alike.
+        for row in &r {
+            assert_eq!(
+                row.saving_vs_conventional_pct.unwrap() > 0.0,
+                row.cost_eur < r[0].cost_eur
+            );
+            assert_eq!(
+                row.hp_saving_vs_conventional_pct.unwrap() > 0.0,
+                row.hp_cost_eur < r[0].hp_cost_eur
+            );
+            assert_eq!(row.color, css_color(method_color(row.method)));
         }
         assert!(r.iter().all(|r| r.hp_cost_eur <= r.cost_eur));
         for (row, t) in r.iter().zip(&run.trajectories) {
@@ -234,7 +246,8 @@ mod tests {
         assert_eq!(headers(false).len(), 9);
         assert!(headers(false).contains(&"T_end (°C)"));
         assert!(headers(false).contains(&"Δ stored heat (kWh)"));
-        assert!(headers(false).contains(&"HP saving vs CC (+ = cheaper)"));
+        assert!(headers(false).contains(&"saving vs. conventional"));
+        assert!(headers(false).contains(&"HP saving vs. conventional"));
         let row = &rows(&free)[0];
         assert_eq!(cells(row, false).len(), headers(false).len() - 1);
         let s = Settings {

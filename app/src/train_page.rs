@@ -6,17 +6,17 @@
 use std::sync::Arc;
 
 use leptos::prelude::*;
-use psc_core::controller::psc_ml::PscMl;
+use psc_core::controller::PscMl;
 use psc_core::learning::{
-    BoostingConfig, EpochReport, ForestConfig, MlpConfig, ModelConfig, TrainedModel,
+    BoostingConfig, EpochReport, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainedModel,
 };
 use psc_core::scenario::PriceYear;
-use psc_core::{BuildingParams, Cluster, EndOfWeek, simulate};
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Method, ModelKind, simulate};
 use serde::{Deserialize, Serialize};
 use web_sys::Worker;
 
 use crate::AppState;
-use crate::chart::{Figure, Panel, Series, WeekChart};
+use crate::chart::{Figure, Panel, Series, WeekChart, method_color, shade};
 use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
 use crate::data::{
     WeekRun, evaluation_buildings, heating_weeks, load_week, read_chosen_file, run_methods,
@@ -66,8 +66,10 @@ pub fn parse_weeks(text: &str) -> Result<Vec<u32>, String> {
     Ok(weeks)
 }
 
-/// The loss curves as a chart panel (epochs on the x axis).
+/// The loss curves as a chart panel (epochs on the x axis). Only the networks train by epochs, so
+/// both curves are PSC-ANN's colour: validation in the colour itself, training in a darker shade.
 pub fn loss_panel(epochs: &[EpochReport]) -> Panel {
+    let color = method_color(Method::PSC_ANN);
     let series = |name: &str, color, f: fn(&EpochReport) -> f64| Series {
         name: name.into(),
         color,
@@ -79,10 +81,8 @@ pub fn loss_panel(epochs: &[EpochReport]) -> Panel {
         title: "Loss per epoch (MSE, standardised modulation)".into(),
         unit: "MSE",
         series: vec![
-            series("training", crate::chart::method_color(0), |e| e.train_loss),
-            series("validation", crate::chart::method_color(1), |e| {
-                e.validation_loss
-            }),
+            series("training", shade(color, 1, 2), |e| e.train_loss),
+            series("validation", color, |e| e.validation_loss),
         ],
         band: None,
         y_range: None,
@@ -103,10 +103,12 @@ pub fn apply_model(
     let week = load_week(settings)?;
     let params = settings.building_params(custom);
     let mut run = run_methods(run_title(settings, None), week, params);
-    let mut controller = PscMl::new("psc-ml", &model);
+    let mut controller = PscMl::new(&model);
     match simulate(&run.week, &run.params, &mut controller) {
         Ok(t) => run.trajectories.push(t),
-        Err(e) => run.failures.push(("psc-ml".into(), e.to_string())),
+        Err(e) => run
+            .failures
+            .push((Method::PscMl(model.kind()), e.to_string())),
     }
     Ok(run)
 }
@@ -147,11 +149,7 @@ pub fn TrainPage() -> impl IntoView {
     );
     let building = RwSignal::new(or(from_url("building"), 0usize).min(evaluation_buildings()));
     let weeks = RwSignal::new(from_url("weeks").unwrap_or_else(|| "1, 3, 5, 7, 9".to_string()));
-    let kind = RwSignal::new(
-        from_url("model")
-            .filter(|m| ["mlp", "forest", "boosting"].contains(&m.as_str()))
-            .unwrap_or_else(|| "mlp".to_string()),
-    );
+    let kind = RwSignal::new(or(from_url("model"), ModelKind::Mlp));
     let d = MlpConfig::default();
     let (layers, neurons, batch, lr, epochs) = (
         RwSignal::new(or(from_url("layers"), d.hidden_layers)),
@@ -189,18 +187,18 @@ pub fn TrainPage() -> impl IntoView {
     };
     on_cleanup(stop_worker);
 
-    let model_config = move || match kind.get_untracked().as_str() {
-        "forest" => ModelConfig::Forest(ForestConfig {
+    let model_config = move || match kind.get_untracked() {
+        ModelKind::Forest => ModelConfig::Forest(ForestConfig {
             trees: trees.get_untracked(),
             max_depth: depth.get_untracked(),
             ..ForestConfig::default()
         }),
-        "boosting" => ModelConfig::Boosting(BoostingConfig {
+        ModelKind::Boosting => ModelConfig::Boosting(BoostingConfig {
             trees: trees.get_untracked(),
             max_depth: depth.get_untracked(),
             ..BoostingConfig::default()
         }),
-        _ => ModelConfig::Mlp(MlpConfig {
+        ModelKind::Mlp => ModelConfig::Mlp(MlpConfig {
             hidden_layers: layers.get_untracked(),
             neurons: neurons.get_untracked(),
             batch_size: batch.get_untracked(),
@@ -255,7 +253,7 @@ pub fn TrainPage() -> impl IntoView {
         };
         let title = format!(
             "{} on {}, cluster {}, weeks {:?}, {} prices",
-            kind.get_untracked(),
+            kind.get_untracked().label(),
             building_label(job.building),
             job.cluster,
             week_list,
@@ -352,7 +350,7 @@ pub fn TrainPage() -> impl IntoView {
                 Ok(model) => {
                     status.set(format!(
                         "Loaded the {} model from {name}.",
-                        psc_core::learning::Regressor::kind(&model)
+                        model.kind().label()
                     ));
                     live.set(Vec::new());
                     applied.set(None);
@@ -407,6 +405,17 @@ pub fn TrainPage() -> impl IntoView {
         };
         (!epochs.is_empty()).then(|| vec![loss_panel(&epochs)])
     });
+    // "neural network (PSC-ANN)": the model and the method it makes.
+    let model_options = ModelKind::ALL
+        .into_iter()
+        .map(|k| {
+            view! {
+                <option value=k.name() prop:selected=move || kind.get() == k>
+                    {format!("{} ({})", k.label(), Method::PscMl(k).label())}
+                </option>
+            }
+        })
+        .collect_view();
     let cluster_options = Cluster::ALL
         .into_iter()
         .map(|c| view! { <option value=c.to_string() prop:selected=move || cluster.get() == c>{format!("{c} kWh/(m²·a)")}</option> })
@@ -458,20 +467,18 @@ pub fn TrainPage() -> impl IntoView {
                         on:change=move |ev| weeks.set(event_target_value(&ev))/>
                 </label>
                 <label for="train-model">"Model"
-                    <select id="train-model" on:change=move |ev| kind.set(event_target_value(&ev))>
-                        <option value="mlp" prop:selected=move || kind.get() == "mlp">"neural network (MLP)"</option>
-                        <option value="forest" prop:selected=move || kind.get() == "forest">"random forest"</option>
-                        <option value="boosting" prop:selected=move || kind.get() == "boosting">"gradient-boosted trees"</option>
-                    </select>
+                    <select id="train-model" on:change=move |ev| {
+                        if let Ok(k) = event_target_value(&ev).parse::<ModelKind>() { kind.set(k) }
+                    }>{model_options}</select>
                 </label>
-                <Show when=move || kind.get() == "mlp">
+                <Show when=move || kind.get() == ModelKind::Mlp>
                     {num("train-layers", "Hidden layers", layers)}
                     {num("train-neurons", "Neurons per layer", neurons)}
                     {num("train-batch", "Batch size", batch)}
                     {num("train-lr", "Learning rate", lr)}
                     {num("train-epochs", "Epochs", epochs)}
                 </Show>
-                <Show when=move || kind.get() != "mlp">
+                <Show when=move || kind.get() != ModelKind::Mlp>
                     {num("train-trees", "Trees", trees)}
                     {num("train-depth", "Max. depth", depth)}
                 </Show>
@@ -552,5 +559,8 @@ mod tests {
         let p = loss_panel(&[e(1), e(2)]);
         assert_eq!(p.series.len(), 2);
         assert_eq!(p.series[0].values, vec![1.0, 0.5]);
+        // A network's curves: PSC-ANN's colour, training in a darker shade.
+        assert_eq!(p.series[1].color, method_color(Method::PSC_ANN));
+        assert_ne!(p.series[0].color, p.series[1].color);
     }
 }

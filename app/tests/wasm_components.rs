@@ -11,11 +11,9 @@ use std::sync::Arc;
 
 use leptos::mount::mount_to;
 use leptos::prelude::*;
-use psc_app::chart::{WeekChart, describe, panels};
+use psc_app::chart::{WeekChart, css_color, describe, method_color, panels};
 use psc_app::controls::Controls;
-use psc_app::data::{
-    WeekRun, evaluation_buildings, heating_weeks, load_week, method_label, run_week,
-};
+use psc_app::data::{WeekRun, evaluation_buildings, heating_weeks, load_week, run_week};
 use psc_app::data_page::{DataPage, ImportKind, Imported, error_context, import_text};
 use psc_app::experiments_page::{
     ExperimentsPage, Outcome, STORE_KEY as EXPERIMENT_STORE_KEY, method_headers,
@@ -26,10 +24,10 @@ use psc_app::route::Page;
 use psc_app::settings::{Settings, TARIFFS, end_of_week_note, tariff_key};
 use psc_app::train_page::{STORE_KEY as TRAIN_STORE_KEY, TrainPage, Trained, apply_model};
 use psc_app::{App, AppState, PARAMS_KEY, PRICES_KEY, workers};
-use psc_core::controller::Method;
+use psc_core::experiment::saving;
 use psc_core::import::week_to_csv;
 use psc_core::scenario::{PriceYear, TariffKind};
-use psc_core::{Cluster, EndOfWeek};
+use psc_core::{Cluster, EndOfWeek, Method, ModelKind};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -143,29 +141,24 @@ fn week_run() -> Arc<WeekRun> {
     })
 }
 
-/// The weekly table of `run` as the page's table formats it: method, cost, heat-pump cost,
-/// comparison with conventional control (total: change, negative = cheaper; heat pump: saving,
-/// positive = cheaper), comfort, starts, T_end, the stored-heat change, and the end-of-week charge
-/// when the run values the stored heat.
+/// The weekly table of `run` as the page's table formats it: method, cost, heat-pump cost, the
+/// savings over conventional control on both (the core's `saving`, positive = cheaper), comfort,
+/// starts, T_end, the stored-heat change, and the end-of-week charge when the run values the
+/// stored heat.
 fn expected_rows(run: &WeekRun) -> Vec<Vec<String>> {
     let reference = &run.trajectories[0];
-    assert_eq!(reference.method, "conventional");
+    assert_eq!(reference.method, Method::Conventional);
+    let pct = |cost, reference| format!("{:+.1} %", 100.0 * saving(cost, reference).unwrap());
     let valued = run.params.end_of_week == EndOfWeek::Valued;
     run.trajectories
         .iter()
         .map(|t| {
             let mut row = vec![
-                method_label(&t.method),
+                t.method.label().to_string(),
                 format!("{:.2}", t.total_cost_eur),
                 format!("{:.2}", t.hp_cost_eur),
-                format!(
-                    "{:+.1} %",
-                    100.0 * (t.total_cost_eur / reference.total_cost_eur - 1.0)
-                ),
-                format!(
-                    "{:+.1} %",
-                    100.0 * (1.0 - t.hp_cost_eur / reference.hp_cost_eur)
-                ),
+                pct(t.total_cost_eur, reference.total_cost_eur),
+                pct(t.hp_cost_eur, reference.hp_cost_eur),
                 format!("{:.2}", t.comfort_kh),
                 t.starts.to_string(),
                 format!("{:.2}", t.t_end_c),
@@ -184,8 +177,8 @@ const RESULT_HEADERS: [&str; 9] = [
     "Method",
     "Weekly cost (€)",
     "of which heat pump (€)",
-    "vs. conventional",
-    "HP saving vs CC (+ = cheaper)",
+    "saving vs. conventional",
+    "HP saving vs. conventional",
     "Comfort violation (K·h)",
     "Starts",
     "T_end (°C)",
@@ -298,22 +291,22 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
     // The first run is deferred by a timer so the status line shows first: wait for its rows.
     let tbody = find(&root, "#results tbody");
     until("the first run's rows", || {
-        tbody.children().length() as usize >= Method::ALL.len()
+        tbody.children().length() as usize >= Method::REFERENCE.len()
     })
     .await;
     let rows = table_rows(&root);
-    assert_eq!(rows.len(), Method::ALL.len());
+    assert_eq!(rows.len(), Method::REFERENCE.len());
     let methods: Vec<String> = children(&tbody)
         .iter()
         .map(|tr| tr.get_attribute("data-method").unwrap_or_default())
         .collect();
-    assert_eq!(methods, Method::ALL.map(|m| m.name().to_string()));
+    assert_eq!(methods, Method::REFERENCE.map(|m| m.name().to_string()));
     assert_eq!(rows, expected_rows(&week_run()));
     assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
     let status = text(&find(&root, "#status"));
     assert!(
         status.starts_with("Simulated ")
-            && status.ends_with(&format!("with {} method(s).", Method::ALL.len())),
+            && status.ends_with(&format!("with {} method(s).", Method::REFERENCE.len())),
         "{status}"
     );
     // The week explorer's link now carries the settings of the run.
@@ -349,6 +342,18 @@ async fn the_results_table_lists_every_method_of_a_run() {
     );
     assert_eq!(table_rows(&root), expected_rows(&run));
     assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
+    // Each method's swatch in its own colour, the colour of its lines in every chart.
+    for tr in children(&find(&root, "#results tbody")) {
+        let method: Method = tr
+            .get_attribute("data-method")
+            .unwrap_or_default()
+            .parse()
+            .expect("a method");
+        assert_eq!(
+            find(&tr, ".swatch").get_attribute("data-color"),
+            Some(css_color(method_color(method)))
+        );
+    }
     assert_eq!(
         table_rows(&root)[0][3],
         "+0.0 %",
@@ -360,11 +365,14 @@ async fn the_results_table_lists_every_method_of_a_run() {
         "conventional is the reference of the heat pump's saving too"
     );
     // The cells carry what the figure's legend says: T_end and the stored-heat change.
-    let psc = find(&root, "#results tbody tr[data-method='psc']");
+    let psc = find(
+        &root,
+        &format!("#results tbody tr[data-method='{}']", Method::Psc),
+    );
     let t = run
         .trajectories
         .iter()
-        .find(|t| t.method == "psc")
+        .find(|t| t.method == Method::Psc)
         .expect("PSC ran");
     assert_eq!(text(&find(&psc, ".t-end")), format!("{:.2}", t.t_end_c));
     assert_eq!(
@@ -665,7 +673,7 @@ async fn a_link_sets_the_end_of_the_week_and_the_run_keeps_it_in_the_url() {
     let optimal = run
         .trajectories
         .iter()
-        .find(|t| t.method == "optimal")
+        .find(|t| t.method == Method::Optimal)
         .expect("optimal control ran");
     assert!(optimal.t_end_c >= run.params.t_start_c - 1e-6, "as started");
 
@@ -786,10 +794,14 @@ async fn the_train_page_takes_the_price_year_and_the_end_of_the_week_from_its_li
     find(&root, "button#apply-run")
         .unchecked_into::<HtmlElement>()
         .click();
-    until("PSC-ML's row", || {
-        try_find(&root, "#results tbody tr[data-method='psc-ml']").is_some()
-    })
-    .await;
+    // The forest makes PSC-RF, in its own colour.
+    let rf = Method::PscMl(ModelKind::Forest);
+    let rf_row = format!("#results tbody tr[data-method='{rf}']");
+    until("PSC-RF's row", || try_find(&root, &rf_row).is_some()).await;
+    assert_eq!(
+        find(&find(&root, &rf_row), ".swatch").get_attribute("data-color"),
+        Some(css_color(method_color(rf)))
+    );
     let applied = Settings {
         cluster: Cluster::C25,
         building: 2,
@@ -824,7 +836,7 @@ async fn the_train_page_takes_the_price_year_and_the_end_of_the_week_from_its_li
 
 #[wasm_bindgen_test]
 async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
-    use psc_core::experiment::{ExperimentMethod, MethodSummary, Summary, WeekRow, preset};
+    use psc_core::experiment::{MethodSummary, Summary, WeekRow, preset};
     let mut config = preset("smoke").expect("the smoke preset");
     config.scenario.price_year = PriceYear::Y2015;
     config.end_of_week = EndOfWeek::Valued;
@@ -864,12 +876,12 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     let summary = Summary {
         name: "smoke".into(),
         methods: vec![
-            method(ExperimentMethod::Conventional, 30.0, Some(0.0), Some(0.0)),
-            method(ExperimentMethod::Psc, 29.0, Some(0.0333), Some(0.1)),
+            method(Method::Conventional, 30.0, Some(0.0), Some(0.0)),
+            method(Method::Psc, 29.0, Some(0.0333), Some(0.1)),
         ],
         table2: vec![
-            cell(ExperimentMethod::Conventional, 30.0, Some(0.0), Some(0.0)),
-            cell(ExperimentMethod::Psc, 29.0, Some(0.0333), Some(0.1)),
+            cell(Method::Conventional, 30.0, Some(0.0), Some(0.0)),
+            cell(Method::Psc, 29.0, Some(0.0333), Some(0.1)),
         ],
         loss_curves: Vec::new(),
         notes: Vec::new(),
@@ -909,15 +921,20 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     headers.extend(method_headers(true).into_iter().map(String::from));
     assert_eq!(header_texts(&root, "#exp-results"), headers);
     for h in [
-        "vs. conventional",
-        "HP saving vs CC (+ = cheaper)",
+        "saving vs. conventional",
+        "HP saving vs. conventional",
+        "saving vs. PSC",
+        "HP saving vs. PSC",
         "Mean T_end (°C)",
         "Mean Δ stored heat (kWh)",
         "Mean end-of-week charge (€)",
     ] {
         assert!(headers.iter().any(|x| x == h), "{h}");
     }
-    let psc = find(&root, "#exp-results tbody tr[data-method='psc']");
+    let psc = find(
+        &root,
+        &format!("#exp-results tbody tr[data-method='{}']", Method::Psc),
+    );
     assert_eq!(text(&find(&psc, ".vs-conventional")), "+3.33 %");
     assert_eq!(text(&find(&psc, ".hp-saving")), "+10.00 %");
     assert_eq!(text(&find(&psc, ".t-end")), "21.50");

@@ -9,12 +9,10 @@
 use psc_app::data::scenarios_for;
 use psc_app::experiments_page::finish;
 use psc_app::protocol::{Request, Response, TrainJob, handle};
-use psc_core::Cluster;
-use psc_core::experiment::{
-    Experiment, ExperimentConfig, ExperimentMethod, Task, TaskOutput, preset,
-};
+use psc_core::experiment::{Experiment, ExperimentConfig, Task, TaskOutput, preset};
 use psc_core::learning::{ForestConfig, ModelConfig, Regressor, TrainedModel};
 use psc_core::scenario::ScenarioConfig;
+use psc_core::{Cluster, Method, ModelKind};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 fn job() -> TrainJob {
@@ -82,12 +80,8 @@ fn an_experiment_runs_task_by_task_with_progress_in_order() {
     // The smoke preset on one building: the reference methods and one learned method.
     let mut config = preset("smoke").unwrap();
     config.evaluation_buildings = vec![1];
-    config.methods = vec![
-        ExperimentMethod::Optimal,
-        ExperimentMethod::Conventional,
-        ExperimentMethod::Psc,
-        ExperimentMethod::PscRf,
-    ];
+    let rf = Method::PscMl(ModelKind::Forest);
+    config.methods = vec![Method::Optimal, Method::Conventional, Method::Psc, rf];
     config.training_weeks = 2;
     // The page's split: the core's tasks of the experiment, one request each.
     let set = scenarios_for(&config.scenario).unwrap();
@@ -139,10 +133,10 @@ fn an_experiment_runs_task_by_task_with_progress_in_order() {
     // Merged as the page merges them (in any arrival order).
     outputs.reverse();
     let (summary, records) = finish(&config, outputs).unwrap();
-    let mut methods: Vec<ExperimentMethod> = records.iter().map(|r| r.method).collect();
-    methods.sort_by_key(|m| m.name());
+    let mut methods: Vec<Method> = records.iter().map(|r| r.method).collect();
+    methods.sort();
     let mut wanted = config.methods.clone();
-    wanted.sort_by_key(|m| m.name());
+    wanted.sort();
     assert_eq!(
         methods, wanted,
         "one record per method on the one building and week"
@@ -152,10 +146,7 @@ fn an_experiment_runs_task_by_task_with_progress_in_order() {
             .iter()
             .all(|r| r.building == 1 && r.week == 2 && r.cost_eur.is_finite() && r.cost_eur > 0.0)
     );
-    let rf = records
-        .iter()
-        .find(|r| r.method == ExperimentMethod::PscRf)
-        .unwrap();
+    let rf = records.iter().find(|r| r.method == rf).unwrap();
     assert_eq!(rf.training_rows, Some(2 * 336), "two training weeks");
     assert!(!summary.methods.is_empty());
 }

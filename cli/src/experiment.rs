@@ -5,7 +5,9 @@ use crate::pool::{Slice, run_tasks};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use psc_core::EndOfWeek;
-use psc_core::experiment::{Experiment, ExperimentConfig, PRESETS, TaskOutput, preset_or_error};
+use psc_core::experiment::{
+    Experiment, ExperimentConfig, PRESETS, TaskOutput, WeekSource, preset_or_error,
+};
 use psc_core::scenario::{PriceYear, ScenarioSet};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -91,13 +93,17 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
     let Some(out) = args.out.clone() else {
         bail!("--out DIR is required");
     };
+    let slice = args.shard.unwrap_or(Slice::ALL);
+    if slice == Slice::ALL {
+        let scenarios = ScenarioSet::new(&config.scenario).context("building the scenario data")?;
+        return run_config(&config, &scenarios, &out, args.threads, args.quiet);
+    }
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let started = Instant::now();
     let scenarios = ScenarioSet::new(&config.scenario).context("building the scenario data")?;
     let threads = args.threads.map_or_else(default_threads, usize::from);
-    let slice = args.shard.unwrap_or(Slice::ALL);
     let outputs = run_tasks(&config, &scenarios, threads, slice, args.quiet)?;
-    if slice != Slice::ALL {
+    {
         let shard = Shard {
             config: config.clone(),
             shard: format!("{}/{}", slice.index + 1, slice.count),
@@ -112,9 +118,48 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
             started.elapsed().as_secs_f64(),
             out.join(SHARD_FILE).display()
         );
-        return Ok(());
     }
-    write_results(&config, &scenarios, outputs, &out, started)
+    Ok(())
+}
+
+/// Runs a whole experiment on `threads` threads and writes its outputs into `out`.
+pub fn run_config(
+    config: &ExperimentConfig,
+    source: &(impl WeekSource + Clone + Send + Sync),
+    out: &std::path::Path,
+    threads: Option<u16>,
+    quiet: bool,
+) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let started = Instant::now();
+    let threads = threads.map_or_else(default_threads, usize::from);
+    let outputs = run_tasks(config, source, threads, Slice::ALL, quiet)?;
+    write_results(config, source, outputs, out, started)
+}
+
+/// The scenario weeks with building parameters per cluster from the command line (`--params`).
+#[derive(Clone)]
+pub struct WithParams {
+    pub set: ScenarioSet,
+    pub params: BTreeMap<psc_core::Cluster, psc_core::BuildingParams>,
+}
+
+impl WeekSource for WithParams {
+    fn week(
+        &self,
+        cluster: psc_core::Cluster,
+        building: usize,
+        week: u32,
+    ) -> std::result::Result<psc_core::Week, psc_core::scenario::ScenarioError> {
+        WeekSource::week(&self.set, cluster, building, week)
+    }
+
+    fn params(&self, cluster: psc_core::Cluster, building: usize) -> psc_core::BuildingParams {
+        self.params
+            .get(&cluster)
+            .cloned()
+            .unwrap_or_else(|| self.set.params(cluster, building))
+    }
 }
 
 /// `psclab merge`: joins the shards of one experiment into the outputs an unsharded run writes.
@@ -193,7 +238,7 @@ fn default_threads() -> usize {
 /// Absorbs the task outputs in task order and writes the files and the summary table.
 fn write_results(
     config: &ExperimentConfig,
-    scenarios: &ScenarioSet,
+    scenarios: &dyn WeekSource,
     outputs: BTreeMap<usize, TaskOutput>,
     out: &std::path::Path,
     started: Instant,
@@ -271,15 +316,10 @@ fn write_results(
     Ok(())
 }
 
-/// One row per item, with a header from the field names.
+/// One row per item, with a header from the field names (the core's CSV, as the app downloads it).
 fn write_csv<T: serde::Serialize>(path: &std::path::Path, rows: &[T]) -> Result<()> {
-    let mut writer =
-        csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
-    for row in rows {
-        writer.serialize(row)?;
-    }
-    writer.flush()?;
-    Ok(())
+    let text = psc_core::experiment::to_csv(rows)?;
+    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
 }
 
 fn write_json(path: &std::path::Path, value: &impl serde::Serialize) -> Result<()> {

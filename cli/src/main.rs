@@ -8,10 +8,9 @@ mod train;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
-use psc_core::controller::Method;
-use psc_core::scenario::{
-    EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear, ScenarioConfig, ScenarioSet,
-};
+use psc_core::Method;
+use psc_core::controller::{PscMl, reference_controller};
+use psc_core::scenario::{PriceYear, ScenarioConfig, ScenarioSet};
 use psc_core::simulation::SimError;
 use psc_core::{BuildingParams, Cluster, EndOfWeek, Week, simulate};
 use std::path::PathBuf;
@@ -44,7 +43,12 @@ enum Command {
     /// Run controllers on one week and print the results.
     Run {
         /// Comma-separated methods: conventional, psc, ….
-        #[arg(long = "method", alias = "methods", default_value = "conventional,psc", value_delimiter = ',', value_parser = parse_method)]
+        #[arg(
+            long = "method",
+            alias = "methods",
+            default_value = "conventional,psc",
+            value_delimiter = ','
+        )]
         methods: Vec<Method>,
         #[command(flatten)]
         source: WeekSource,
@@ -58,16 +62,24 @@ enum Command {
         #[command(flatten)]
         data: DataArgs,
     },
-    /// Every evaluation building × heating week of a cluster: one CSV row per (building, week, method).
+    /// Every evaluation building × heating week of some clusters: the `sweep` experiment preset with
+    /// these clusters and methods, written like `psclab experiment` (records.csv, table2.csv, …).
     Sweep {
         /// Cluster(s): 25, 50, 80, comma-separated.
         #[arg(long, value_delimiter = ',', default_value = "50")]
-        cluster: Vec<u32>,
-        #[arg(long, default_value = "conventional,psc", value_delimiter = ',', value_parser = parse_method)]
+        cluster: Vec<Cluster>,
+        /// Methods, comma-separated; PSC-ML methods are trained as in `psclab experiment`.
+        #[arg(long, default_value = "conventional,psc", value_delimiter = ',')]
         methods: Vec<Method>,
-        /// CSV output file (default: standard output; the summary then goes to standard error).
+        /// Output directory for records.csv, table2.csv, summary.json, loss_curves.json, config.json.
         #[arg(long)]
-        out: Option<PathBuf>,
+        out: PathBuf,
+        /// Threads (default: all cores).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
+        /// No progress lines on standard error.
+        #[arg(long, short)]
+        quiet: bool,
         #[command(flatten)]
         data: DataArgs,
     },
@@ -86,7 +98,7 @@ enum Command {
 struct WeekPick {
     /// Cluster by specific demand: 25, 50 or 80 kWh/(m²·a).
     #[arg(long)]
-    cluster: u32,
+    cluster: Cluster,
     /// 0 = training building, 1–20 = evaluation buildings.
     #[arg(long, default_value_t = 0)]
     building: usize,
@@ -100,7 +112,7 @@ struct WeekSource {
     /// Cluster 25, 50 or 80: with --building and --week picks a scenario week; with --csv it picks the
     /// cluster's building and heat-pump defaults (50 otherwise).
     #[arg(long)]
-    cluster: Option<u32>,
+    cluster: Option<Cluster>,
     #[arg(long, default_value_t = 0)]
     building: usize,
     #[arg(long)]
@@ -135,17 +147,6 @@ struct DataArgs {
     end_of_week: Option<EndOfWeek>,
 }
 
-fn parse_method(name: &str) -> Result<Method, String> {
-    Method::parse(name).ok_or_else(|| {
-        let known: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
-        format!(
-            "unknown method `{}`; known: {}",
-            name.trim(),
-            known.join(", ")
-        )
-    })
-}
-
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
@@ -160,7 +161,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Scenario { pick, out, data } => {
             let set = scenarios(&data)?;
-            let cluster = Cluster::from_kwh_per_m2a(pick.cluster)?;
+            let cluster = pick.cluster;
             let week = set.week(cluster, pick.building, pick.week)?;
             let start = week_start_iso(set.config().price_year.year(), pick.week);
             output::write_text(
@@ -183,11 +184,28 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
             let mut results = Vec::new();
-            for method in methods {
-                results.push(run_method(method, &week, &params)?);
+            for method in methods.iter().filter(|m| !m.is_learned()) {
+                results.push(run_method(*method, &week, &params)?);
             }
             if let Some(path) = &model {
-                results.push(run_model(path, &week, &params)?);
+                let run = run_model(path, &week, &params)?;
+                let wanted: Vec<_> = methods.iter().filter(|m| m.is_learned()).collect();
+                if !wanted.is_empty() && !wanted.contains(&&run.trajectory.method) {
+                    bail!(
+                        "{} holds a {} model, which runs as {}, not {}",
+                        path.display(),
+                        run.trajectory.method.model_kind().map_or("", |k| k.label()),
+                        run.trajectory.method,
+                        wanted
+                            .iter()
+                            .map(|m| m.name())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    );
+                }
+                results.push(run);
+            } else if let Some(m) = methods.iter().find(|m| m.is_learned()) {
+                bail!("{m} needs a trained model: give it with --model FILE (see `psclab train`)");
             }
             if json {
                 println!("{}", output::run_json(&results)?);
@@ -201,8 +219,10 @@ fn run(cli: Cli) -> Result<()> {
             cluster,
             methods,
             out,
+            threads,
+            quiet,
             data,
-        } => sweep(&cluster, &methods, out, &data),
+        } => sweep(cluster, methods, &out, threads, quiet, &data),
         Command::Milp(cmd) => milp::run(cmd),
         Command::Experiment(args) => experiment::run(args),
         Command::Merge(args) => experiment::merge(args),
@@ -217,12 +237,14 @@ pub struct MethodRun {
 }
 
 fn run_method(method: Method, week: &Week, params: &BuildingParams) -> Result<MethodRun> {
-    let mut controller = method.controller();
+    let Some(mut controller) = reference_controller(method) else {
+        bail!("{method} needs a trained model: give it with --model FILE (see `psclab train`)");
+    };
     let started = Instant::now();
     let trajectory = simulate(week, params, controller.as_mut()).map_err(|e| match e {
         // Names the method itself (`optimal: the week cannot be controlled: …`).
         SimError::Control { .. } => anyhow::Error::new(e),
-        other => anyhow::Error::new(other).context(format!("method {}", method.name())),
+        other => anyhow::Error::new(other).context(format!("method {method}")),
     })?;
     Ok(MethodRun {
         trajectory,
@@ -236,8 +258,7 @@ fn run_model(path: &std::path::Path, week: &Week, params: &BuildingParams) -> Re
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let model = psc_core::learning::TrainedModel::from_json(&text)
         .with_context(|| format!("{}: not a model file", path.display()))?;
-    let method = psc_core::experiment::ExperimentMethod::of_model(&model);
-    let mut controller = psc_core::controller::psc_ml::PscMl::new(method.name(), &model);
+    let mut controller = PscMl::new(&model);
     let started = Instant::now();
     let trajectory = simulate(week, params, &mut controller)?;
     Ok(MethodRun {
@@ -297,16 +318,14 @@ fn load_week(source: &WeekSource, data: &DataArgs) -> Result<(Week, Option<Clust
         let name = path.display().to_string();
         let text = psc_core::import::decode_text(&bytes, &name)?;
         let imported = psc_core::import::parse_week_csv(text, &name, &Default::default())?;
-        let cluster = source.cluster.map(Cluster::from_kwh_per_m2a).transpose()?;
-        return Ok((imported.week, cluster, format!("week from {name}")));
+        return Ok((imported.week, source.cluster, format!("week from {name}")));
     }
-    let (Some(c), Some(w)) = (source.cluster, source.week) else {
+    let (Some(cluster), Some(w)) = (source.cluster, source.week) else {
         bail!("give --cluster, --building and --week, or --csv FILE");
     };
-    let cluster = Cluster::from_kwh_per_m2a(c)?;
     let week = scenarios(data)?.week(cluster, source.building, w)?;
     let label = format!(
-        "cluster {c} kWh/(m²·a), building {}, week {w}",
+        "cluster {cluster} kWh/(m²·a), building {}, week {w}",
         source.building
     );
     Ok((week, Some(cluster), label))
@@ -318,40 +337,32 @@ fn week_start_iso(year: i32, week: u32) -> String {
     format!("{year}-{month:02}-{day:02}T00:00")
 }
 
+/// The `sweep` preset with the clusters, methods, scenario and parameters of the command line. With
+/// --params the clusters' building parameters come from the file (as in `run`).
 fn sweep(
-    clusters: &[u32],
-    methods: &[Method],
-    out: Option<PathBuf>,
+    clusters: Vec<Cluster>,
+    methods: Vec<Method>,
+    out: &std::path::Path,
+    threads: Option<u16>,
+    quiet: bool,
     data: &DataArgs,
 ) -> Result<()> {
+    let mut config = psc_core::experiment::preset_or_error("sweep")?;
+    config.clusters = clusters;
+    config.methods = methods;
     let set = scenarios(data)?;
-    let mut rows = output::SweepRows::default();
-    for &c in clusters {
-        let cluster = Cluster::from_kwh_per_m2a(c)?;
-        let params = building_params(data, Some(cluster))?;
-        for building in 1..=EVALUATION_BUILDINGS {
-            for &week_number in &HEATING_WEEKS {
-                let week = set.week(cluster, building, week_number)?;
-                for &method in methods {
-                    let run = run_method(method, &week, &params)?;
-                    rows.push(cluster, building, week_number, method, &run);
-                }
-            }
-        }
+    config.scenario = set.config().clone();
+    let params = config
+        .clusters
+        .iter()
+        .map(|&c| Ok((c, building_params(data, Some(c))?)))
+        .collect::<Result<std::collections::BTreeMap<_, _>>>()?;
+    if let Some(p) = params.values().next() {
+        config.end_of_week = p.end_of_week;
     }
-    let csv = rows.to_csv()?;
-    let summary = rows.summary_table();
-    match out {
-        Some(path) => {
-            output::write_text(Some(&path), &csv)?;
-            print!("{summary}");
-        }
-        None => {
-            print!("{csv}");
-            eprint!("{summary}");
-        }
-    }
-    Ok(())
+    config.validate()?;
+    let source = experiment::WithParams { set, params };
+    experiment::run_config(&config, &source, out, threads, quiet)
 }
 
 #[cfg(test)]
@@ -397,11 +408,14 @@ mod tests {
 
     #[test]
     fn methods_parse_with_a_helpful_error() {
-        assert_eq!(parse_method(" psc").unwrap(), Method::Psc);
+        let Err(err) = Cli::try_parse_from(["psclab", "run", "--method", "cc", "--week", "2"])
+        else {
+            panic!("cc is not a method");
+        };
+        let err = err.to_string();
         assert!(
-            parse_method("cc")
-                .unwrap_err()
-                .contains("known: conventional")
+            err.contains("expected one of optimal, conventional"),
+            "{err}"
         );
         let args = [
             "psclab",
@@ -423,7 +437,7 @@ mod tests {
     fn an_infeasible_week_is_said_once() {
         use psc_core::controller::ControlError;
         let err = anyhow::Error::new(SimError::Control {
-            method: "optimal".into(),
+            method: Method::Optimal,
             error: ControlError::Infeasible("the heating demand exceeds the heat pump".into()),
         });
         assert_eq!(

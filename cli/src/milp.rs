@@ -4,19 +4,20 @@
 use anyhow::{Context, Result, bail};
 use clap::Subcommand;
 use psc_core::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
-use psc_core::milp::{self, Control, Settings, mps, week_dp};
+use psc_core::milp::{self, Settings, mps, week_dp};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
 use psc_core::{BuildingParams, Cluster, EndOfWeek, Week};
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 #[derive(Subcommand, Debug, Clone)]
 pub enum MilpCommand {
-    /// Write one week's MILP (method.md §4) as free MPS.
+    /// Write one week's MILP (docs/model.md §9.1) as free MPS.
     Export {
         /// Cluster by specific demand: 25, 50 or 80 kWh/(m²·a) (sets the heat pump size).
         #[arg(long)]
-        cluster: u32,
+        cluster: Cluster,
         /// 0 = training building, 1–20 = evaluation buildings.
         #[arg(long, default_value_t = 0)]
         building: usize,
@@ -74,7 +75,6 @@ pub fn run(cmd: MilpCommand) -> Result<()> {
             max_starts,
             solve,
         } => {
-            let cluster = Cluster::from_kwh_per_m2a(cluster)?;
             let mut params = BuildingParams::for_cluster(cluster);
             params.end_of_week = end_of_week;
             if let Some(k) = max_starts {
@@ -137,8 +137,8 @@ pub fn run(cmd: MilpCommand) -> Result<()> {
             let started = Instant::now();
             let limit = time_limit.map(Duration::from_secs_f64);
             let res = milp::solve_with(&model, &settings, None, &mut |_| match limit {
-                Some(l) if started.elapsed() >= l => Control::Stop,
-                _ => Control::Continue,
+                Some(l) if started.elapsed() >= l => ControlFlow::Break(()),
+                _ => ControlFlow::Continue(()),
             })?;
             let seconds = started.elapsed().as_secs_f64();
             if json {

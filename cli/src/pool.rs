@@ -4,10 +4,10 @@
 //! so the records are the same, byte for byte but for the wall-clock column, for any thread count.
 
 use anyhow::{Result, anyhow};
-use psc_core::experiment::{Experiment, ExperimentConfig, Flow, TaskOutput};
-use psc_core::scenario::ScenarioSet;
+use psc_core::experiment::{Experiment, ExperimentConfig, TaskOutput, WeekSource};
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -53,7 +53,7 @@ impl std::str::FromStr for Slice {
 /// `quiet` silences the progress line on standard error.
 pub fn run_tasks(
     config: &ExperimentConfig,
-    scenarios: &ScenarioSet,
+    scenarios: &(impl WeekSource + Clone + Send + Sync),
     threads: usize,
     slice: Slice,
     quiet: bool,
@@ -86,9 +86,9 @@ pub fn run_tasks(
                 };
                 let mut cancel = |_: &psc_core::experiment::Progress| {
                     if stop.load(Ordering::Relaxed) {
-                        Flow::Cancel
+                        ControlFlow::Break(())
                     } else {
-                        Flow::Continue
+                        ControlFlow::Continue(())
                     }
                 };
                 loop {

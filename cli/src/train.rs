@@ -3,39 +3,28 @@
 //! downloads (`psc_core::learning::TrainedModel`), which `psclab run --model` and the app both load.
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use psc_core::controller::OptimalControl;
-use psc_core::learning::{
-    BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, TrainControl, expert_dataset,
-    train,
-};
-use psc_core::{BuildingParams, Cluster, Week};
+use psc_core::imitation::expert_week;
+use psc_core::learning::{BoostingConfig, Dataset, ForestConfig, ModelConfig, train};
+use psc_core::{BuildingParams, Cluster, ModelKind, Week};
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::time::Instant;
-
-/// The model kinds, as the app names them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ModelKind {
-    /// A multi-layer perceptron (PSC-ANN; the paper's best setting by default).
-    Mlp,
-    /// A random forest (PSC-RF).
-    Forest,
-    /// Gradient-boosted trees (PSC-GBDT).
-    Boosting,
-}
 
 #[derive(Args, Debug, Clone)]
 pub struct TrainArgs {
     /// Cluster 25, 50 or 80.
     #[arg(long)]
-    pub cluster: u32,
+    pub cluster: Cluster,
     /// Training weeks (heating weeks 1–12, 39–52), comma-separated.
     #[arg(long, value_delimiter = ',', required = true)]
     pub weeks: Vec<u32>,
     /// The building whose optimal schedules are imitated (0 = the training building).
     #[arg(long, default_value_t = 0)]
     pub building: usize,
-    #[arg(long, value_enum, default_value_t = ModelKind::Mlp)]
+    /// mlp (PSC-ANN; the paper's best setting by default), forest (PSC-RF) or boosting (PSC-GBDT).
+    #[arg(long, default_value = "mlp")]
     pub model: ModelKind,
     /// The model's hyperparameters as JSON (`{"kind": "mlp", "epochs": 10, …}`, the form of
     /// experiment configs); the flags below override single values.
@@ -73,11 +62,7 @@ pub struct TrainArgs {
 fn model_config(args: &TrainArgs) -> Result<ModelConfig> {
     let mut config = match &args.model_config {
         Some(path) => crate::read_json(path)?,
-        None => match args.model {
-            ModelKind::Mlp => ModelConfig::Mlp(MlpConfig::default()),
-            ModelKind::Forest => ModelConfig::Forest(ForestConfig::default()),
-            ModelKind::Boosting => ModelConfig::Boosting(BoostingConfig::default()),
-        },
+        None => ModelConfig::default_for(args.model),
     };
     let mlp_flags = [
         args.epochs,
@@ -115,7 +100,7 @@ fn model_config(args: &TrainArgs) -> Result<ModelConfig> {
 pub fn run(args: TrainArgs) -> Result<()> {
     let started = Instant::now();
     let config = model_config(&args)?;
-    let cluster = Cluster::from_kwh_per_m2a(args.cluster)?;
+    let cluster = args.cluster;
     let set = crate::scenarios(&args.data)?;
     let params: BuildingParams = crate::building_params(&args.data, Some(cluster))?;
     let weeks: Vec<Week> = args
@@ -131,15 +116,17 @@ pub fn run(args: TrainArgs) -> Result<()> {
         weeks.len(),
         args.building
     );
-    let (x, y) = expert_dataset(&weeks, &params, &mut OptimalControl::default())?;
-    let data = Dataset::new(x, y)?;
+    let mut data = Dataset::default();
+    for week in &weeks {
+        data.extend(expert_week(week, &params, &mut OptimalControl::default())?.0);
+    }
     eprintln!("training on {} rows", data.len());
     let outcome = train(&config, &data, args.seed, &mut |e| {
         eprintln!(
             "epoch {}: training loss {:.4}, validation loss {:.4}",
             e.epoch, e.train_loss, e.validation_loss
         );
-        TrainControl::Continue
+        ControlFlow::Continue(())
     })?;
     std::fs::write(&args.out, outcome.model.to_json()?)
         .with_context(|| format!("writing {}", args.out.display()))?;

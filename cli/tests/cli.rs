@@ -38,7 +38,12 @@ fn run_json_is_keyed_by_method_with_the_trajectory() {
     }
     let cost = |m: &str| json[m]["cost_eur"].as_f64().unwrap();
     assert!(cost("optimal") <= cost("psc") && cost("optimal") <= cost("conventional"));
-    assert!(json["optimal"]["diagnostics"]["gap"].as_f64().unwrap() < 1e-6);
+    assert!(
+        json["optimal"]["diagnostics"]["solver"]["gap"]
+            .as_f64()
+            .unwrap()
+            < 1e-6
+    );
 }
 
 #[test]
@@ -107,24 +112,35 @@ fn bad_input_exits_non_zero_with_a_message() {
 }
 
 #[test]
-fn sweep_writes_one_row_per_building_week_and_method() {
-    let out = psclab(&["sweep", "--cluster", "80", "--methods", "conventional,psc"]);
+fn sweep_writes_one_record_per_building_week_and_method() {
+    let dir = std::env::temp_dir().join(format!("psclab-sweep-{}", std::process::id()));
+    let out = psclab(&[
+        "sweep",
+        "--cluster",
+        "80",
+        "--methods",
+        "conventional,psc",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let csv = String::from_utf8(out.stdout).unwrap();
-    let mut lines = csv.lines();
+    let records = std::fs::read_to_string(dir.join("records.csv")).unwrap();
+    let mut lines = records.lines();
     assert!(
         lines
             .next()
             .unwrap()
-            .starts_with("cluster,building,week,method,cost_eur")
+            .starts_with("cluster,building,week,run,method,variant,cost_eur")
     );
     assert_eq!(lines.count(), 20 * 26 * 2);
-    let summary = String::from_utf8(out.stderr).unwrap();
-    assert!(summary.contains("mean cost"));
+    let summary = String::from_utf8(out.stdout).unwrap();
+    assert!(summary.contains("vs CC"), "{summary}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// A tiny experiment from a config file: every output file, one record per (building, week, method),

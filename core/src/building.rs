@@ -1,5 +1,5 @@
 //! The building's thermal storage and the heat pump: the one place where the temperature update, the
-//! COP, the modulation rule, start counting and the cost are defined (method.md §1–3).
+//! COP, the modulation rule, start counting and the cost are defined (docs/model.md §2–5).
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -19,6 +19,8 @@ pub enum Cluster {
 pub enum ParamError {
     #[error("unknown cluster {0}: expected 25, 50 or 80 (kWh/(m²·a))")]
     UnknownCluster(u32),
+    #[error("unknown cluster `{0}`: expected 25, 50 or 80 (kWh/(m²·a))")]
+    UnknownClusterName(String),
     #[error("unknown end of week `{0}`: expected free, valued or as-started")]
     UnknownEndOfWeek(String),
     #[error("parameter `{name}` = {value} is out of range: {expected}")]
@@ -63,6 +65,19 @@ impl Cluster {
 impl std::fmt::Display for Cluster {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}", self.kwh_per_m2a())
+    }
+}
+
+/// Clusters are written by their demand, `25`, `50` or `80`, everywhere (CLI, URLs, configs).
+impl std::str::FromStr for Cluster {
+    type Err = ParamError;
+
+    fn from_str(text: &str) -> Result<Self, ParamError> {
+        let text = text.trim();
+        text.parse::<u32>()
+            .ok()
+            .and_then(|v| Cluster::from_kwh_per_m2a(v).ok())
+            .ok_or_else(|| ParamError::UnknownClusterName(text.chars().take(20).collect()))
     }
 }
 
@@ -262,7 +277,7 @@ impl BuildingParams {
         x * self.p_hp_max_w * self.cop(t_out_c)
     }
 
-    /// The temperature update of method.md §1, explicit in the slot:
+    /// The temperature update of docs/model.md §2, explicit in the slot:
     /// `T_t = T_{t-1} + (x·P_max·COP − Q − L)·Δt / C`.
     pub fn next_temperature(&self, t_prev_c: f64, x: f64, t_out_c: f64, q_heat_w: f64) -> f64 {
         t_prev_c

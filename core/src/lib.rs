@@ -9,8 +9,10 @@
 pub mod building;
 pub mod controller;
 pub mod experiment;
+pub mod imitation;
 pub mod import;
 pub mod learning;
+pub mod method;
 pub mod milp;
 pub mod scenario;
 pub mod simulation;
@@ -18,5 +20,6 @@ pub mod week;
 
 pub use building::{BuildingParams, Cluster, EndOfWeek};
 pub use controller::Controller;
+pub use method::{Method, ModelKind};
 pub use simulation::{Trajectory, simulate};
 pub use week::Week;

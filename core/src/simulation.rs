@@ -1,10 +1,10 @@
 //! The one closed loop every controller runs in.
 
 use crate::building::{BuildingParams, ParamError, is_start};
-use crate::controller::{ControlError, Controller, Observation};
+use crate::controller::{ControlError, Controller, Diagnostics, Observation};
+use crate::method::Method;
 use crate::week::{Week, WeekError};
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use thiserror::Error;
 
 #[derive(Debug, Error, PartialEq)]
@@ -16,13 +16,13 @@ pub enum SimError {
     /// The message already says the controller's error, so it is not also a `source` (error
     /// chains would print it twice).
     #[error("{method}: {error}")]
-    Control { method: String, error: ControlError },
+    Control { method: Method, error: ControlError },
 }
 
 /// Everything that happened in one simulated week, per slot and in total.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Trajectory {
-    pub method: String,
+    pub method: Method,
     /// Admissible modulation per slot (0 or in [min_modulation, 1]).
     pub modulation: Vec<f64>,
     /// Storage temperature at the end of each slot, °C.
@@ -49,7 +49,7 @@ pub struct Trajectory {
     /// Degree-hours outside the comfort band.
     pub comfort_kh: f64,
     /// What the controller reported about the week (see [`Controller::diagnostics`]).
-    pub diagnostics: BTreeMap<String, f64>,
+    pub diagnostics: Diagnostics,
 }
 
 impl Trajectory {
@@ -67,13 +67,10 @@ pub fn simulate(
 ) -> Result<Trajectory, SimError> {
     week.validate()?;
     params.validate()?;
-    let method = controller.name().to_string();
+    let method = controller.method();
     controller
         .begin_week(week, params)
-        .map_err(|error| SimError::Control {
-            method: method.clone(),
-            error,
-        })?;
+        .map_err(|error| SimError::Control { method, error })?;
     let n = week.slots();
     let mut traj = Trajectory {
         method,
@@ -89,7 +86,7 @@ pub fn simulate(
         end_of_week_eur: 0.0,
         starts: 0,
         comfort_kh: 0.0,
-        diagnostics: BTreeMap::new(),
+        diagnostics: Diagnostics::default(),
     };
     let mut t_prev = params.t_start_c;
     let mut running_prev = false;
@@ -147,7 +144,14 @@ mod tests {
         let price: Vec<f64> = (0..n + 47)
             .map(|t| 30.0 + 8.0 * (t as f64 * std::f64::consts::TAU / 48.0 + 1.0).cos())
             .collect();
-        Week::new(price, t_out, q, vec![2_000.0; n]).unwrap()
+        Week {
+            price_ct_kwh: price,
+            t_out_c: t_out,
+            q_heat_w: q,
+            p_el_w: vec![2_000.0; n],
+        }
+        .checked()
+        .unwrap()
     }
 
     #[test]
@@ -183,7 +187,7 @@ mod tests {
         pattern[1] = 0.5;
         pattern[5] = 0.3; // start 2
         pattern[7] = 1.0; // start 3
-        let traj = simulate(&week, &p, &mut Schedule::new("pattern", pattern)).unwrap();
+        let traj = simulate(&week, &p, &mut Schedule::new(Method::Psc, pattern)).unwrap();
         assert_eq!(traj.starts, 3);
     }
 
@@ -191,7 +195,7 @@ mod tests {
     fn cost_and_comfort_are_summed_per_slot() {
         let week = synthetic_week();
         let p = BuildingParams::default();
-        let traj = simulate(&week, &p, &mut Schedule::new("off", vec![])).unwrap();
+        let traj = simulate(&week, &p, &mut Schedule::new(Method::Psc, vec![])).unwrap();
         // Off all week: the storage cools below the band, the cost is the household's alone.
         let household: f64 = (0..week.slots())
             .map(|t| p.slot_cost_eur(0.0, week.p_el_w[t], week.price_ct_kwh[t]))
@@ -249,7 +253,16 @@ mod tests {
                 proptest::collection::vec(0.0f64..60_000.0, n),
                 proptest::collection::vec(0.0f64..5_000.0, n),
             )
-                .prop_map(|(price, t, q, e)| Week::new(price, t, q, e).unwrap())
+                .prop_map(|(price, t, q, e)| {
+                    Week {
+                        price_ct_kwh: price,
+                        t_out_c: t,
+                        q_heat_w: q,
+                        p_el_w: e,
+                    }
+                    .checked()
+                    .unwrap()
+                })
         })
     }
 

@@ -7,6 +7,8 @@ use thiserror::Error;
 pub const SLOTS_PER_WEEK: usize = 336;
 /// Slots in the 24-h price window of PSC.
 pub const SLOTS_PER_DAY: usize = 48;
+/// Look-ahead prices after a week (PSC's 24-h window reads at most 47 past the last slot).
+pub const LOOK_AHEAD_SLOTS: usize = SLOTS_PER_DAY - 1;
 
 /// The exogenous series of one simulated period (normally a week of 336 slots).
 ///
@@ -41,21 +43,11 @@ pub enum WeekError {
 }
 
 impl Week {
-    /// Builds a week and checks that the series fit together and hold finite numbers.
-    pub fn new(
-        price_ct_kwh: Vec<f64>,
-        t_out_c: Vec<f64>,
-        q_heat_w: Vec<f64>,
-        p_el_w: Vec<f64>,
-    ) -> Result<Self, WeekError> {
-        let week = Self {
-            price_ct_kwh,
-            t_out_c,
-            q_heat_w,
-            p_el_w,
-        };
-        week.validate()?;
-        Ok(week)
+    /// The week if its series fit together and hold finite numbers. Built from named fields
+    /// (`Week { price_ct_kwh, t_out_c, q_heat_w, p_el_w }.checked()`), so no two series can be swapped.
+    pub fn checked(self) -> Result<Self, WeekError> {
+        self.validate()?;
+        Ok(self)
     }
 
     pub fn validate(&self) -> Result<(), WeekError> {

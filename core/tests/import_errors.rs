@@ -708,8 +708,8 @@ fn binary_files_give_short_printable_messages() {
 
 fn sample_week() -> Week {
     let n = 5;
-    Week::new(
-        vec![
+    Week {
+        price_ct_kwh: vec![
             0.1 + 0.2,
             1e-300,
             -0.0,
@@ -718,10 +718,11 @@ fn sample_week() -> Week {
             40.25,
             41.5,
         ],
-        (0..n).map(|i| -3.3 + i as f64 / 3.0).collect(),
-        (0..n).map(|i| 1000.0 / (i + 1) as f64).collect(),
-        (0..n).map(|i| 2500.0 + (i as f64).sqrt()).collect(),
-    )
+        t_out_c: (0..n).map(|i| -3.3 + i as f64 / 3.0).collect(),
+        q_heat_w: (0..n).map(|i| 1000.0 / (i + 1) as f64).collect(),
+        p_el_w: (0..n).map(|i| 2500.0 + (i as f64).sqrt()).collect(),
+    }
+    .checked()
     .unwrap()
 }
 
@@ -1227,12 +1228,7 @@ proptest! {
     ) {
         let mut price: Vec<f64> = rows.iter().map(|r| r.0).collect();
         price.extend(&extra);
-        let w = Week::new(
-            price,
-            rows.iter().map(|r| r.1).collect(),
-            rows.iter().map(|r| r.2).collect(),
-            rows.iter().map(|r| r.3).collect(),
-        ).unwrap();
+        let w = Week { price_ct_kwh: price, t_out_c: rows.iter().map(|r| r.1).collect(), q_heat_w: rows.iter().map(|r| r.2).collect(), p_el_w: rows.iter().map(|r| r.3).collect() }.checked().unwrap();
         let back = week(&week_to_csv(&w, Some("2018-01-08T00:00+01:00"))).unwrap();
         prop_assert_eq!(back.week, w);
     }

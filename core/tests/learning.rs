@@ -5,22 +5,28 @@ use psc_core::building::{BuildingParams, Cluster};
 use psc_core::controller::psc_ml::PscMl;
 use psc_core::controller::{Psc, Schedule};
 use psc_core::experiment::{
-    Experiment, ExperimentConfig, ExperimentError, ExperimentMethod, Flow, WeekSource, preset,
-    preset_names, preset_or_error,
+    Experiment, ExperimentConfig, ExperimentError, WeekSource, preset, preset_names,
+    preset_or_error,
 };
-use psc_core::learning::features::FeatureRecorder;
+use psc_core::imitation::{FeatureRecorder, features_along};
 use psc_core::learning::{
-    BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainControl,
-    TrainedModel, features_along, train,
+    BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainedModel, train,
 };
 use psc_core::simulation::simulate;
 use psc_core::week::{SLOTS_PER_WEEK, Week};
+use psc_core::{Method, ModelKind};
+use std::ops::ControlFlow;
 
 /// Synthetic weeks: a daily price cycle, a cold spell that depends on the week, and a building factor.
 struct Synthetic;
 
 impl WeekSource for Synthetic {
-    fn week(&self, _cluster: Cluster, building: usize, week: u32) -> Result<Week, String> {
+    fn week(
+        &self,
+        _cluster: Cluster,
+        building: usize,
+        week: u32,
+    ) -> Result<Week, psc_core::scenario::ScenarioError> {
         let n = SLOTS_PER_WEEK;
         let phase = f64::from(week) * 0.7 + building as f64 * 0.3;
         let t_out: Vec<f64> = (0..n)
@@ -31,7 +37,13 @@ impl WeekSource for Synthetic {
         let price = (0..n + 47)
             .map(|t| 30.0 + 9.0 * (t as f64 * std::f64::consts::TAU / 48.0 + 2.0 * phase).cos())
             .collect();
-        Week::new(price, t_out, q, vec![1_800.0; n]).map_err(|e| e.to_string())
+        Ok(Week {
+            price_ct_kwh: price,
+            t_out_c: t_out,
+            q_heat_w: q,
+            p_el_w: vec![1_800.0; n],
+        }
+        .checked()?)
     }
 }
 
@@ -59,18 +71,18 @@ fn tiny_mlp() -> MlpConfig {
 fn training_and_control_features_agree_on_the_same_trajectory() {
     let data = psc_training_data(&[3, 4]);
     let outcome = train(&ModelConfig::Mlp(tiny_mlp()), &data, 1, &mut |_| {
-        TrainControl::Continue
+        ControlFlow::Continue(())
     })
     .unwrap();
     let p = BuildingParams::for_cluster(Cluster::C50);
     let week = Synthetic.week(Cluster::C50, 1, 9).unwrap();
     // What the controller saw live, slot by slot, in the closed loop …
-    let mut controller = PscMl::new("psc-ann", &outcome.model);
+    let mut controller = PscMl::new(&outcome.model);
     let mut live = FeatureRecorder::new(&mut controller);
     let traj = simulate(&week, &p, &mut live).unwrap();
     let live_rows = live.rows.clone();
     // … equals the training rows built by replaying its trajectory as a schedule.
-    let mut replay = Schedule::new("replay", traj.modulation.clone());
+    let mut replay = Schedule::new(Method::PSC_ANN, traj.modulation.clone());
     let (replayed, training_rows) = features_along(&week, &p, &mut replay).unwrap();
     assert_eq!(live_rows, training_rows);
     assert_eq!(replayed.temperature_c, traj.temperature_c);
@@ -91,7 +103,7 @@ fn every_model_survives_a_save_load_round_trip() {
         }),
     ];
     for config in &configs {
-        let outcome = train(config, &data, 3, &mut |_| TrainControl::Continue).unwrap();
+        let outcome = train(config, &data, 3, &mut |_| ControlFlow::Continue(())).unwrap();
         let json = outcome.model.to_json().unwrap();
         let loaded = TrainedModel::from_json(&json).unwrap();
         assert_eq!(loaded.kind(), outcome.model.kind());
@@ -109,7 +121,7 @@ fn every_model_survives_a_save_load_round_trip() {
 fn a_model_whose_weights_do_not_fit_its_layers_is_refused() {
     let data = psc_training_data(&[5]);
     let outcome = train(&ModelConfig::Mlp(tiny_mlp()), &data, 3, &mut |_| {
-        TrainControl::Continue
+        ControlFlow::Continue(())
     })
     .unwrap();
     let mut json: serde_json::Value =
@@ -143,14 +155,14 @@ fn small_config() -> ExperimentConfig {
         training_weeks: 2,
         runs: 2,
         methods: vec![
-            ExperimentMethod::Conventional,
-            ExperimentMethod::Psc,
-            ExperimentMethod::PscAnn,
-            ExperimentMethod::PscRf,
-            ExperimentMethod::PscGbdt,
+            Method::Conventional,
+            Method::Psc,
+            Method::PSC_ANN,
+            Method::PscMl(ModelKind::Forest),
+            Method::PscMl(ModelKind::Boosting),
         ],
         // PSC as a stand-in expert keeps the test independent of the MILP solver.
-        expert: ExperimentMethod::Psc,
+        expert: Method::Psc,
         mlp: tiny_mlp(),
         forest: ForestConfig {
             trees: 5,
@@ -172,7 +184,7 @@ fn a_small_experiment_runs_end_to_end_reproducibly() {
         let mut reports = 0;
         exp.run(&mut |_| {
             reports += 1;
-            Flow::Continue
+            ControlFlow::Continue(())
         })
         .unwrap();
         assert!(exp.is_done());
@@ -197,7 +209,7 @@ fn a_small_experiment_runs_end_to_end_reproducibly() {
     let conventional = summary
         .methods
         .iter()
-        .find(|m| m.method == ExperimentMethod::Conventional)
+        .find(|m| m.method == Method::Conventional)
         .unwrap();
     assert_eq!(conventional.improvement_vs_conventional, Some(0.0));
     assert_eq!(summary.table2.len(), 2 * 5);
@@ -214,11 +226,11 @@ fn each_expert_week_is_solved_once_per_experiment() {
         evaluation_buildings: vec![1],
         training_weeks: 25,
         runs: 2,
-        methods: vec![ExperimentMethod::PscGbdt],
+        methods: vec![Method::PscMl(ModelKind::Boosting)],
         ..small_config()
     };
     let mut exp = Experiment::new(config, &Synthetic).unwrap();
-    exp.run(&mut |_| Flow::Continue).unwrap();
+    exp.run(&mut |_| ControlFlow::Continue(())).unwrap();
     assert_eq!(exp.cache().solved, 25);
     assert_eq!(exp.cache().hits, 25);
     assert_eq!(exp.records().len(), 2);
@@ -232,9 +244,9 @@ fn the_experiment_can_be_cancelled_between_and_within_tasks() {
     let result = exp.run(&mut |_| {
         calls += 1;
         if calls > 3 {
-            Flow::Cancel
+            ControlFlow::Break(())
         } else {
-            Flow::Continue
+            ControlFlow::Continue(())
         }
     });
     assert_eq!(result, Err(ExperimentError::Cancelled));
@@ -276,7 +288,7 @@ fn bad_configs_are_rejected_with_the_field_named() {
         (
             "expert",
             ExperimentConfig {
-                expert: ExperimentMethod::PscAnn,
+                expert: Method::PSC_ANN,
                 ..small_config()
             },
         ),

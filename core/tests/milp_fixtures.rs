@@ -42,7 +42,14 @@ fn read_week(path: &std::path::Path) -> Week {
         q.push(f[3]);
         e.push(f[4]);
     }
-    Week::new(p, t, q, e).unwrap()
+    Week {
+        price_ct_kwh: p,
+        t_out_c: t,
+        q_heat_w: q,
+        p_el_w: e,
+    }
+    .checked()
+    .unwrap()
 }
 
 fn instances() -> Vec<Instance> {

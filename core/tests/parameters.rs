@@ -1,19 +1,22 @@
 //! Every editable parameter reaches every controller that uses it, and the end of the week counts
 //! the same way for every method: no controller keeps a copy of a building or heat-pump parameter.
 
-use psc_core::controller::psc_ml::PscMl;
-use psc_core::controller::{ConventionalControl, Observation, OptimalControl, Psc};
+use psc_core::controller::{
+    ConventionalControl, Diagnostics, Observation, OptimalControl, Psc, PscMl,
+};
 use psc_core::learning::{Features, Regressor};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
-use psc_core::{BuildingParams, Cluster, Controller, EndOfWeek, Trajectory, Week, simulate};
+use psc_core::{
+    BuildingParams, Cluster, Controller, EndOfWeek, Method, ModelKind, Trajectory, Week, simulate,
+};
 
 /// A model for PSC-ML that needs no training: the storage factor times the price factor (PSC's own
 /// product), so that its proposals span the whole range and meet every rule.
 struct ProductModel;
 
 impl Regressor for ProductModel {
-    fn kind(&self) -> &'static str {
-        "product"
+    fn kind(&self) -> ModelKind {
+        ModelKind::Mlp
     }
     fn predict(&self, x: &Features) -> f64 {
         x[3] * x[4]
@@ -27,8 +30,8 @@ struct Requests<C> {
 }
 
 impl<C: Controller> Controller for Requests<C> {
-    fn name(&self) -> &str {
-        self.inner.name()
+    fn method(&self) -> Method {
+        self.inner.method()
     }
     fn begin_week(
         &mut self,
@@ -43,7 +46,7 @@ impl<C: Controller> Controller for Requests<C> {
         self.asked.push(x);
         x
     }
-    fn diagnostics(&self) -> std::collections::BTreeMap<String, f64> {
+    fn diagnostics(&self) -> Diagnostics {
         self.inner.diagnostics()
     }
 }
@@ -65,7 +68,7 @@ fn run(method: &str, week: &Week, params: &BuildingParams) -> (Trajectory, Vec<f
         "conventional" => go(ConventionalControl::default(), week, params),
         "psc" => go(Psc, week, params),
         "optimal" => go(OptimalControl::default(), week, params),
-        _ => go(PscMl::new("psc-ml", &model), week, params),
+        _ => go(PscMl::new(&model), week, params),
     }
 }
 
@@ -163,9 +166,12 @@ fn the_start_budget_holds_for_the_methods_that_keep_it() {
     assert!(optimal.starts <= 4, "optimal: {} starts", optimal.starts);
     // PSC-ML starts beyond the budget only where comfort demanded it (comfort outranks the budget).
     let (ml, _) = run("psc-ml", &week, &params);
-    let d = &ml.diagnostics;
-    let overridden = (d["overrule_start_budget_overridden"] + d["overrule_comfort_heat"]) as u32;
-    assert!(d["overrule_start_budget"] > 0.0);
+    let d = ml
+        .diagnostics
+        .overrules
+        .expect("PSC-ML counts its overrules");
+    let overridden = d.start_budget_overridden + d.comfort_heat;
+    assert!(d.start_budget > 0);
     assert!(
         ml.starts <= 4 + overridden,
         "psc-ml: {} starts, {overridden} for comfort",

@@ -4,7 +4,8 @@
 //! headless Chromium (as `cargo xtask test` does), without it they run in Node.
 #![cfg(target_arch = "wasm32")]
 
-use psc_core::controller::{ConventionalControl, Method, Psc};
+use psc_core::Method;
+use psc_core::controller::{ConventionalControl, Psc};
 use psc_core::scenario::{HEATING_WEEKS, ScenarioConfig, ScenarioSet};
 use psc_core::week::{SLOTS_PER_DAY, SLOTS_PER_WEEK};
 use psc_core::{BuildingParams, Cluster, Controller, Trajectory, Week, simulate};
@@ -22,7 +23,14 @@ fn cycling_week() -> Week {
         .collect();
     let q_heat = t_out.iter().map(|t| 550.0 * (18.0 - t)).collect();
     let p_el = vec![1500.0; SLOTS_PER_WEEK];
-    Week::new(price, t_out, q_heat, p_el).expect("valid week")
+    Week {
+        price_ct_kwh: price,
+        t_out_c: t_out,
+        q_heat_w: q_heat,
+        p_el_w: p_el,
+    }
+    .checked()
+    .expect("valid week")
 }
 
 fn run(week: &Week, params: &BuildingParams, controller: &mut dyn Controller) -> Trajectory {
@@ -134,12 +142,14 @@ fn every_method_runs_on_real_weeks_in_wasm() {
         assert!(week.price_ct_kwh.len() > week.slots(), "look-ahead prices");
         let params = BuildingParams::for_cluster(cluster);
         for method in [Method::Conventional, Method::Psc] {
-            let t = run(&week, &params, &mut *method.controller());
-            assert_eq!(t.method, method.name());
+            let mut controller = psc_core::controller::reference_controller(method).unwrap();
+            let t = run(&week, &params, controller.as_mut());
+            assert_eq!(t.method, method);
             assert_energy_balance(&week, &params, &t);
             assert_bookkeeping(&week, &params, &t);
             // Simulating is deterministic: the same week gives the same trajectory.
-            assert_eq!(t, run(&week, &params, &mut *method.controller()));
+            let mut again = psc_core::controller::reference_controller(method).unwrap();
+            assert_eq!(t, run(&week, &params, again.as_mut()));
         }
     }
     assert_eq!(HEATING_WEEKS.len(), 26);

@@ -3,18 +3,25 @@
 
 use psc_core::building::{BuildingParams, Cluster};
 use psc_core::controller::Psc;
-use psc_core::experiment::{Experiment, ExperimentConfig, ExperimentMethod, Flow, WeekSource};
+use psc_core::experiment::{Experiment, ExperimentConfig, WeekSource};
+use psc_core::imitation::features_along;
 use psc_core::learning::{
-    BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainControl,
-    features_along, train,
+    BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, Regressor, train,
 };
 use psc_core::week::{SLOTS_PER_WEEK, Week};
+use psc_core::{Method, ModelKind};
+use std::ops::ControlFlow;
 use wasm_bindgen_test::wasm_bindgen_test;
 
 struct Synthetic;
 
 impl WeekSource for Synthetic {
-    fn week(&self, _cluster: Cluster, building: usize, week: u32) -> Result<Week, String> {
+    fn week(
+        &self,
+        _cluster: Cluster,
+        building: usize,
+        week: u32,
+    ) -> Result<Week, psc_core::scenario::ScenarioError> {
         let n = SLOTS_PER_WEEK;
         let phase = f64::from(week) * 0.7 + building as f64 * 0.3;
         let t_out: Vec<f64> = (0..n)
@@ -24,7 +31,13 @@ impl WeekSource for Synthetic {
         let price = (0..n + 47)
             .map(|t| 30.0 + 9.0 * (t as f64 * std::f64::consts::TAU / 48.0 + phase).cos())
             .collect();
-        Week::new(price, t_out, q, vec![1_800.0; n]).map_err(|e| e.to_string())
+        Ok(Week {
+            price_ct_kwh: price,
+            t_out_c: t_out,
+            q_heat_w: q,
+            p_el_w: vec![1_800.0; n],
+        }
+        .checked()?)
     }
 }
 
@@ -44,8 +57,8 @@ fn a_tiny_mlp_trains_reproducibly_and_round_trips() {
     let (traj, rows) = features_along(&week, &p, &mut Psc).unwrap();
     let data = Dataset::new(rows, traj.modulation).unwrap();
     let config = ModelConfig::Mlp(tiny_mlp());
-    let a = train(&config, &data, 5, &mut |_| TrainControl::Continue).unwrap();
-    let b = train(&config, &data, 5, &mut |_| TrainControl::Continue).unwrap();
+    let a = train(&config, &data, 5, &mut |_| ControlFlow::Continue(())).unwrap();
+    let b = train(&config, &data, 5, &mut |_| ControlFlow::Continue(())).unwrap();
     assert_eq!(a.model.to_json().unwrap(), b.model.to_json().unwrap());
     assert_eq!(a.epochs.len(), 3);
     assert!(a.validation_mse.is_finite());
@@ -63,13 +76,13 @@ fn a_tiny_experiment_runs_in_wasm() {
         training_weeks: 1,
         runs: 1,
         methods: vec![
-            ExperimentMethod::Conventional,
-            ExperimentMethod::Psc,
-            ExperimentMethod::PscAnn,
-            ExperimentMethod::PscRf,
-            ExperimentMethod::PscGbdt,
+            Method::Conventional,
+            Method::Psc,
+            Method::PSC_ANN,
+            Method::PscMl(ModelKind::Forest),
+            Method::PscMl(ModelKind::Boosting),
         ],
-        expert: ExperimentMethod::Psc,
+        expert: Method::Psc,
         mlp: tiny_mlp(),
         forest: ForestConfig {
             trees: 3,
@@ -82,7 +95,7 @@ fn a_tiny_experiment_runs_in_wasm() {
         ..ExperimentConfig::default()
     };
     let mut exp = Experiment::new(config, &Synthetic).unwrap();
-    exp.run(&mut |_| Flow::Continue).unwrap();
+    exp.run(&mut |_| ControlFlow::Continue(())).unwrap();
     assert_eq!(exp.records().len(), 5);
     let summary = exp.summary();
     assert!(summary.methods.iter().all(|m| m.mean_cost_eur > 0.0));
@@ -93,8 +106,9 @@ fn a_tiny_experiment_runs_in_wasm() {
 #[wasm_bindgen_test]
 #[ignore]
 fn bench_paper_training() {
+    use psc_core::Method;
+    use psc_core::controller::Controller;
     use psc_core::controller::psc_ml::PscMl;
-    use psc_core::controller::{Controller, Method};
     use psc_core::scenario::{HEATING_WEEKS, ScenarioConfig, ScenarioSet};
     use psc_core::simulation::simulate;
     let set = ScenarioSet::new(&ScenarioConfig::default()).unwrap();
@@ -102,7 +116,8 @@ fn bench_paper_training() {
     let mut data = Dataset::default();
     for &w in HEATING_WEEKS.iter().filter(|&&w| w != 2).take(20) {
         let week = set.week(Cluster::C50, 0, w).unwrap();
-        let mut expert: Box<dyn Controller> = Method::parse("optimal").unwrap().controller();
+        let mut expert: Box<dyn Controller> =
+            psc_core::controller::reference_controller(Method::Optimal).unwrap();
         let (traj, rows) = features_along(&week, &p, expert.as_mut()).unwrap();
         data.extend(Dataset::new(rows, traj.modulation).unwrap());
     }
@@ -114,7 +129,7 @@ fn bench_paper_training() {
             &ModelConfig::Mlp(MlpConfig::default()),
             &data,
             seed,
-            &mut |_| TrainControl::Continue,
+            &mut |_| ControlFlow::Continue(()),
         )
         .unwrap();
         times.push((js_sys::Date::now() - t) / 1000.0);
@@ -128,7 +143,7 @@ fn bench_paper_training() {
     for &w in HEATING_WEEKS.iter().take(10) {
         let week = set.week(Cluster::C50, 1, w).unwrap();
         let t = js_sys::Date::now();
-        simulate(&week, &p, &mut PscMl::new("psc-ann", &model)).unwrap();
+        simulate(&week, &p, &mut PscMl::new(&model)).unwrap();
         control.push((js_sys::Date::now() - t) / 1000.0);
     }
     control.sort_by(f64::total_cmp);

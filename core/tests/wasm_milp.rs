@@ -33,7 +33,14 @@ fn week(csv: &str) -> Week {
         }
     }
     let [p, t, q, e] = cols;
-    Week::new(p, t, q, e).unwrap()
+    Week {
+        price_ct_kwh: p,
+        t_out_c: t,
+        q_heat_w: q,
+        p_el_w: e,
+    }
+    .checked()
+    .unwrap()
 }
 
 fn reference(name: &str) -> (f64, f64) {
@@ -97,5 +104,8 @@ fn the_optimal_controller_replays_a_week() {
     let traj = simulate(&week, &params, &mut control).unwrap();
     assert!((traj.hp_cost_eur - hp_ref).abs() < 1e-6 * hp_ref + 2e-4);
     assert!(traj.comfort_kh < 1e-6);
-    assert_eq!(traj.diagnostics["status"], 0.0);
+    assert_eq!(
+        traj.diagnostics.solver.and_then(|r| r.status),
+        Some(psc_core::milp::Status::Optimal)
+    );
 }

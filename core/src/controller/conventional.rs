@@ -1,8 +1,9 @@
 //! Conventional control: holds 22 °C like an ordinary heating controller and ignores prices
-//! (method.md §4; the intended proportional form, not the reference code's units slip).
+//! (docs/model.md §7; the intended proportional form, not the reference code's units slip).
 
 use super::{Controller, Observation};
 use crate::building::BuildingParams;
+use crate::method::Method;
 use crate::week::Week;
 use serde::{Deserialize, Serialize};
 
@@ -42,8 +43,8 @@ impl ConventionalControl {
 }
 
 impl Controller for ConventionalControl {
-    fn name(&self) -> &str {
-        "conventional"
+    fn method(&self) -> Method {
+        Method::Conventional
     }
 
     fn begin_week(
@@ -97,7 +98,14 @@ mod tests {
     }
 
     fn one_slot(q_heat_w: f64) -> Week {
-        Week::new(vec![30.0], vec![0.0], vec![q_heat_w], vec![0.0]).unwrap()
+        Week {
+            price_ct_kwh: vec![30.0],
+            t_out_c: vec![0.0],
+            q_heat_w: vec![q_heat_w],
+            p_el_w: vec![0.0],
+        }
+        .checked()
+        .unwrap()
     }
 
     #[test]

@@ -9,13 +9,15 @@ pub mod psc_ml;
 pub mod schedule;
 
 use crate::building::BuildingParams;
+use crate::method::Method;
 use crate::week::Week;
-use std::collections::BTreeMap;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub use conventional::ConventionalControl;
-pub use optimal::OptimalControl;
+pub use optimal::{OptimalControl, OptimalReport};
 pub use psc::{Psc, price_factor, storage_factor};
+pub use psc_ml::{OverruleCounts, PscMl};
 pub use schedule::Schedule;
 
 /// What a controller may observe before deciding slot `slot`.
@@ -41,9 +43,20 @@ pub enum ControlError {
     Other(String),
 }
 
+/// What a controller reports about the week it ran, copied into
+/// [`crate::simulation::Trajectory::diagnostics`]: the solver's report for optimal control, the
+/// overrule counts for PSC-ML, nothing for the others.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<OptimalReport>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub overrules: Option<OverruleCounts>,
+}
+
 pub trait Controller {
-    /// Short machine name used in tables, CSV and JSON (`conventional`, `psc`, …).
-    fn name(&self) -> &str;
+    /// The method this controller implements: its name in tables, CSV and JSON.
+    fn method(&self) -> Method;
 
     /// Called once before slot 0. Planning controllers (optimal control) do their work here;
     /// stateful ones reset.
@@ -54,43 +67,19 @@ pub trait Controller {
     /// The requested modulation for this slot; the simulator maps it to an admissible one.
     fn decide(&mut self, obs: &Observation<'_>) -> f64;
 
-    /// Named numbers about the last week (solver bound and gap, overrule counts, …), copied into
-    /// [`crate::simulation::Trajectory::diagnostics`].
-    fn diagnostics(&self) -> BTreeMap<String, f64> {
-        BTreeMap::new()
+    /// What the controller has to say about the last week (solver report, overrule counts).
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics::default()
     }
 }
 
-/// The methods the CLI and the app can run by name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    Conventional,
-    Psc,
-    Optimal,
-}
-
-impl Method {
-    pub const ALL: [Method; 3] = [Method::Conventional, Method::Psc, Method::Optimal];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Conventional => "conventional",
-            Method::Psc => "psc",
-            Method::Optimal => "optimal",
-        }
-    }
-
-    pub fn parse(text: &str) -> Option<Method> {
-        Self::ALL.into_iter().find(|m| m.name() == text.trim())
-    }
-
-    /// A fresh controller for this method.
-    pub fn controller(self) -> Box<dyn Controller> {
-        match self {
-            Method::Conventional => Box::new(ConventionalControl::default()),
-            Method::Psc => Box::new(Psc),
-            Method::Optimal => Box::new(OptimalControl::default()),
-        }
+/// A fresh controller for a method that needs no model; `None` for PSC-ML, which is built around
+/// a trained model ([`PscMl::new`]).
+pub fn reference_controller(method: Method) -> Option<Box<dyn Controller>> {
+    match method {
+        Method::Conventional => Some(Box::new(ConventionalControl::default())),
+        Method::Psc => Some(Box::new(Psc)),
+        Method::Optimal => Some(Box::new(OptimalControl::default())),
+        Method::PscMl(_) => None,
     }
 }

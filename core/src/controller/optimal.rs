@@ -1,15 +1,16 @@
-//! Optimal control (method.md §4): perfect foresight, the week MILP solved exactly in
+//! Optimal control (docs/model.md §9): perfect foresight, the week MILP solved exactly in
 //! `begin_week`, the schedule replayed through the common simulator. Weeks whose demand exceeds the
 //! heat pump's capacity have no schedule within the comfort band; by default they are re-solved with
 //! penalised degree-hours below T_min and reported in the diagnostics.
 
-use super::{ControlError, Controller, Observation};
+use super::{ControlError, Controller, Diagnostics, Observation};
 use crate::building::BuildingParams;
+use crate::method::Method;
 use crate::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
-use crate::milp::{self, Control, Settings, Status, week_dp};
+use crate::milp::{self, Settings, Status, week_dp};
 use crate::week::Week;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
+use std::ops::ControlFlow;
 
 /// What to do about the comfort band.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -132,7 +133,7 @@ impl OptimalControl {
                 let start = wm.point(&dp.schedule);
                 let res =
                     milp::solve_with(&wm.model, &self.settings.milp, Some(&start), &mut |_| {
-                        Control::Continue
+                        ControlFlow::Continue(())
                     })
                     .map_err(|e| ControlError::Other(e.to_string()))?;
                 let Some(x) = res.x.as_deref() else {
@@ -179,8 +180,8 @@ impl OptimalControl {
 }
 
 impl Controller for OptimalControl {
-    fn name(&self) -> &str {
-        "optimal"
+    fn method(&self) -> Method {
+        Method::Optimal
     }
 
     fn begin_week(&mut self, week: &Week, params: &BuildingParams) -> Result<(), ControlError> {
@@ -213,25 +214,11 @@ impl Controller for OptimalControl {
         self.schedule.get(obs.slot).copied().unwrap_or(0.0)
     }
 
-    fn diagnostics(&self) -> BTreeMap<String, f64> {
-        let r = &self.report;
-        BTreeMap::from([
-            ("objective_eur".to_string(), r.objective_eur),
-            ("bound_eur".to_string(), r.bound_eur),
-            ("gap".to_string(), r.gap),
-            ("nodes".to_string(), r.nodes as f64),
-            (
-                "status".to_string(),
-                r.status.map_or(Status::Limit.code(), Status::code),
-            ),
-            (
-                "hard_infeasible".to_string(),
-                f64::from(u8::from(r.hard_infeasible)),
-            ),
-            ("soft_comfort".to_string(), f64::from(u8::from(r.soft))),
-            ("comfort_penalty_eur".to_string(), r.penalty_eur),
-            ("value_function_pieces".to_string(), r.max_pieces as f64),
-        ])
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics {
+            solver: Some(self.report.clone()),
+            overrules: None,
+        }
     }
 }
 
@@ -244,7 +231,14 @@ mod tests {
         let price: Vec<f64> = (0..n)
             .map(|t| 20.0 + 10.0 * ((t as f64) * 0.7).sin())
             .collect();
-        Week::new(price, vec![2.0; n], vec![demand_w; n], vec![500.0; n]).unwrap()
+        Week {
+            price_ct_kwh: price,
+            t_out_c: vec![2.0; n],
+            q_heat_w: vec![demand_w; n],
+            p_el_w: vec![500.0; n],
+        }
+        .checked()
+        .unwrap()
     }
 
     #[test]
@@ -253,14 +247,14 @@ mod tests {
         let params = BuildingParams::default();
         let mut c = OptimalControl::default();
         let traj = simulate(&week, &params, &mut c).unwrap();
-        let d = &traj.diagnostics;
-        assert_eq!(d["status"], 0.0);
-        assert!(d["gap"] < 1e-9);
-        assert!((traj.total_cost_eur - d["objective_eur"]).abs() < 1e-9);
+        let d = traj.diagnostics.solver.as_ref().expect("a solver report");
+        assert_eq!(d.status, Some(Status::Optimal));
+        assert!(d.gap < 1e-9);
+        assert!((traj.total_cost_eur - d.objective_eur).abs() < 1e-9);
         assert!(traj.comfort_kh < 1e-9);
         assert!(traj.starts <= params.max_starts);
         // No cheaper schedule than the bound exists; the replayed one attains it.
-        assert!(traj.total_cost_eur >= d["bound_eur"] - 1e-9);
+        assert!(traj.total_cost_eur >= d.bound_eur - 1e-9);
     }
 
     #[test]
@@ -278,7 +272,7 @@ mod tests {
         });
         let b = simulate(&week, &params, &mut bb).unwrap();
         assert!((a.total_cost_eur - b.total_cost_eur).abs() < 1e-6);
-        assert_eq!(b.diagnostics["status"], 0.0);
+        assert_eq!(b.diagnostics.solver.unwrap().status, Some(Status::Optimal));
     }
 
     #[test]
@@ -299,8 +293,8 @@ mod tests {
         ));
         let mut soft = OptimalControl::default();
         let traj = simulate(&week, &params, &mut soft).unwrap();
-        assert_eq!(traj.diagnostics["hard_infeasible"], 1.0);
-        assert_eq!(traj.diagnostics["soft_comfort"], 1.0);
+        let report = traj.diagnostics.solver.expect("optimal control reports");
+        assert!(report.hard_infeasible && report.soft);
         assert!(traj.comfort_kh > 0.0);
         // With the penalty far above the price, the heat pump runs flat out from the start.
         assert!(traj.modulation.iter().all(|&x| (x - 1.0).abs() < 1e-9));

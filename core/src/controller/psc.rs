@@ -1,9 +1,10 @@
 //! PSC, Price-Storage-Control (Frahm et al. 2023): modulation = storage factor × price factor, with
-//! guards near the comfort limits (method.md §4). The two factors are also PSC-ML's features, so they
+//! guards near the comfort limits (docs/model.md §8). Both factors are also PSC-ML's features, so they
 //! are defined here once.
 
 use super::{Controller, Observation};
 use crate::building::BuildingParams;
+use crate::method::Method;
 use crate::week::Week;
 
 /// Share of the prices in the next 24 h (from `slot` on, cut at the end of the data) that are at least
@@ -48,8 +49,8 @@ pub fn psc_modulation(storage_factor: f64, price_factor: f64, min: f64) -> f64 {
 pub struct Psc;
 
 impl Controller for Psc {
-    fn name(&self) -> &str {
-        "psc"
+    fn method(&self) -> Method {
+        Method::Psc
     }
 
     fn decide(&mut self, obs: &Observation<'_>) -> f64 {
@@ -66,7 +67,14 @@ mod tests {
     use super::*;
 
     fn week_with_prices(prices: Vec<f64>, slots: usize) -> Week {
-        Week::new(prices, vec![0.0; slots], vec![0.0; slots], vec![0.0; slots]).unwrap()
+        Week {
+            price_ct_kwh: prices,
+            t_out_c: vec![0.0; slots],
+            q_heat_w: vec![0.0; slots],
+            p_el_w: vec![0.0; slots],
+        }
+        .checked()
+        .unwrap()
     }
 
     #[test]

@@ -1,13 +1,14 @@
 //! PSC-ML: a trained regression model proposes the modulation from the five features, and the
-//! super-ordinate rules of method.md §4 overrule it where it would break a limit. Comfort outranks
+//! super-ordinate rules of docs/model.md §10.3 overrule it where it would break a limit. Comfort outranks
 //! the start budget; every overrule is counted and reported through [`Controller::diagnostics`].
 
-use super::{ControlError, Controller, Observation};
+use super::{ControlError, Controller, Diagnostics, Observation};
+use super::{price_factor, storage_factor};
 use crate::building::BuildingParams;
-use crate::learning::{Regressor, features};
+use crate::learning::{Features, Regressor};
+use crate::method::Method;
 use crate::week::Week;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 
 /// How often each rule changed the model's proposal in one week.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -37,22 +38,18 @@ impl OverruleCounts {
             + self.comfort_cool
             + self.start_budget
     }
+}
 
-    /// `(name, count)` pairs, the names used in diagnostics, records and CSV columns.
-    pub fn named(&self) -> [(&'static str, u32); 7] {
-        [
-            ("overrule_clipped", self.clipped),
-            ("overrule_off_small", self.off_small),
-            ("overrule_lifted_to_min", self.lifted_to_min),
-            ("overrule_comfort_heat", self.comfort_heat),
-            ("overrule_comfort_cool", self.comfort_cool),
-            ("overrule_start_budget", self.start_budget),
-            (
-                "overrule_start_budget_overridden",
-                self.start_budget_overridden,
-            ),
-        ]
-    }
+/// The features a controller sees before deciding `obs.slot`: outside temperature, starts so far this
+/// week, running in the previous slot (0/1), price factor PF_t and storage factor SF_t (from T_{t−1}).
+pub fn features(obs: &Observation<'_>) -> Features {
+    [
+        obs.week.t_out_c[obs.slot],
+        f64::from(obs.starts_so_far),
+        if obs.running_prev { 1.0 } else { 0.0 },
+        price_factor(obs.week, obs.slot),
+        storage_factor(obs.params, obs.t_prev_c),
+    ]
 }
 
 /// The rules applied to a proposal `raw` in the situation `obs`; returns the modulation and counts
@@ -111,16 +108,14 @@ pub fn overrule(raw: f64, obs: &Observation<'_>, counts: &mut OverruleCounts) ->
 
 /// The PSC-ML controller around any trained [`Regressor`].
 pub struct PscMl<'m> {
-    name: String,
     model: &'m dyn Regressor,
     counts: OverruleCounts,
 }
 
 impl<'m> PscMl<'m> {
-    /// `name` is the method name in records (`psc-ann`, `psc-rf`, `psc-gbdt`).
-    pub fn new(name: impl Into<String>, model: &'m dyn Regressor) -> Self {
+    /// The method (PSC-ANN, PSC-RF, PSC-GBDT) follows from the model's kind.
+    pub fn new(model: &'m dyn Regressor) -> Self {
         Self {
-            name: name.into(),
             model,
             counts: OverruleCounts::default(),
         }
@@ -132,8 +127,8 @@ impl<'m> PscMl<'m> {
 }
 
 impl Controller for PscMl<'_> {
-    fn name(&self) -> &str {
-        &self.name
+    fn method(&self) -> Method {
+        Method::PscMl(self.model.kind())
     }
 
     fn begin_week(&mut self, _week: &Week, _params: &BuildingParams) -> Result<(), ControlError> {
@@ -146,26 +141,29 @@ impl Controller for PscMl<'_> {
         overrule(raw, obs, &mut self.counts)
     }
 
-    fn diagnostics(&self) -> BTreeMap<String, f64> {
-        let mut d: BTreeMap<String, f64> = self
-            .counts
-            .named()
-            .iter()
-            .map(|(k, v)| (k.to_string(), f64::from(*v)))
-            .collect();
-        d.insert("overrule_total".into(), f64::from(self.counts.total()));
-        d
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics {
+            solver: None,
+            overrules: Some(self.counts),
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::learning::Features;
+    use crate::method::ModelKind;
     use crate::simulation::simulate;
 
     fn week(q: f64) -> Week {
-        Week::new(vec![30.0; 10], vec![0.0; 10], vec![q; 10], vec![0.0; 10]).unwrap()
+        Week {
+            price_ct_kwh: vec![30.0; 10],
+            t_out_c: vec![0.0; 10],
+            q_heat_w: vec![q; 10],
+            p_el_w: vec![0.0; 10],
+        }
+        .checked()
+        .unwrap()
     }
 
     fn obs<'a>(
@@ -260,8 +258,8 @@ mod tests {
     /// Proposes the same value everywhere: a stand-in model.
     struct Constant(f64);
     impl Regressor for Constant {
-        fn kind(&self) -> &'static str {
-            "constant"
+        fn kind(&self) -> ModelKind {
+            ModelKind::Mlp
         }
         fn predict(&self, _x: &Features) -> f64 {
             self.0
@@ -275,23 +273,27 @@ mod tests {
         let q: Vec<f64> = (0..n)
             .map(|t| 10_000.0 + 8_000.0 * ((t % 48) as f64 / 48.0))
             .collect();
-        let w = Week::new(vec![30.0; n], vec![0.0; n], q, vec![0.0; n]).unwrap();
+        let w = Week {
+            price_ct_kwh: vec![30.0; n],
+            t_out_c: vec![0.0; n],
+            q_heat_w: q,
+            p_el_w: vec![0.0; n],
+        }
+        .checked()
+        .unwrap();
         for value in [0.0, 1.0, 0.35] {
             let model = Constant(value);
-            let mut c = PscMl::new("psc-test", &model);
+            let mut c = PscMl::new(&model);
             let traj = simulate(&w, &p, &mut c).unwrap();
             assert!(
                 traj.comfort_kh < 1e-9,
                 "value {value}: {} K·h",
                 traj.comfort_kh
             );
-            assert_eq!(
-                traj.diagnostics["overrule_total"],
-                f64::from(c.counts().total())
-            );
+            assert_eq!(traj.diagnostics.overrules, Some(c.counts()));
         }
         let always_off = Constant(0.0);
-        let mut c = PscMl::new("psc-test", &always_off);
+        let mut c = PscMl::new(&always_off);
         simulate(&w, &p, &mut c).unwrap();
         assert!(c.counts().comfort_heat > 0);
     }

@@ -2,25 +2,24 @@
 //! imported one, a test pattern) runs through the same simulator as every other method.
 
 use super::{Controller, Observation};
+use crate::method::Method;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
-    pub name: String,
+    /// The method whose schedule this is (the records name it).
+    pub method: Method,
     pub modulation: Vec<f64>,
 }
 
 impl Schedule {
-    pub fn new(name: impl Into<String>, modulation: Vec<f64>) -> Self {
-        Self {
-            name: name.into(),
-            modulation,
-        }
+    pub fn new(method: Method, modulation: Vec<f64>) -> Self {
+        Self { method, modulation }
     }
 }
 
 impl Controller for Schedule {
-    fn name(&self) -> &str {
-        &self.name
+    fn method(&self) -> Method {
+        self.method
     }
 
     /// Slots past the end of the schedule are off.

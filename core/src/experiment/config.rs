@@ -1,71 +1,11 @@
-//! The experiment's serde configuration (method.md §6) and its validation.
+//! The experiment's serde configuration (docs/model.md §11.2) and its validation.
 
 use super::ExperimentError;
 use crate::building::{Cluster, EndOfWeek};
-use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig, TrainedModel};
+use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig};
+use crate::method::{Method, ModelKind};
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig};
 use serde::{Deserialize, Serialize};
-
-/// A method evaluated in an experiment; the names are the `method` column of `records.csv`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ExperimentMethod {
-    Optimal,
-    Conventional,
-    Psc,
-    PscAnn,
-    PscRf,
-    PscGbdt,
-}
-
-impl ExperimentMethod {
-    pub const ALL: [ExperimentMethod; 6] = [
-        ExperimentMethod::Optimal,
-        ExperimentMethod::Conventional,
-        ExperimentMethod::Psc,
-        ExperimentMethod::PscAnn,
-        ExperimentMethod::PscRf,
-        ExperimentMethod::PscGbdt,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ExperimentMethod::Optimal => "optimal",
-            ExperimentMethod::Conventional => "conventional",
-            ExperimentMethod::Psc => "psc",
-            ExperimentMethod::PscAnn => "psc-ann",
-            ExperimentMethod::PscRf => "psc-rf",
-            ExperimentMethod::PscGbdt => "psc-gbdt",
-        }
-    }
-
-    pub fn parse(text: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == text.trim())
-    }
-
-    /// The PSC-ML method that runs a trained model (PSC-ANN for an MLP, …).
-    pub fn of_model(model: &TrainedModel) -> Self {
-        match model {
-            TrainedModel::Mlp(_) => ExperimentMethod::PscAnn,
-            TrainedModel::Forest(_) => ExperimentMethod::PscRf,
-            TrainedModel::Boosting(_) => ExperimentMethod::PscGbdt,
-        }
-    }
-
-    /// PSC-ML methods need a trained model; the others run as they are.
-    pub fn is_learned(self) -> bool {
-        matches!(
-            self,
-            ExperimentMethod::PscAnn | ExperimentMethod::PscRf | ExperimentMethod::PscGbdt
-        )
-    }
-}
-
-impl std::fmt::Display for ExperimentMethod {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// A named MLP setting of a hyperparameter study (Figure 3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -94,9 +34,9 @@ pub struct ExperimentConfig {
     pub training_weeks: usize,
     pub runs: usize,
     pub seed: u64,
-    pub methods: Vec<ExperimentMethod>,
+    pub methods: Vec<Method>,
     /// The method whose schedules are imitated (optimal control in the paper).
-    pub expert: ExperimentMethod,
+    pub expert: Method,
     pub mlp: MlpConfig,
     /// If not empty, PSC-ANN is trained once per variant instead of with `mlp` (Figure 3).
     pub mlp_variants: Vec<MlpVariant>,
@@ -122,12 +62,12 @@ impl Default for ExperimentConfig {
             runs: 3,
             seed: 1,
             methods: vec![
-                ExperimentMethod::Optimal,
-                ExperimentMethod::Conventional,
-                ExperimentMethod::Psc,
-                ExperimentMethod::PscAnn,
+                Method::Optimal,
+                Method::Conventional,
+                Method::Psc,
+                Method::PSC_ANN,
             ],
-            expert: ExperimentMethod::Optimal,
+            expert: Method::Optimal,
             mlp: MlpConfig::default(),
             mlp_variants: Vec::new(),
             forest: ForestConfig::default(),
@@ -156,30 +96,29 @@ impl ExperimentConfig {
     }
 
     /// The models to train, with their variant labels (empty label = the default setting).
-    pub fn models(&self) -> Vec<(ExperimentMethod, String, ModelConfig)> {
+    pub fn models(&self) -> Vec<(Method, String, ModelConfig)> {
         let mut out = Vec::new();
         for &m in &self.methods {
-            match m {
-                ExperimentMethod::PscAnn if !self.mlp_variants.is_empty() => {
+            match m.model_kind() {
+                Some(ModelKind::Mlp) if !self.mlp_variants.is_empty() => {
                     for v in &self.mlp_variants {
                         out.push((m, v.label.clone(), ModelConfig::Mlp(v.mlp.clone())));
                     }
                 }
-                ExperimentMethod::PscAnn => {
-                    out.push((m, String::new(), ModelConfig::Mlp(self.mlp.clone())))
-                }
-                ExperimentMethod::PscRf => {
-                    out.push((m, String::new(), ModelConfig::Forest(self.forest.clone())))
-                }
-                ExperimentMethod::PscGbdt => out.push((
-                    m,
-                    String::new(),
-                    ModelConfig::Boosting(self.boosting.clone()),
-                )),
-                _ => {}
+                Some(kind) => out.push((m, String::new(), self.model_config(kind))),
+                None => {}
             }
         }
         out
+    }
+
+    /// The configured hyperparameters of a model kind.
+    pub fn model_config(&self, kind: ModelKind) -> ModelConfig {
+        match kind {
+            ModelKind::Mlp => ModelConfig::Mlp(self.mlp.clone()),
+            ModelKind::Forest => ModelConfig::Forest(self.forest.clone()),
+            ModelKind::Boosting => ModelConfig::Boosting(self.boosting.clone()),
+        }
     }
 
     /// Rejects configurations the runner cannot carry out, with a message naming the field.

@@ -1,4 +1,4 @@
-//! The paper's experiment protocol (method.md §6), shared by the CLI and the app: a serde
+//! The paper's experiment protocol (docs/model.md §11), shared by the CLI and the app: a serde
 //! [`ExperimentConfig`], named [`presets`], a runner made of small [`Task`]s with progress reports and
 //! cancellation (so the app can run tasks in workers), one [`Record`] per evaluated
 //! (cluster, building, week, run, method) and the [`Summary`] behind Table 2 and Figures 1–4.
@@ -11,12 +11,13 @@ pub mod summary;
 
 use thiserror::Error;
 
-pub use config::{ExperimentConfig, ExperimentMethod, MlpVariant, TABLE2_WEEKS};
+pub use config::{ExperimentConfig, MlpVariant, TABLE2_WEEKS};
 pub use presets::{PRESETS, preset, preset_names};
 pub use runner::{
-    Experiment, ExpertCache, Flow, LossCurve, Progress, Record, Task, TaskOutput, WeekSource,
+    Experiment, ExpertCache, ExpertSchedule, LossCurve, NoSchedule, Progress, Record, Task,
+    TaskOutput, WeekSource,
 };
-pub use summary::{MethodSummary, Summary, WeekRow, summarise};
+pub use summary::{MethodSummary, Summary, WeekRow, saving, summarise};
 
 #[derive(Debug, Error, PartialEq)]
 pub enum ExperimentError {
@@ -32,13 +33,31 @@ pub enum ExperimentError {
     #[error("method {0} is not available in this build")]
     Unavailable(String),
     #[error("scenario data: {0}")]
-    Data(String),
-    #[error("{0}")]
-    Simulation(String),
+    Scenario(#[from] crate::scenario::ScenarioError),
+    #[error(transparent)]
+    Simulation(#[from] crate::simulation::SimError),
+    #[error(transparent)]
+    TrainingData(#[from] crate::imitation::ImitationError),
+    #[error("{0}: no training data (every training week failed)")]
+    NoTrainingData(String),
     #[error("{0}")]
     Learning(#[from] crate::learning::LearnError),
+    #[error("writing the results: {0}")]
+    Output(String),
     #[error("the experiment was cancelled")]
     Cancelled,
+}
+
+/// Rows as CSV with a header from the field names: how `records.csv` and `table2.csv` are written
+/// by the CLI and downloaded from the app, so both have the same columns.
+pub fn to_csv<T: serde::Serialize>(rows: &[T]) -> Result<String, ExperimentError> {
+    let failed = |e: &dyn std::fmt::Display| ExperimentError::Output(e.to_string());
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        writer.serialize(row).map_err(|e| failed(&e))?;
+    }
+    let bytes = writer.into_inner().map_err(|e| failed(&e))?;
+    String::from_utf8(bytes).map_err(|e| failed(&e))
 }
 
 /// A preset by name, as a typed error when the name is unknown.

@@ -1,13 +1,14 @@
 //! Named experiments: the paper's Table 2 and Figures 1–4 at full scale, and small versions of each
 //! that finish in seconds (`smoke` shows the whole pipeline in under a minute natively).
 
-use super::config::{ExperimentConfig, ExperimentMethod, MlpVariant};
+use super::config::{ExperimentConfig, MlpVariant};
 use crate::building::Cluster;
 use crate::learning::{BoostingConfig, ForestConfig, MlpConfig};
-use crate::scenario::{EVALUATION_BUILDINGS, PriceYear};
+use crate::method::Method;
+use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear};
 
 /// `(name, what it reproduces)` for every preset.
-pub const PRESETS: [(&str, &str); 18] = [
+pub const PRESETS: [(&str, &str); 19] = [
     (
         "smoke",
         "every method on 2 buildings × 1 week of the 25 kWh cluster, tiny models",
@@ -15,6 +16,10 @@ pub const PRESETS: [(&str, &str); 18] = [
     (
         "table2",
         "Table 2: 50 kWh cluster, 20 buildings × 20 weeks × 3 runs",
+    ),
+    (
+        "sweep",
+        "conventional control and PSC on every evaluation building × heating week of all clusters",
     ),
     (
         "table2-small",
@@ -143,7 +148,6 @@ fn figure3_grid() -> Vec<MlpVariant> {
 
 /// The preset of that name, or `None`.
 pub fn preset(name: &str) -> Option<ExperimentConfig> {
-    use ExperimentMethod::*;
     let base = ExperimentConfig {
         name: name.to_string(),
         ..ExperimentConfig::default()
@@ -156,13 +160,20 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
                 test_weeks: vec![2],
                 training_weeks: 3,
                 runs: 1,
-                methods: ExperimentMethod::ALL.to_vec(),
+                methods: Method::ALL.to_vec(),
                 ..base
             };
             quick_models(&mut c, 5);
             c
         }
         "table2" => base,
+        "sweep" => ExperimentConfig {
+            clusters: Cluster::ALL.to_vec(),
+            test_weeks: HEATING_WEEKS.to_vec(),
+            runs: 1,
+            methods: vec![Method::Conventional, Method::Psc],
+            ..base
+        },
         "table2-small" => {
             let mut c = ExperimentConfig {
                 evaluation_buildings: vec![1, 2, 3],
@@ -194,7 +205,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             clusters: Cluster::ALL.to_vec(),
             evaluation_buildings: (1..=6).collect(),
             runs: 1,
-            methods: vec![Optimal, Conventional, Psc, PscAnn, PscRf, PscGbdt],
+            methods: Method::ALL.to_vec(),
             ..base
         },
         "figure2-small" => {
@@ -204,7 +215,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
                 test_weeks: vec![3, 44],
                 training_weeks: 5,
                 runs: 1,
-                methods: vec![Optimal, Conventional, Psc, PscAnn, PscRf, PscGbdt],
+                methods: Method::ALL.to_vec(),
                 ..base
             };
             quick_models(&mut c, 10);
@@ -214,7 +225,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             clusters: vec![Cluster::C25],
             evaluation_buildings: vec![1],
             runs: 1,
-            methods: vec![Conventional, PscAnn],
+            methods: vec![Method::Conventional, Method::PSC_ANN],
             mlp_variants: figure3_grid(),
             ..base
         },
@@ -224,7 +235,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             test_weeks: vec![3, 44],
             training_weeks: 5,
             runs: 1,
-            methods: vec![Conventional, PscAnn],
+            methods: vec![Method::Conventional, Method::PSC_ANN],
             mlp_variants: figure3_grid()
                 .into_iter()
                 .take(3)
@@ -240,7 +251,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             evaluation_buildings: vec![1],
             test_weeks: vec![2, 8, 44],
             runs: 1,
-            methods: vec![Conventional, PscAnn],
+            methods: vec![Method::Conventional, Method::PSC_ANN],
             ..base
         },
         "figure4-small" => ExperimentConfig {
@@ -249,7 +260,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             test_weeks: vec![2, 8, 44],
             training_weeks: 5,
             runs: 1,
-            methods: vec![Conventional, PscAnn],
+            methods: vec![Method::Conventional, Method::PSC_ANN],
             mlp: MlpConfig {
                 epochs: 10,
                 ..MlpConfig::default()
@@ -261,7 +272,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             evaluation_buildings: all_buildings(),
             runs: 1,
             self_training: true,
-            methods: vec![Conventional, Psc, PscAnn],
+            methods: vec![Method::Conventional, Method::Psc, Method::PSC_ANN],
             ..base
         },
         "generalisation-small" => {
@@ -272,7 +283,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
                 training_weeks: 5,
                 runs: 1,
                 self_training: true,
-                methods: vec![Conventional, Psc, PscAnn],
+                methods: vec![Method::Conventional, Method::Psc, Method::PSC_ANN],
                 ..base
             };
             quick_models(&mut c, 10);

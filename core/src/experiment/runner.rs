@@ -4,14 +4,13 @@
 //! so each week is solved once per experiment.
 
 use super::ExperimentError;
-use super::config::{ExperimentConfig, ExperimentMethod};
+use super::config::ExperimentConfig;
 use crate::building::{BuildingParams, Cluster};
-use crate::controller::psc_ml::PscMl;
-use crate::controller::{Controller, Method, Schedule};
-use crate::learning::{
-    Dataset, EpochReport, ModelConfig, Regressor, TrainControl, TrainOutcome, features_along, train,
-};
-use crate::scenario::{HEATING_WEEKS, ScenarioSet};
+use crate::controller::{self, Controller, OverruleCounts, PscMl, Schedule};
+use crate::imitation::expert_week;
+use crate::learning::{Dataset, EpochReport, ModelConfig, Regressor, TrainOutcome, train};
+use crate::method::Method;
+use crate::scenario::{HEATING_WEEKS, ScenarioError, ScenarioSet};
 use crate::simulation::{Trajectory, simulate};
 use crate::week::Week;
 use rand::SeedableRng;
@@ -19,11 +18,12 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::ops::ControlFlow;
 
 /// Where the weeks and building parameters come from: the embedded scenarios, or anything else
 /// (imported data, synthetic weeks in tests).
 pub trait WeekSource {
-    fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, String>;
+    fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, ScenarioError>;
 
     fn params(&self, cluster: Cluster, _building: usize) -> BuildingParams {
         BuildingParams::for_cluster(cluster)
@@ -31,8 +31,8 @@ pub trait WeekSource {
 }
 
 impl WeekSource for ScenarioSet {
-    fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, String> {
-        ScenarioSet::week(self, cluster, building, week).map_err(|e| e.to_string())
+    fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, ScenarioError> {
+        ScenarioSet::week(self, cluster, building, week)
     }
 }
 
@@ -63,20 +63,15 @@ impl std::fmt::Display for Task {
     }
 }
 
-/// A progress report; `fraction` is the share of the whole experiment done.
+/// A progress report; `fraction` is the share of the whole experiment done. The callback that gets
+/// it answers `Continue` to go on or `Break` to cancel the experiment
+/// ([`ExperimentError::Cancelled`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Progress {
     pub task: usize,
     pub tasks: usize,
     pub fraction: f64,
     pub message: String,
-}
-
-/// The progress callback's answer: go on, or cancel the experiment.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Flow {
-    Continue,
-    Cancel,
 }
 
 /// One evaluated (cluster, building, week, run, method[, variant]): a row of `records.csv`.
@@ -87,7 +82,7 @@ pub struct Record {
     pub week: u32,
     /// 0-based run.
     pub run: usize,
-    pub method: ExperimentMethod,
+    pub method: Method,
     /// Hyperparameter variant or `self` (trained on the building itself); empty for the default.
     pub variant: String,
     /// Weekly cost incl. the end-of-week charge (see [`Trajectory::total_cost_eur`]).
@@ -117,21 +112,15 @@ pub struct Record {
 }
 
 impl Record {
-    fn new(
-        cluster: Cluster,
-        building: usize,
-        week: u32,
-        run: usize,
-        method: ExperimentMethod,
-        traj: &Trajectory,
-    ) -> Self {
-        let d = |k: &str| traj.diagnostics.get(k).map(|v| *v as u32);
+    fn new(cluster: Cluster, building: usize, week: u32, run: usize, traj: &Trajectory) -> Self {
+        let overrules = traj.diagnostics.overrules;
+        let d = |count: fn(&OverruleCounts) -> u32| overrules.as_ref().map(count);
         Self {
             cluster,
             building,
             week,
             run,
-            method,
+            method: traj.method,
             variant: String::new(),
             cost_eur: traj.total_cost_eur,
             hp_cost_eur: traj.hp_cost_eur,
@@ -145,14 +134,14 @@ impl Record {
             training_seconds: None,
             validation_mse: None,
             best_epoch: None,
-            overrule_total: d("overrule_total"),
-            overrule_clipped: d("overrule_clipped"),
-            overrule_off_small: d("overrule_off_small"),
-            overrule_lifted_to_min: d("overrule_lifted_to_min"),
-            overrule_comfort_heat: d("overrule_comfort_heat"),
-            overrule_comfort_cool: d("overrule_comfort_cool"),
-            overrule_start_budget: d("overrule_start_budget"),
-            overrule_start_budget_overridden: d("overrule_start_budget_overridden"),
+            overrule_total: d(OverruleCounts::total),
+            overrule_clipped: d(|c| c.clipped),
+            overrule_off_small: d(|c| c.off_small),
+            overrule_lifted_to_min: d(|c| c.lifted_to_min),
+            overrule_comfort_heat: d(|c| c.comfort_heat),
+            overrule_comfort_cool: d(|c| c.comfort_cool),
+            overrule_start_budget: d(|c| c.start_budget),
+            overrule_start_budget_overridden: d(|c| c.start_budget_overridden),
         }
     }
 }
@@ -170,7 +159,19 @@ pub struct LossCurve {
 }
 
 /// An expert week's key and its schedule (or why there is none).
-pub type SolvedWeek = ((Cluster, usize, u32), Result<Vec<f64>, String>);
+pub type SolvedWeek = ((Cluster, usize, u32), ExpertSchedule);
+
+/// The expert's schedule of a week, or why it has none (an infeasible week, say). A failed week is
+/// not an error of the experiment: it is cached, reported as a note and sent between workers and
+/// shards like a schedule, so the reason travels as text.
+pub type ExpertSchedule = Result<Vec<f64>, NoSchedule>;
+
+/// Why the expert produced no schedule for a week.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[error("{reason}")]
+pub struct NoSchedule {
+    pub reason: String,
+}
 
 /// What a task produced.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -187,7 +188,7 @@ pub struct TaskOutput {
 /// week is tried once.
 #[derive(Clone, Debug, Default)]
 pub struct ExpertCache {
-    schedules: BTreeMap<(Cluster, usize, u32), Result<Vec<f64>, String>>,
+    schedules: BTreeMap<(Cluster, usize, u32), ExpertSchedule>,
     /// Weeks solved (cache misses).
     pub solved: usize,
     /// Weeks served from the cache.
@@ -203,7 +204,7 @@ impl ExpertCache {
         self.schedules.is_empty()
     }
 
-    pub fn insert(&mut self, key: (Cluster, usize, u32), value: Result<Vec<f64>, String>) {
+    pub fn insert(&mut self, key: (Cluster, usize, u32), value: ExpertSchedule) {
         self.schedules.insert(key, value);
     }
 }
@@ -220,12 +221,10 @@ fn mix(parts: &[u64]) -> u64 {
     h
 }
 
-/// A controller for a method without a model, by name (so optimal control is picked up by name
-/// once the controller module offers it).
-fn reference_controller(method: ExperimentMethod) -> Result<Box<dyn Controller>, ExperimentError> {
-    Method::parse(method.name())
-        .map(|m| m.controller())
-        .ok_or_else(|| ExperimentError::Unavailable(method.name().to_string()))
+/// The controller of a method that needs no model.
+fn reference_controller(method: Method) -> Result<Box<dyn Controller>, ExperimentError> {
+    controller::reference_controller(method)
+        .ok_or_else(|| ExperimentError::Unavailable(method.to_string()))
 }
 
 pub struct Experiment<'s> {
@@ -339,7 +338,7 @@ impl<'s> Experiment<'s> {
     /// Runs the next task; returns `false` when there was none left.
     pub fn step(
         &mut self,
-        progress: &mut dyn FnMut(&Progress) -> Flow,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     ) -> Result<bool, ExperimentError> {
         let Some(task) = self.tasks.get(self.next).cloned() else {
             return Ok(false);
@@ -353,7 +352,7 @@ impl<'s> Experiment<'s> {
     /// Runs every remaining task.
     pub fn run(
         &mut self,
-        progress: &mut dyn FnMut(&Progress) -> Flow,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     ) -> Result<(), ExperimentError> {
         while self.step(progress)? {}
         Ok(())
@@ -378,7 +377,7 @@ impl<'s> Experiment<'s> {
         index: usize,
         within: f64,
         message: String,
-        progress: &mut dyn FnMut(&Progress) -> Flow,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     ) -> Result<(), ExperimentError> {
         let tasks = self.tasks.len().max(1);
         let p = Progress {
@@ -388,15 +387,13 @@ impl<'s> Experiment<'s> {
             message,
         };
         match progress(&p) {
-            Flow::Continue => Ok(()),
-            Flow::Cancel => Err(ExperimentError::Cancelled),
+            ControlFlow::Continue(()) => Ok(()),
+            ControlFlow::Break(()) => Err(ExperimentError::Cancelled),
         }
     }
 
     fn week(&self, cluster: Cluster, building: usize, week: u32) -> Result<Week, ExperimentError> {
-        self.source
-            .week(cluster, building, week)
-            .map_err(ExperimentError::Data)
+        Ok(self.source.week(cluster, building, week)?)
     }
 
     /// The expert's schedule of a week, from the cache or solved now (and recorded in `solved`).
@@ -406,7 +403,7 @@ impl<'s> Experiment<'s> {
         building: usize,
         week: u32,
         solved: &mut Vec<SolvedWeek>,
-    ) -> Result<Result<Vec<f64>, String>, ExperimentError> {
+    ) -> Result<ExpertSchedule, ExperimentError> {
         let key = (cluster, building, week);
         if let Some(found) = self.cache.schedules.get(&key) {
             self.cache.hits += 1;
@@ -417,7 +414,9 @@ impl<'s> Experiment<'s> {
         let mut expert = reference_controller(self.config.expert)?;
         let result = simulate(&data, &params, expert.as_mut())
             .map(|t| t.modulation)
-            .map_err(|e| e.to_string());
+            .map_err(|e| NoSchedule {
+                reason: e.to_string(),
+            });
         self.cache.solved += 1;
         self.cache.insert(key, result.clone());
         solved.push((key, result.clone()));
@@ -439,10 +438,9 @@ impl<'s> Experiment<'s> {
             match self.expert_schedule(cluster, building, w, &mut out.solved)? {
                 Ok(schedule) => {
                     let week = self.week(cluster, building, w)?;
-                    let mut replay = Schedule::new("expert", schedule);
-                    let (traj, rows) = features_along(&week, &params, &mut replay)
-                        .map_err(|e| ExperimentError::Simulation(e.to_string()))?;
-                    data.extend(Dataset::new(rows, traj.modulation)?);
+                    let mut replay = Schedule::new(self.config.expert, schedule);
+                    let (rows, _) = expert_week(&week, &params, &mut replay)?;
+                    data.extend(rows);
                 }
                 Err(e) => out.notes.push(format!(
                     "cluster {cluster}, building {building}, week {w}: no {} schedule for training ({e})",
@@ -477,7 +475,7 @@ impl<'s> Experiment<'s> {
         &mut self,
         index: usize,
         task: &Task,
-        progress: &mut dyn FnMut(&Progress) -> Flow,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     ) -> Result<TaskOutput, ExperimentError> {
         self.report(index, 0.0, task.to_string(), progress)?;
         let mut out = TaskOutput::default();
@@ -498,9 +496,9 @@ impl<'s> Experiment<'s> {
         cluster: Cluster,
         week: u32,
         out: &mut TaskOutput,
-        progress: &mut dyn FnMut(&Progress) -> Flow,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     ) -> Result<(), ExperimentError> {
-        let methods: Vec<ExperimentMethod> = self
+        let methods: Vec<Method> = self
             .config
             .methods
             .iter()
@@ -515,7 +513,7 @@ impl<'s> Experiment<'s> {
                 // The expert's schedule is cached: replaying it is the same closed loop.
                 let traj = if method == self.config.expert {
                     match self.expert_schedule(cluster, building, week, &mut out.solved)? {
-                        Ok(s) => simulate(&data, &params, &mut Schedule::new(method.name(), s)),
+                        Ok(s) => simulate(&data, &params, &mut Schedule::new(method, s)),
                         Err(e) => {
                             out.notes.push(format!(
                                 "cluster {cluster}, building {building}, week {week}: {method} failed ({e})"
@@ -537,7 +535,7 @@ impl<'s> Experiment<'s> {
                 };
                 for run in 0..self.config.runs {
                     out.records
-                        .push(Record::new(cluster, building, week, run, method, &traj));
+                        .push(Record::new(cluster, building, week, run, &traj));
                 }
             }
             self.report(
@@ -557,12 +555,10 @@ impl<'s> Experiment<'s> {
         data: &Dataset,
         seed: u64,
         label: &str,
-        progress: &mut dyn FnMut(&Progress) -> Flow,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     ) -> Result<(TrainOutcome, Option<f64>), ExperimentError> {
         if data.len() < 2 {
-            return Err(ExperimentError::Data(format!(
-                "{label}: no training data (every training week failed)"
-            )));
+            return Err(ExperimentError::NoTrainingData(label.to_string()));
         }
         let start = self.now();
         let mut cancelled = false;
@@ -573,9 +569,9 @@ impl<'s> Experiment<'s> {
             );
             if self.report(index, 0.5, message, progress).is_err() {
                 cancelled = true;
-                TrainControl::Stop
+                ControlFlow::Break(())
             } else {
-                TrainControl::Continue
+                ControlFlow::Continue(())
             }
         })?;
         if cancelled {
@@ -595,7 +591,6 @@ impl<'s> Experiment<'s> {
         building: usize,
         week: u32,
         run: usize,
-        method: ExperimentMethod,
         variant: &str,
         trained: &(TrainOutcome, Option<f64>),
         training_building: usize,
@@ -604,10 +599,9 @@ impl<'s> Experiment<'s> {
         let data = self.week(cluster, building, week)?;
         let params = self.params(cluster, building);
         let model: &dyn Regressor = &trained.0.model;
-        let mut controller = PscMl::new(method.name(), model);
-        let traj = simulate(&data, &params, &mut controller)
-            .map_err(|e| ExperimentError::Simulation(e.to_string()))?;
-        let mut r = Record::new(cluster, building, week, run, method, &traj);
+        let mut controller = PscMl::new(model);
+        let traj = simulate(&data, &params, &mut controller)?;
+        let mut r = Record::new(cluster, building, week, run, &traj);
         r.variant = variant.to_string();
         r.training_building = Some(training_building);
         r.training_rows = Some(training_rows);
@@ -624,7 +618,7 @@ impl<'s> Experiment<'s> {
         week: u32,
         run: usize,
         out: &mut TaskOutput,
-        progress: &mut dyn FnMut(&Progress) -> Flow,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     ) -> Result<(), ExperimentError> {
         let weeks = self.training_weeks(cluster, week, run);
         let tb = self.config.training_building;
@@ -695,7 +689,6 @@ impl<'s> Experiment<'s> {
                         building,
                         week,
                         run,
-                        *method,
                         &variant,
                         &trained,
                         train_building,

@@ -3,9 +3,9 @@
 //! curves). Improvements compare each method with conventional control on the same
 //! (cluster, building, week, run), so weeks a method could not run do not bias the ratio.
 
-use super::config::ExperimentMethod;
 use super::runner::{LossCurve, Record};
 use crate::building::Cluster;
+use crate::method::Method;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MethodSummary {
     pub cluster: Cluster,
-    pub method: ExperimentMethod,
+    pub method: Method,
     pub variant: String,
     /// Evaluated weeks (buildings × weeks × runs).
     pub weeks: usize,
@@ -45,7 +45,7 @@ pub struct MethodSummary {
 pub struct WeekRow {
     pub cluster: Cluster,
     pub week: u32,
-    pub method: ExperimentMethod,
+    pub method: Method,
     pub variant: String,
     pub weeks: usize,
     pub mean_cost_eur: f64,
@@ -104,9 +104,16 @@ fn improvement(
                 .map(|c| (cost((r.cost_eur, r.hp_cost_eur)), cost(*c)))
         })
         .collect();
-    let own = mean(pairs.iter().map(|p| p.0))?;
-    let other = mean(pairs.iter().map(|p| p.1))?;
-    (other != 0.0).then(|| 1.0 - own / other)
+    saving(
+        mean(pairs.iter().map(|p| p.0))?,
+        mean(pairs.iter().map(|p| p.1))?,
+    )
+}
+
+/// The saving of a cost over a reference cost, `1 − cost / reference`: positive when cheaper. The
+/// one sign convention of every "saving vs." in the records, the summaries, the CLI and the app.
+pub fn saving(cost: f64, reference: f64) -> Option<f64> {
+    (reference != 0.0).then(|| 1.0 - cost / reference)
 }
 
 const TOTAL: fn(Costs) -> f64 = |c| c.0;
@@ -118,19 +125,18 @@ pub fn summarise(
     loss_curves: &[LossCurve],
     notes: &[String],
 ) -> Summary {
-    let reference = |m: ExperimentMethod| -> BTreeMap<Key, Costs> {
+    let reference = |m: Method| -> BTreeMap<Key, Costs> {
         records
             .iter()
             .filter(|r| r.method == m && r.variant.is_empty())
             .map(|r| (key(r), (r.cost_eur, r.hp_cost_eur)))
             .collect()
     };
-    let conventional = reference(ExperimentMethod::Conventional);
-    let psc = reference(ExperimentMethod::Psc);
+    let conventional = reference(Method::Conventional);
+    let psc = reference(Method::Psc);
 
-    let mut groups: BTreeMap<(Cluster, ExperimentMethod, String), Vec<&Record>> = BTreeMap::new();
-    let mut cells: BTreeMap<(Cluster, u32, ExperimentMethod, String), Vec<&Record>> =
-        BTreeMap::new();
+    let mut groups: BTreeMap<(Cluster, Method, String), Vec<&Record>> = BTreeMap::new();
+    let mut cells: BTreeMap<(Cluster, u32, Method, String), Vec<&Record>> = BTreeMap::new();
     for r in records {
         groups
             .entry((r.cluster, r.method, r.variant.clone()))

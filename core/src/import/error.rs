@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-use crate::scenario::LOOK_AHEAD_SLOTS;
+use crate::week::LOOK_AHEAD_SLOTS;
 use crate::week::{SLOTS_PER_WEEK, WeekError};
 
 /// An import failure at one place of one file.
@@ -195,7 +195,7 @@ pub enum ErrorKind {
     /// Several bidding zones or sequences are mixed and none was chosen.
     #[error("{what}")]
     Ambiguous { what: String },
-    /// The series failed [`crate::Week::new`]'s checks.
+    /// The series failed [`crate::Week::checked`]'s checks.
     #[error("invalid week: {0}")]
     Week(#[from] WeekError),
 }

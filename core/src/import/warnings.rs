@@ -97,7 +97,14 @@ mod tests {
     use super::*;
 
     fn week(n: usize, q: f64) -> Week {
-        Week::new(vec![30.0; n], vec![0.0; n], vec![q; n], vec![500.0; n]).unwrap()
+        Week {
+            price_ct_kwh: vec![30.0; n],
+            t_out_c: vec![0.0; n],
+            q_heat_w: vec![q; n],
+            p_el_w: vec![500.0; n],
+        }
+        .checked()
+        .unwrap()
     }
 
     #[test]
@@ -125,12 +132,13 @@ mod tests {
         // One slot beyond the heat pump, the rest small: the storage carries it.
         let mut q = vec![1000.0; SLOTS_PER_WEEK];
         q[7] = 1e6;
-        let spike = Week::new(
-            vec![30.0; SLOTS_PER_WEEK],
-            vec![0.0; SLOTS_PER_WEEK],
-            q,
-            vec![0.0; SLOTS_PER_WEEK],
-        )
+        let spike = Week {
+            price_ct_kwh: vec![30.0; SLOTS_PER_WEEK],
+            t_out_c: vec![0.0; SLOTS_PER_WEEK],
+            q_heat_w: q,
+            p_el_w: vec![0.0; SLOTS_PER_WEEK],
+        }
+        .checked()
         .unwrap();
         let w = week_warnings(&spike, &params);
         assert_eq!(w.len(), 1, "{w:?}");

@@ -8,7 +8,7 @@ use super::table::{
     Ctx, Row, check_duplicates, check_field_count, column_list, find_column, read_table, strip_bom,
 };
 use super::time::{CET, iso_naive, iso_with_offset, parse_iso};
-use crate::scenario::LOOK_AHEAD_SLOTS;
+use crate::week::LOOK_AHEAD_SLOTS;
 use crate::week::{SLOTS_PER_WEEK, Week};
 
 /// Half an hour in minutes: the slot length of the project.
@@ -296,7 +296,14 @@ pub fn parse_week_csv(
         ));
     }
     let [price, t_out, q_heat, p_el] = series;
-    let week = Week::new(price, t_out, q_heat, p_el).map_err(|e| ctx.at(1, 1, None, e.into()))?;
+    let week = Week {
+        price_ct_kwh: price,
+        t_out_c: t_out,
+        q_heat_w: q_heat,
+        p_el_w: p_el,
+    }
+    .checked()
+    .map_err(|e| ctx.at(1, 1, None, e.into()))?;
     Ok(ImportedWeek {
         week,
         start,

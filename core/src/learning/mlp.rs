@@ -13,6 +13,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 
 /// Hyperparameters; the defaults are the paper's best setting.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -80,13 +81,6 @@ pub struct EpochReport {
     /// Mean of the mini-batch losses during the epoch.
     pub train_loss: f64,
     pub validation_loss: f64,
-}
-
-/// The progress callback's answer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum TrainControl {
-    Continue,
-    Stop,
 }
 
 /// The tensor backend of all training, the one place it is chosen: ndarray as the design card
@@ -205,8 +199,8 @@ impl MlpModel {
 }
 
 impl Regressor for MlpModel {
-    fn kind(&self) -> &'static str {
-        "mlp"
+    fn kind(&self) -> crate::method::ModelKind {
+        crate::method::ModelKind::Mlp
     }
 
     fn predict(&self, x: &Features) -> f64 {
@@ -322,11 +316,12 @@ fn standardised_mse(model: &MlpModel, data: &[([f32; N_FEATURES], f32)]) -> f64 
 
 /// Trains from scratch: seeded split, standardisation on the training split, seeded initialisation
 /// and per-epoch shuffles; keeps the weights of the epoch with the lowest validation loss.
+/// `progress` is told each epoch's losses: `Continue` trains on, `Break` stops after that epoch.
 pub fn train_mlp(
     config: &MlpConfig,
     data: &Dataset,
     seed: u64,
-    progress: &mut dyn FnMut(&EpochReport) -> TrainControl,
+    progress: &mut dyn FnMut(&EpochReport) -> ControlFlow<()>,
 ) -> Result<TrainOutcome, LearnError> {
     config.validate()?;
     let (train, val) = data.split(config.train_fraction, seed)?;
@@ -400,7 +395,7 @@ pub fn train_mlp(
         }
         let answer = progress(&report);
         epochs.push(report);
-        if answer == TrainControl::Stop && epoch < config.epochs {
+        if answer.is_break() && epoch < config.epochs {
             stopped_early = true;
             break;
         }
@@ -449,7 +444,7 @@ mod tests {
     #[test]
     fn learns_a_known_function() {
         let data = known(600, 1);
-        let out = train_mlp(&small(), &data, 7, &mut |_| TrainControl::Continue).unwrap();
+        let out = train_mlp(&small(), &data, 7, &mut |_| ControlFlow::Continue(())).unwrap();
         let variance = {
             let m = data.y.iter().sum::<f64>() / data.len() as f64;
             data.y.iter().map(|y| (y - m).powi(2)).sum::<f64>() / data.len() as f64
@@ -479,8 +474,8 @@ mod tests {
             epochs: 3,
             ..small()
         };
-        let a = train_mlp(&cfg, &data, 11, &mut |_| TrainControl::Continue).unwrap();
-        let b = train_mlp(&cfg, &data, 11, &mut |_| TrainControl::Continue).unwrap();
+        let a = train_mlp(&cfg, &data, 11, &mut |_| ControlFlow::Continue(())).unwrap();
+        let b = train_mlp(&cfg, &data, 11, &mut |_| ControlFlow::Continue(())).unwrap();
         let (TrainedModel::Mlp(ma), TrainedModel::Mlp(mb)) = (&a.model, &b.model) else {
             panic!("two MLPs")
         };
@@ -492,7 +487,7 @@ mod tests {
         };
         assert_eq!(bits(ma), bits(mb));
         assert_eq!(a.epochs, b.epochs);
-        let c = train_mlp(&cfg, &data, 12, &mut |_| TrainControl::Continue).unwrap();
+        let c = train_mlp(&cfg, &data, 12, &mut |_| ControlFlow::Continue(())).unwrap();
         assert_ne!(a.model.to_json().unwrap(), c.model.to_json().unwrap());
     }
 
@@ -503,9 +498,9 @@ mod tests {
         let out = train_mlp(&small(), &data, 1, &mut |r| {
             seen.push(r.epoch);
             if r.epoch == 4 {
-                TrainControl::Stop
+                ControlFlow::Break(())
             } else {
-                TrainControl::Continue
+                ControlFlow::Continue(())
             }
         })
         .unwrap();
@@ -521,7 +516,7 @@ mod tests {
             epochs: 2,
             ..small()
         };
-        let out = train_mlp(&cfg, &data, 5, &mut |_| TrainControl::Continue).unwrap();
+        let out = train_mlp(&cfg, &data, 5, &mut |_| ControlFlow::Continue(())).unwrap();
         let TrainedModel::Mlp(m) = out.model else {
             panic!("an MLP")
         };
@@ -564,7 +559,7 @@ mod tests {
             },
         ] {
             assert!(matches!(
-                train_mlp(&cfg, &data, 0, &mut |_| TrainControl::Continue),
+                train_mlp(&cfg, &data, 0, &mut |_| ControlFlow::Continue(())),
                 Err(LearnError::Config(_))
             ));
         }

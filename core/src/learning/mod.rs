@@ -8,12 +8,14 @@ pub mod features;
 pub mod mlp;
 pub mod trees;
 
+use crate::method::ModelKind;
 use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
 use thiserror::Error;
 
 pub use dataset::{Dataset, Scale, Standardizer};
-pub use features::{FEATURE_NAMES, Features, N_FEATURES, expert_dataset, features, features_along};
-pub use mlp::{EpochReport, MlpConfig, MlpModel, TrainControl};
+pub use features::{FEATURE_NAMES, Features, N_FEATURES};
+pub use mlp::{EpochReport, MlpConfig, MlpModel};
 pub use trees::{BoostingConfig, BoostingModel, ForestConfig, ForestModel};
 
 #[derive(Debug, Error, PartialEq)]
@@ -34,8 +36,8 @@ pub enum LearnError {
 
 /// A trained model mapping one slot's features to a modulation (before the overrule rules).
 pub trait Regressor {
-    /// Short machine name: `mlp`, `forest`, `boosting`.
-    fn kind(&self) -> &'static str;
+    /// Which kind of model this is; PSC-ML names its method after it.
+    fn kind(&self) -> ModelKind;
 
     fn predict(&self, x: &Features) -> f64;
 
@@ -67,6 +69,25 @@ pub enum ModelConfig {
     Boosting(BoostingConfig),
 }
 
+impl ModelConfig {
+    /// The default hyperparameters of a kind (for the MLP the paper's best setting).
+    pub fn default_for(kind: ModelKind) -> Self {
+        match kind {
+            ModelKind::Mlp => ModelConfig::Mlp(MlpConfig::default()),
+            ModelKind::Forest => ModelConfig::Forest(ForestConfig::default()),
+            ModelKind::Boosting => ModelConfig::Boosting(BoostingConfig::default()),
+        }
+    }
+
+    pub fn kind(&self) -> ModelKind {
+        match self {
+            ModelConfig::Mlp(_) => ModelKind::Mlp,
+            ModelConfig::Forest(_) => ModelKind::Forest,
+            ModelConfig::Boosting(_) => ModelKind::Boosting,
+        }
+    }
+}
+
 /// Any trained model: what is saved and loaded.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
@@ -94,7 +115,7 @@ impl TrainedModel {
 }
 
 impl Regressor for TrainedModel {
-    fn kind(&self) -> &'static str {
+    fn kind(&self) -> ModelKind {
         match self {
             TrainedModel::Mlp(m) => m.kind(),
             TrainedModel::Forest(m) => m.kind(),
@@ -126,12 +147,12 @@ pub struct TrainOutcome {
 }
 
 /// Trains a model from scratch on `data` (split 70/30 inside, with `seed`). `progress` is called after
-/// every MLP epoch and may stop training; the tree models call it once at the end.
+/// every MLP epoch: `Continue` trains on, `Break` stops training there; tree models never call it.
 pub fn train(
     config: &ModelConfig,
     data: &Dataset,
     seed: u64,
-    progress: &mut dyn FnMut(&EpochReport) -> TrainControl,
+    progress: &mut dyn FnMut(&EpochReport) -> ControlFlow<()>,
 ) -> Result<TrainOutcome, LearnError> {
     match config {
         ModelConfig::Mlp(c) => mlp::train_mlp(c, data, seed, progress),

@@ -155,8 +155,8 @@ pub struct BoostingModel {
 }
 
 impl Regressor for ForestModel {
-    fn kind(&self) -> &'static str {
-        "forest"
+    fn kind(&self) -> crate::method::ModelKind {
+        crate::method::ModelKind::Forest
     }
 
     fn predict(&self, x: &Features) -> f64 {
@@ -169,8 +169,8 @@ impl Regressor for ForestModel {
 }
 
 impl Regressor for BoostingModel {
-    fn kind(&self) -> &'static str {
-        "boosting"
+    fn kind(&self) -> crate::method::ModelKind {
+        crate::method::ModelKind::Boosting
     }
 
     fn predict(&self, x: &Features) -> f64 {

@@ -9,6 +9,7 @@ use minilp::{ComparisonOp, OptimizationDirection, Problem, Solution};
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::ops::ControlFlow;
 
 /// Termination tolerances and limits.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,17 +61,6 @@ pub enum Status {
 }
 
 impl Status {
-    /// A number for diagnostics maps: 0 optimal, 1 feasible, 2 infeasible, 3 unbounded, 4 limit.
-    pub fn code(self) -> f64 {
-        match self {
-            Status::Optimal => 0.0,
-            Status::Feasible => 1.0,
-            Status::Infeasible => 2.0,
-            Status::Unbounded => 3.0,
-            Status::Limit => 4.0,
-        }
-    }
-
     pub fn name(self) -> &'static str {
         match self {
             Status::Optimal => "optimal",
@@ -105,25 +95,19 @@ pub struct Progress {
     pub bound: f64,
 }
 
-/// The callback's answer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Control {
-    Continue,
-    Stop,
-}
-
 /// Solves `model` with default behaviour: no start solution, no callback.
 pub fn solve(model: &Model, settings: &Settings) -> Result<SolveResult, ModelError> {
-    solve_with(model, settings, None, &mut |_| Control::Continue)
+    solve_with(model, settings, None, &mut |_| ControlFlow::Continue(()))
 }
 
 /// Solves `model`. `start` is an optional feasible point (checked; ignored if infeasible) and
-/// `callback` is asked before every node whether to go on.
+/// `callback` is asked before every node whether to go on: `Continue` processes the node, `Break`
+/// stops the search and returns the best solution so far with the proven bound.
 pub fn solve_with(
     model: &Model,
     settings: &Settings,
     start: Option<&[f64]>,
-    callback: &mut dyn FnMut(&Progress) -> Control,
+    callback: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
 ) -> Result<SolveResult, ModelError> {
     model.validate()?;
     let mut bb = BranchAndBound::new(model, settings);
@@ -503,7 +487,7 @@ impl<'m> BranchAndBound<'m> {
         }
     }
 
-    fn run(&mut self, callback: &mut dyn FnMut(&Progress) -> Control) -> SolveResult {
+    fn run(&mut self, callback: &mut dyn FnMut(&Progress) -> ControlFlow<()>) -> SolveResult {
         let model = self.model;
         if has_violated_empty_row(model, self.settings.feas_tol) {
             return self.result(Status::Infeasible, f64::INFINITY);
@@ -565,7 +549,7 @@ impl<'m> BranchAndBound<'m> {
                     .map(|(o, _)| self.sign * o + model.obj_offset),
                 bound: self.sign * global_bound + model.obj_offset,
             };
-            if self.nodes >= self.settings.node_limit || callback(&progress) == Control::Stop {
+            if self.nodes >= self.settings.node_limit || callback(&progress).is_break() {
                 heap.push(node);
                 return self.stop(&heap);
             }

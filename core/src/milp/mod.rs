@@ -13,7 +13,7 @@ pub mod pwl;
 pub mod week;
 pub mod week_dp;
 
-pub use bnb::{Control, Progress, Settings, SolveResult, Status, solve, solve_lp, solve_with};
+pub use bnb::{Progress, Settings, SolveResult, Status, solve, solve_lp, solve_with};
 pub use model::{Model, ModelError, Row, RowId, Sense, VarId, Variable};
 
 #[cfg(test)]

@@ -12,6 +12,16 @@ pub struct Piece {
 }
 
 impl Piece {
+    /// A constant `v` on `[x0, x1]`.
+    pub fn flat(x0: f64, x1: f64, v: f64) -> Piece {
+        Piece {
+            x0,
+            x1,
+            v0: v,
+            slope: 0.0,
+        }
+    }
+
     pub fn value(&self, x: f64) -> f64 {
         self.v0 + self.slope * (x - self.x0)
     }
@@ -64,12 +74,7 @@ impl Pwl {
             return Self::empty();
         }
         Self {
-            pieces: vec![Piece {
-                x0: a,
-                x1: b.max(a),
-                v0: value,
-                slope: 0.0,
-            }],
+            pieces: vec![Piece::flat(a, b.max(a), value)],
         }
     }
 
@@ -99,60 +104,6 @@ impl Pwl {
         best
     }
 
-    /// The smallest value and where it is attained.
-    pub fn min_point(&self) -> Option<(f64, f64)> {
-        let mut best: Option<(f64, f64)> = None;
-        for q in &self.pieces {
-            for (x, v) in [(q.x0, q.v0), (q.x1, q.v1())] {
-                if best.is_none_or(|(_, bv)| v < bv) {
-                    best = Some((x, v));
-                }
-            }
-        }
-        best
-    }
-
-    /// `g(x) = f(x − delta)`: the graph moved right by `delta`.
-    pub fn shifted(&self, delta: f64) -> Self {
-        Self {
-            pieces: self
-                .pieces
-                .iter()
-                .map(|q| Piece {
-                    x0: q.x0 + delta,
-                    x1: q.x1 + delta,
-                    v0: q.v0,
-                    slope: q.slope,
-                })
-                .collect(),
-        }
-    }
-
-    /// The function on `[a, b]` only.
-    pub fn restricted(&self, a: f64, b: f64) -> Self {
-        let mut out = Vec::with_capacity(self.pieces.len());
-        for q in &self.pieces {
-            if q.x1 < a - EPS_X || q.x0 > b + EPS_X {
-                continue;
-            }
-            let lo = q.x0.max(a);
-            let hi = q.x1.min(b);
-            if hi < lo {
-                // Touches the boundary within EPS_X: keep the boundary point.
-                let x = if q.x1 < a { a } else { b };
-                out.push(Piece {
-                    x0: x,
-                    x1: x,
-                    v0: q.value(x.clamp(q.x0, q.x1)),
-                    slope: 0.0,
-                });
-                continue;
-            }
-            out.push(q.cut(lo, hi));
-        }
-        Self { pieces: out }
-    }
-
     /// In place: `g(x) = f(x − delta) + c0 + c1·x` on `[a, b]` only. One pass instead of three
     /// for the hot path of the dynamic program.
     pub fn shift_add_restrict(mut self, delta: f64, c0: f64, c1: f64, a: f64, b: f64) -> Pwl {
@@ -166,7 +117,7 @@ impl Pwl {
         self
     }
 
-    /// [`Self::restricted`] without a new allocation.
+    /// In place: the function on `[a, b]` only.
     pub fn restrict_in_place(&mut self, a: f64, b: f64) {
         let mut keep = 0;
         for i in 0..self.pieces.len() {
@@ -177,13 +128,9 @@ impl Pwl {
             let lo = q.x0.max(a);
             let hi = q.x1.min(b);
             self.pieces[keep] = if hi < lo {
+                // Touches the boundary within EPS_X: keep the boundary point.
                 let x = if q.x1 < a { a } else { b };
-                Piece {
-                    x0: x,
-                    x1: x,
-                    v0: q.value(x.clamp(q.x0, q.x1)),
-                    slope: 0.0,
-                }
+                Piece::flat(x, x, q.value(x.clamp(q.x0, q.x1)))
             } else if lo == q.x0 && hi == q.x1 {
                 q
             } else {
@@ -292,114 +239,8 @@ impl Pwl {
             block.clear();
             block.extend(run.iter().map(|e| e.1));
             let (s, e) = (bound(j), bound(j + 1));
-            // Prefix minimum, left to right.
-            let mut m = f64::INFINITY;
-            let mut cursor = block[0].x0;
-            for q in &block {
-                if m.is_finite() && q.x0 > cursor + EPS_X {
-                    prefix.push(Piece {
-                        x0: cursor,
-                        x1: q.x0,
-                        v0: m,
-                        slope: 0.0,
-                    });
-                }
-                let (v0, v1) = (q.v0, q.v1());
-                if q.slope >= 0.0 || q.is_point() {
-                    let v = m.min(v0);
-                    prefix.push(Piece {
-                        x0: q.x0,
-                        x1: q.x1,
-                        v0: v,
-                        slope: 0.0,
-                    });
-                    m = v;
-                } else if v0 <= m {
-                    prefix.push(*q);
-                    m = v1;
-                } else if v1 >= m {
-                    prefix.push(Piece {
-                        x0: q.x0,
-                        x1: q.x1,
-                        v0: m,
-                        slope: 0.0,
-                    });
-                } else {
-                    let u = (q.x0 + (m - v0) / q.slope).clamp(q.x0, q.x1);
-                    prefix.push(Piece {
-                        x0: q.x0,
-                        x1: u,
-                        v0: m,
-                        slope: 0.0,
-                    });
-                    prefix.push(q.cut(u, q.x1));
-                    m = v1;
-                }
-                cursor = cursor.max(q.x1);
-            }
-            if e > cursor + EPS_X {
-                prefix.push(Piece {
-                    x0: cursor,
-                    x1: e,
-                    v0: m,
-                    slope: 0.0,
-                });
-            }
-            // Suffix minimum, right to left (collected reversed).
-            let start = suffix.len();
-            let mut m = f64::INFINITY;
-            let mut cursor = block[block.len() - 1].x1;
-            for q in block.iter().rev() {
-                if m.is_finite() && q.x1 < cursor - EPS_X {
-                    suffix.push(Piece {
-                        x0: q.x1,
-                        x1: cursor,
-                        v0: m,
-                        slope: 0.0,
-                    });
-                }
-                let (v0, v1) = (q.v0, q.v1());
-                if q.slope <= 0.0 || q.is_point() {
-                    let v = m.min(v1);
-                    suffix.push(Piece {
-                        x0: q.x0,
-                        x1: q.x1,
-                        v0: v,
-                        slope: 0.0,
-                    });
-                    m = v;
-                } else if v1 <= m {
-                    suffix.push(*q);
-                    m = v0;
-                } else if v0 >= m {
-                    suffix.push(Piece {
-                        x0: q.x0,
-                        x1: q.x1,
-                        v0: m,
-                        slope: 0.0,
-                    });
-                } else {
-                    let z = (q.x0 + (m - v0) / q.slope).clamp(q.x0, q.x1);
-                    suffix.push(Piece {
-                        x0: z,
-                        x1: q.x1,
-                        v0: m,
-                        slope: 0.0,
-                    });
-                    suffix.push(q.cut(q.x0, z));
-                    m = v0;
-                }
-                cursor = cursor.min(q.x0);
-            }
-            if cursor > s + EPS_X {
-                suffix.push(Piece {
-                    x0: s,
-                    x1: cursor,
-                    v0: m,
-                    slope: 0.0,
-                });
-            }
-            suffix[start..].reverse();
+            Sweep::Right.running_min(&block, e, &mut prefix);
+            Sweep::Left.running_min(&block, s, &mut suffix);
         }
         for q in &mut prefix {
             q.x0 -= w;
@@ -420,12 +261,7 @@ impl Pwl {
             let mut leaf = Vec::with_capacity(2);
             if q.slope >= 0.0 {
                 // Minimum at y = max(z, x0).
-                leaf.push(Piece {
-                    x0: q.x0 - w,
-                    x1: q.x0,
-                    v0: q.v0,
-                    slope: 0.0,
-                });
+                leaf.push(Piece::flat(q.x0 - w, q.x0, q.v0));
                 if !q.is_point() {
                     leaf.push(*q);
                 }
@@ -439,12 +275,7 @@ impl Pwl {
                         slope: q.slope,
                     });
                 }
-                leaf.push(Piece {
-                    x0: q.x1 - w,
-                    x1: q.x1,
-                    v0: q.v1(),
-                    slope: 0.0,
-                });
+                leaf.push(Piece::flat(q.x1 - w, q.x1, q.v1()));
             }
             if leaf.len() == 2 && leaf[0].is_point() {
                 leaf.remove(0);
@@ -481,6 +312,92 @@ impl Pwl {
             out.push(q);
         }
         self.pieces = out;
+    }
+}
+
+/// The direction of a running minimum over one block of [`Pwl::window_min`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Sweep {
+    /// Left to right: the prefix minimum, from the block's start to `x`.
+    Right,
+    /// Right to left: the suffix minimum, from `x` to the block's end.
+    Left,
+}
+
+impl Sweep {
+    /// The interval between `a` and `b`, where the sweep meets `a` first, as (left, right) end.
+    fn ordered(self, a: f64, b: f64) -> (f64, f64) {
+        match self {
+            Self::Right => (a, b),
+            Self::Left => (b, a),
+        }
+    }
+
+    /// Appends to `out`, as sorted pieces, the running minimum of `block` (the sorted pieces of
+    /// one block) in this direction, up to `end`, the block boundary the sweep runs to.
+    fn running_min(self, block: &[Piece], end: f64, out: &mut Vec<Piece>) {
+        let start = out.len();
+        let n = block.len();
+        let nth = |k: usize| match self {
+            Self::Right => &block[k],
+            Self::Left => &block[n - 1 - k],
+        };
+        let mut m = f64::INFINITY;
+        let mut cursor = match self {
+            Self::Right => block[0].x0,
+            Self::Left => block[n - 1].x1,
+        };
+        for q in (0..n).map(nth) {
+            let (v0, v1) = (q.v0, q.v1());
+            // The ends of `q` in the order the sweep meets them, with their values.
+            let ((near, v_near), (far, v_far)) = match self {
+                Self::Right => ((q.x0, v0), (q.x1, v1)),
+                Self::Left => ((q.x1, v1), (q.x0, v0)),
+            };
+            let gap = match self {
+                Self::Right => near > cursor + EPS_X,
+                Self::Left => near < cursor - EPS_X,
+            };
+            if m.is_finite() && gap {
+                // The minimum so far holds across a gap in the domain.
+                let (a, b) = self.ordered(cursor, near);
+                out.push(Piece::flat(a, b, m));
+            }
+            let not_falling = match self {
+                Self::Right => q.slope >= 0.0,
+                Self::Left => q.slope <= 0.0,
+            };
+            if not_falling || q.is_point() {
+                let v = m.min(v_near);
+                out.push(Piece::flat(q.x0, q.x1, v));
+                m = v;
+            } else if v_near <= m {
+                out.push(*q);
+                m = v_far;
+            } else if v_far >= m {
+                out.push(Piece::flat(q.x0, q.x1, m));
+            } else {
+                // Falls below the minimum so far at `x`: flat up to there, `q` after.
+                let x = (q.x0 + (m - v0) / q.slope).clamp(q.x0, q.x1);
+                let (a, b) = self.ordered(near, x);
+                out.push(Piece::flat(a, b, m));
+                let (a, b) = self.ordered(x, far);
+                out.push(q.cut(a, b));
+                m = v_far;
+            }
+            cursor = match self {
+                Self::Right => cursor.max(far),
+                Self::Left => cursor.min(far),
+            };
+        }
+        let (a, b) = self.ordered(cursor, end);
+        if b > a + EPS_X {
+            out.push(Piece::flat(a, b, m));
+        }
+        if self == Self::Left {
+            // Collected right to left.
+            out[start..].reverse();
+        }
     }
 }
 
@@ -599,12 +516,7 @@ fn merge_min(a: &[Piece], b: &[Piece]) -> Pwl {
 
 /// Inserts a point value, splitting a piece whose interior holds the point.
 fn insert_point(pieces: &mut Vec<Piece>, x: f64, v: f64) {
-    let point = Piece {
-        x0: x,
-        x1: x,
-        v0: v,
-        slope: 0.0,
-    };
+    let point = Piece::flat(x, x, v);
     let i = pieces.partition_point(|q| q.x1 < x);
     if i < pieces.len() && pieces[i].x0 < x - EPS_X && pieces[i].x1 > x + EPS_X {
         let q = pieces[i];

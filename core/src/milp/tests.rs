@@ -8,6 +8,7 @@ use crate::week::Week;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::ops::ControlFlow;
 
 /// A short, demanding week: narrow band, high demand, volatile prices.
 fn random_week(seed: u64, n: usize) -> (Week, BuildingParams) {
@@ -24,7 +25,17 @@ fn random_week(seed: u64, n: usize) -> (Week, BuildingParams) {
         max_starts: rng.random_range(1..=4),
         ..BuildingParams::default()
     };
-    (Week::new(price, t_out, q, p_el).unwrap(), params)
+    (
+        Week {
+            price_ct_kwh: price,
+            t_out_c: t_out,
+            q_heat_w: q,
+            p_el_w: p_el,
+        }
+        .checked()
+        .unwrap(),
+        params,
+    )
 }
 
 /// Every on/off pattern with at most `max_starts` starts, each solved as an LP.
@@ -33,14 +44,21 @@ fn brute_force(wm: &WeekModel) -> Option<f64> {
     let mut best: Option<f64> = None;
     for pattern in 0u32..(1 << n) {
         let on = |t: usize| pattern >> t & 1 == 1;
-        let starts = (0..n).filter(|&t| on(t) && (t == 0 || !on(t - 1))).count();
+        let was_on = |t: usize| {
+            if t == 0 {
+                wm.coef.running_at_start
+            } else {
+                on(t - 1)
+            }
+        };
+        let starts = (0..n).filter(|&t| on(t) && !was_on(t)).count();
         if starts > wm.coef.max_starts as usize {
             continue;
         }
         let mut m = wm.model.clone();
         for t in 0..n {
             let y = f64::from(u8::from(on(t)));
-            let s = f64::from(u8::from(on(t) && (t == 0 || !on(t - 1))));
+            let s = f64::from(u8::from(on(t) && !was_on(t)));
             for (id, v) in [(wm.on[t], y), (wm.start[t], s)] {
                 m.vars[id.0].lower = v;
                 m.vars[id.0].upper = v;
@@ -108,6 +126,52 @@ fn week_dp_and_branch_and_bound_equal_brute_force_on_12_slots() {
     assert!(
         feasible >= 8,
         "the instances should be mostly feasible ({feasible})"
+    );
+}
+
+/// A planning horizon that begins with the heat pump running (model-predictive control): running on
+/// in slot 0 is no start, for the dynamic program and the MILP alike.
+#[test]
+fn a_horizon_that_starts_running_equals_brute_force() {
+    let mut differs = 0;
+    for seed in 20..32u64 {
+        let (week, mut params) = random_week(seed, 12);
+        params.max_starts = 1 + seed as u32 % 2;
+        let options = WeekOptions::default();
+        let mut coef = WeekCoefficients::new(&week, &params);
+        let off_before = week_dp::solve(&coef, &options);
+        coef.running_at_start = true;
+        let wm = WeekModel::from_coefficients(coef.clone(), &options);
+        let brute = brute_force(&wm);
+        for dp in [
+            week_dp::solve(&coef, &options),
+            week_dp::solve_exhaustive(&coef, &options),
+        ] {
+            match brute {
+                None => assert_eq!(dp.status, Status::Infeasible, "seed {seed}"),
+                Some(best) => {
+                    assert_eq!(dp.status, Status::Optimal, "seed {seed}");
+                    assert!(
+                        close(dp.objective, best, 1e-9),
+                        "seed {seed}: {} vs {best}",
+                        dp.objective
+                    );
+                    assert!(wm.model.max_violation(&wm.point(&dp.schedule)) < 1e-7);
+                }
+            }
+        }
+        if let Some(best) = brute {
+            let bb = solve(&wm.model, &Settings::default()).unwrap();
+            assert!(close(bb.objective.unwrap(), best, 1e-7), "seed {seed}");
+            if off_before.status != Status::Optimal || !close(off_before.objective, best, 1e-9) {
+                differs += 1;
+            }
+        }
+    }
+    // A free first start must matter somewhere, or the test proves nothing.
+    assert!(
+        differs > 0,
+        "running at the start never changed the optimum"
     );
 }
 
@@ -214,7 +278,7 @@ fn limits_report_feasible_with_gap_and_callback_stops() {
     let mut calls = 0;
     let r = solve_with(&wm.model, &Settings::default(), Some(&start), &mut |_| {
         calls += 1;
-        Control::Stop
+        ControlFlow::Break(())
     })
     .unwrap();
     assert_eq!(calls, 1);
@@ -228,7 +292,7 @@ fn limits_report_feasible_with_gap_and_callback_stops() {
             ..Settings::default()
         },
         None,
-        &mut |_| Control::Continue,
+        &mut |_| ControlFlow::Continue(()),
     )
     .unwrap();
     assert!(matches!(

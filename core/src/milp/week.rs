@@ -1,4 +1,4 @@
-//! The paper's week MILP (method.md §4, Eqs. 1–11) in the sparse form of
+//! The paper's week MILP (docs/model.md §9.1; the paper's Eqs. 1–11) in the sparse form of
 //! `fixtures/milp/README.md`: per slot the modulation x_t, the temperature T_t, the on/off binary
 //! y_t and the start binary s_t; Σ s_t ≤ max_starts; the end of the week as the parameters say
 //! ([`crate::EndOfWeek`]: free, a linear value of the heat left, or T_end ≥ T_start); and a
@@ -52,6 +52,10 @@ pub struct WeekCoefficients {
     /// Cost per K that the week ends below T_start (a credit above it), €/K: the terminal value
     /// of [`crate::EndOfWeek::Valued`], 0 otherwise.
     pub end_charge_eur_per_k: f64,
+    /// The heat pump ran in the slot before slot 0, so running on in slot 0 is no start. False
+    /// for a week (the pump is off before it); a planning horizon that starts mid-week may begin
+    /// with the pump running (model-predictive control).
+    pub running_at_start: bool,
 }
 
 impl WeekCoefficients {
@@ -85,6 +89,7 @@ impl WeekCoefficients {
             slot_hours: params.slot_hours(),
             end_min_c: (params.end_of_week == EndOfWeek::AsStarted).then_some(params.t_start_c),
             end_charge_eur_per_k: params.end_charge_eur_per_k(&week.price_ct_kwh, &week.t_out_c),
+            running_at_start: false,
         }
     }
 
@@ -180,9 +185,14 @@ impl WeekModel {
                 0.0,
             );
             m.add_le(format!("onoff{t}"), [(x[t], 1.0), (on[t], -1.0)], 0.0);
-            // s_t ≥ y_t − y_{t−1}, s_t ≤ y_t, s_t ≤ 1 − y_{t−1} (y_{−1} = 0).
+            // s_t ≥ y_t − y_{t−1}, s_t ≤ y_t, s_t ≤ 1 − y_{t−1} (y_{−1}: running at the start).
             if t == 0 {
-                m.add_ge(format!("st{t}"), [(start[t], 1.0), (on[t], -1.0)], 0.0);
+                if coef.running_at_start {
+                    // Running on is no start: s_0 = 0 (s_0 ≥ y_0 − 1 holds anyway).
+                    m.add_le(format!("sp{t}"), [(start[t], 1.0)], 0.0);
+                } else {
+                    m.add_ge(format!("st{t}"), [(start[t], 1.0), (on[t], -1.0)], 0.0);
+                }
             } else {
                 m.add_ge(
                     format!("st{t}"),
@@ -237,7 +247,7 @@ impl WeekModel {
     pub fn point(&self, schedule: &[f64]) -> Vec<f64> {
         let mut p = vec![0.0; self.model.vars.len()];
         let mut t_prev = self.coef.t_start_c;
-        let mut prev_on = false;
+        let mut prev_on = self.coef.running_at_start;
         for (t, &x) in schedule.iter().enumerate() {
             let is_on = x > 0.0;
             let temp = t_prev + self.coef.gain_k[t] * x - self.coef.drop_k[t];

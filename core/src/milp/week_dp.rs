@@ -228,7 +228,7 @@ fn solve_budget(
             after[t - 1] = prev;
         }
     }
-    let root = &enter0[k_max.min(enter0.len() - 1)][0];
+    let root = &enter0[k_max.min(enter0.len() - 1)][usize::from(coef.running_at_start)];
     let best = root.eval(coef.t_start_c);
     if !best.is_finite() {
         return DpResult {
@@ -241,7 +241,7 @@ fn solve_budget(
     let mut schedule = Vec::with_capacity(n);
     let mut temp = coef.t_start_c;
     let mut r = k_max;
-    let mut running = false;
+    let mut running = coef.running_at_start;
     let mut penalty = 0.0;
     let mut starts = 0u32;
     for (t, next) in after.iter().enumerate() {
@@ -345,7 +345,7 @@ fn check_schedule(
         None => coef.t_min_c,
     };
     let mut temp = coef.t_start_c;
-    let mut running = false;
+    let mut running = coef.running_at_start;
     let mut starts = 0u32;
     for (t, &x) in schedule.iter().enumerate() {
         if x != 0.0 && !(coef.min_modulation - 1e-12..=1.0 + 1e-12).contains(&x) {

@@ -29,7 +29,8 @@ pub use demand::FiveR1C;
 pub use prices::TariffKind;
 
 use crate::building::Cluster;
-use crate::week::{SLOTS_PER_DAY, SLOTS_PER_WEEK, Week, WeekError};
+pub use crate::week::LOOK_AHEAD_SLOTS;
+use crate::week::{SLOTS_PER_WEEK, Week, WeekError};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -43,8 +44,6 @@ pub const HEATING_WEEKS: [u32; 26] = [
 pub const EVALUATION_BUILDINGS: usize = 20;
 /// Slots of 30 min in the (non-leap) scenario year.
 pub const SLOTS_PER_YEAR: usize = 2 * assets::HOURS_PER_YEAR;
-/// Look-ahead prices after a week (PSC's 24-h window reads at most 47 past the last slot).
-pub const LOOK_AHEAD_SLOTS: usize = SLOTS_PER_DAY - 1;
 /// The default TABULA variant: DE.N.MFH.09 (built 1995–2001) has 12 flats on 835 m², the closest
 /// to the paper's 12 flats on 900 m², and its TABULA demand (81 kWh/(m²·a)) lies in the range of
 /// the clusters, so the calibration factors stay near 1 (TRY average year: 0.52, 0.76 and 1.04
@@ -559,12 +558,13 @@ impl ScenarioSet {
         let start = (week as usize - 1) * SLOTS_PER_WEEK;
         let end = start + SLOTS_PER_WEEK;
         let price_end = (end + LOOK_AHEAD_SLOTS).min(self.price_ct_kwh.len());
-        let week = Week::new(
-            self.price_ct_kwh[start..price_end].to_vec(),
-            self.t_out_c[start..end].to_vec(),
-            (start..end).map(|s| self.q_at(data, variant, s)).collect(),
-            self.p_el_w[start..end].to_vec(),
-        )?;
+        let week = Week {
+            price_ct_kwh: self.price_ct_kwh[start..price_end].to_vec(),
+            t_out_c: self.t_out_c[start..end].to_vec(),
+            q_heat_w: (start..end).map(|s| self.q_at(data, variant, s)).collect(),
+            p_el_w: self.p_el_w[start..end].to_vec(),
+        }
+        .checked()?;
         Ok(week)
     }
 

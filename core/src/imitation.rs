@@ -1,0 +1,142 @@
+//! Imitation learning's training data: the features of every slot along an expert's trajectory,
+//! labelled with the expert's modulation. The expert runs in the common simulator, wrapped in a
+//! recorder, so training rows come out of the very closed loop that control runs in (the reference
+//! code used a 24-h mean outside temperature in training but the current one in control). The
+//! experiment runner, the CLI's `train`, the app's Train page and the benchmarks all use
+//! [`expert_week`].
+
+use crate::building::BuildingParams;
+use crate::controller::psc_ml::features;
+use crate::controller::{ControlError, Controller, Diagnostics, Observation};
+use crate::learning::{Dataset, Features, LearnError};
+use crate::method::Method;
+use crate::simulation::{SimError, Trajectory, simulate};
+use crate::week::Week;
+use thiserror::Error;
+
+#[derive(Debug, Error, PartialEq)]
+pub enum ImitationError {
+    #[error(transparent)]
+    Simulation(#[from] SimError),
+    #[error(transparent)]
+    Data(#[from] LearnError),
+}
+
+/// Wraps a controller and records the features of every slot it is asked about, so training rows
+/// come out of the very same closed loop that control runs in.
+pub struct FeatureRecorder<'c> {
+    pub inner: &'c mut dyn Controller,
+    pub rows: Vec<Features>,
+}
+
+impl<'c> FeatureRecorder<'c> {
+    pub fn new(inner: &'c mut dyn Controller) -> Self {
+        Self {
+            inner,
+            rows: Vec::new(),
+        }
+    }
+}
+
+impl Controller for FeatureRecorder<'_> {
+    fn method(&self) -> Method {
+        self.inner.method()
+    }
+
+    fn begin_week(&mut self, week: &Week, params: &BuildingParams) -> Result<(), ControlError> {
+        self.rows.clear();
+        self.inner.begin_week(week, params)
+    }
+
+    fn decide(&mut self, obs: &Observation<'_>) -> f64 {
+        self.rows.push(features(obs));
+        self.inner.decide(obs)
+    }
+
+    fn diagnostics(&self) -> Diagnostics {
+        self.inner.diagnostics()
+    }
+}
+
+/// Runs `controller` over the week and returns its trajectory with the features of every slot.
+/// With an expert (optimal control) this gives one week of training rows: the features along the
+/// expert's trajectory and the expert's admissible modulation (`trajectory.modulation`) as labels.
+pub fn features_along(
+    week: &Week,
+    params: &BuildingParams,
+    controller: &mut dyn Controller,
+) -> Result<(Trajectory, Vec<Features>), SimError> {
+    let mut recorder = FeatureRecorder::new(controller);
+    let trajectory = simulate(week, params, &mut recorder)?;
+    Ok((trajectory, recorder.rows))
+}
+
+/// One week of training data: the features along the expert's trajectory and the expert's
+/// admissible modulation (what the records report) as labels, with the expert's trajectory.
+pub fn expert_week(
+    week: &Week,
+    params: &BuildingParams,
+    expert: &mut dyn Controller,
+) -> Result<(Dataset, Trajectory), ImitationError> {
+    let (trajectory, rows) = features_along(week, params, expert)?;
+    let data = Dataset::new(rows, trajectory.modulation.clone())?;
+    Ok((data, trajectory))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::{Psc, Schedule, price_factor, storage_factor};
+
+    fn week() -> Week {
+        let n = 96;
+        let t_out: Vec<f64> = (0..n).map(|t| -2.0 + (t % 17) as f64 * 0.5).collect();
+        let q: Vec<f64> = t_out.iter().map(|t| 700.0 * (20.0 - t)).collect();
+        let price: Vec<f64> = (0..n + 47).map(|t| 25.0 + ((t * 7) % 13) as f64).collect();
+        Week {
+            price_ct_kwh: price,
+            t_out_c: t_out,
+            q_heat_w: q,
+            p_el_w: vec![1_500.0; n],
+        }
+        .checked()
+        .unwrap()
+    }
+
+    #[test]
+    #[allow(clippy::needless_range_loop)] // slot t indexes several series at once
+    fn recorded_features_match_the_trajectory_state() {
+        let week = week();
+        let p = BuildingParams::default();
+        let (traj, rows) = features_along(&week, &p, &mut Psc).unwrap();
+        assert_eq!(rows.len(), week.slots());
+        let mut starts = 0.0;
+        for t in 0..week.slots() {
+            let t_prev = if t == 0 {
+                p.t_start_c
+            } else {
+                traj.temperature_c[t - 1]
+            };
+            let running = t > 0 && traj.modulation[t - 1] > 0.0;
+            assert_eq!(rows[t][0], week.t_out_c[t]);
+            assert_eq!(rows[t][1], starts);
+            assert_eq!(rows[t][2], if running { 1.0 } else { 0.0 });
+            assert_eq!(rows[t][3], price_factor(&week, t));
+            assert_eq!(rows[t][4], storage_factor(&p, t_prev));
+            if !running && traj.modulation[t] > 0.0 {
+                starts += 1.0;
+            }
+        }
+    }
+
+    #[test]
+    fn replaying_a_schedule_reproduces_the_features() {
+        // Training rows come from replaying a schedule; they must equal what the controller saw live.
+        let week = week();
+        let p = BuildingParams::default();
+        let (traj, live) = features_along(&week, &p, &mut Psc).unwrap();
+        let mut replay = Schedule::new(Method::Psc, traj.modulation.clone());
+        let (_, replayed) = features_along(&week, &p, &mut replay).unwrap();
+        assert_eq!(live, replayed);
+    }
+}

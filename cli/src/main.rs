@@ -9,7 +9,8 @@ mod train;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use psc_core::Method;
-use psc_core::controller::{PscMl, reference_controller};
+use psc_core::controller::mpc::{Forecast, Horizon, Replan};
+use psc_core::controller::{Mpc, MpcSettings, PscMl, reference_controller};
 use psc_core::scenario::{PriceYear, ScenarioConfig, ScenarioSet};
 use psc_core::simulation::SimError;
 use psc_core::{BuildingParams, Cluster, EndOfWeek, Week, simulate};
@@ -55,6 +56,8 @@ enum Command {
         /// Print a JSON object keyed by method, with the per-slot trajectory.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        mpc: MpcArgs,
         /// Also run PSC-ML with this trained model (JSON from `psclab train` or the app's Train
         /// page); it is reported as psc-ann, psc-rf or psc-gbdt by the model's kind.
         #[arg(long)]
@@ -92,6 +95,39 @@ enum Command {
     Train(train::TrainArgs),
     /// Join the output directories of `experiment --shard K/N` into one experiment's outputs.
     Merge(experiment::MergeArgs),
+}
+
+/// Model-predictive control (`--method mpc`, docs/model.md §9.5).
+#[derive(Args, Clone, Debug)]
+struct MpcArgs {
+    /// mpc: forecast of outside temperature and demand, persistence (the same slot yesterday) or
+    /// perfect (the actual values, an upper bound).
+    #[arg(long, default_value = "persistence", value_parser = kebab::<Forecast>)]
+    mpc_forecast: Forecast,
+    /// mpc: plan to the last published day-ahead price (day-ahead; tomorrow's from 13:00) or to
+    /// the end of the week with all prices known (week).
+    #[arg(long, default_value = "day-ahead", value_parser = kebab::<Horizon>)]
+    mpc_horizon: Horizon,
+    /// mpc: re-plan every-slot, hourly or new-prices (when tomorrow's prices arrive).
+    #[arg(long, default_value = "every-slot", value_parser = kebab::<Replan>)]
+    mpc_replan: Replan,
+}
+
+impl MpcArgs {
+    fn settings(&self) -> MpcSettings {
+        MpcSettings {
+            forecast: self.mpc_forecast,
+            horizon: self.mpc_horizon,
+            replan: self.mpc_replan,
+            ..MpcSettings::default()
+        }
+    }
+}
+
+/// A value of one of the core's kebab-case serde enums, from the command line.
+fn kebab<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    serde_json::from_value(serde_json::Value::String(text.trim().to_string()))
+        .map_err(|e| e.to_string())
 }
 
 #[derive(Args, Clone)]
@@ -173,6 +209,7 @@ fn run(cli: Cli) -> Result<()> {
             methods,
             source,
             json,
+            mpc,
             model,
             data,
         } => {
@@ -185,7 +222,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             let mut results = Vec::new();
             for method in methods.iter().filter(|m| !m.is_learned()) {
-                results.push(run_method(*method, &week, &params)?);
+                results.push(run_method(*method, &week, &params, &mpc.settings())?);
             }
             if let Some(path) = &model {
                 let run = run_model(path, &week, &params)?;
@@ -236,8 +273,17 @@ pub struct MethodRun {
     pub seconds: f64,
 }
 
-fn run_method(method: Method, week: &Week, params: &BuildingParams) -> Result<MethodRun> {
-    let Some(mut controller) = reference_controller(method) else {
+fn run_method(
+    method: Method,
+    week: &Week,
+    params: &BuildingParams,
+    mpc: &MpcSettings,
+) -> Result<MethodRun> {
+    let controller = match method {
+        Method::Mpc => Some(Box::new(Mpc::new(mpc.clone())) as Box<dyn psc_core::Controller>),
+        other => reference_controller(other),
+    };
+    let Some(mut controller) = controller else {
         bail!("{method} needs a trained model: give it with --model FILE (see `psclab train`)");
     };
     let started = Instant::now();

@@ -41,7 +41,7 @@ impl ModelKind {
 
 impl fmt::Display for ModelKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
@@ -65,12 +65,28 @@ pub enum Method {
     Conventional,
     /// The price-storage-control heuristic.
     Psc,
+    /// Model-predictive control with day-ahead prices and forecasts (beyond the paper).
+    Mpc,
     /// PSC with a trained model proposing the modulation (PSC-ANN, PSC-RF, PSC-GBDT).
     PscMl(ModelKind),
 }
 
 impl Method {
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 7] = [
+        Method::Optimal,
+        Method::Conventional,
+        Method::Psc,
+        Method::Mpc,
+        Method::PscMl(ModelKind::Mlp),
+        Method::PscMl(ModelKind::Forest),
+        Method::PscMl(ModelKind::Boosting),
+    ];
+
+    /// The paper's methods that run without a trained model.
+    pub const REFERENCE: [Method; 3] = [Method::Conventional, Method::Psc, Method::Optimal];
+
+    /// The paper's methods and the two tree models of its Figure 2.
+    pub const PAPER: [Method; 6] = [
         Method::Optimal,
         Method::Conventional,
         Method::Psc,
@@ -78,9 +94,6 @@ impl Method {
         Method::PscMl(ModelKind::Forest),
         Method::PscMl(ModelKind::Boosting),
     ];
-
-    /// The methods that run without a trained model.
-    pub const REFERENCE: [Method; 3] = [Method::Conventional, Method::Psc, Method::Optimal];
 
     /// The paper's PSC-ANN.
     pub const PSC_ANN: Method = Method::PscMl(ModelKind::Mlp);
@@ -91,6 +104,7 @@ impl Method {
             Method::Optimal => "optimal",
             Method::Conventional => "conventional",
             Method::Psc => "psc",
+            Method::Mpc => "mpc",
             Method::PscMl(ModelKind::Mlp) => "psc-ann",
             Method::PscMl(ModelKind::Forest) => "psc-rf",
             Method::PscMl(ModelKind::Boosting) => "psc-gbdt",
@@ -103,6 +117,7 @@ impl Method {
             Method::Optimal => "Optimal control",
             Method::Conventional => "Conventional control",
             Method::Psc => "PSC",
+            Method::Mpc => "MPC (day-ahead)",
             Method::PscMl(ModelKind::Mlp) => "PSC-ANN",
             Method::PscMl(ModelKind::Forest) => "PSC-RF",
             Method::PscMl(ModelKind::Boosting) => "PSC-GBDT",
@@ -125,7 +140,7 @@ impl Method {
 
 impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
@@ -199,7 +214,7 @@ mod tests {
         let e = "psc-svm".parse::<Method>().unwrap_err();
         assert_eq!(
             e.to_string(),
-            "unknown method `psc-svm`: expected one of optimal, conventional, psc, psc-ann, psc-rf, psc-gbdt"
+            "unknown method `psc-svm`: expected one of optimal, conventional, psc, mpc, psc-ann, psc-rf, psc-gbdt"
         );
         assert!(serde_json::from_str::<Method>("\"mpc\"").is_err());
     }
@@ -207,7 +222,11 @@ mod tests {
     #[test]
     fn every_learned_method_names_its_model() {
         for m in Method::ALL {
-            assert_eq!(m.is_learned(), !Method::REFERENCE.contains(&m));
+            assert_eq!(m.is_learned(), m.model_kind().is_some());
+            assert_eq!(
+                m.is_learned(),
+                !(Method::REFERENCE.contains(&m) || m == Method::Mpc)
+            );
         }
         assert_eq!(Method::PSC_ANN.model_kind(), Some(ModelKind::Mlp));
     }

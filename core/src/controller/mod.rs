@@ -3,6 +3,7 @@
 //! ([`crate::simulation::simulate`]).
 
 pub mod conventional;
+pub mod mpc;
 pub mod optimal;
 pub mod psc;
 pub mod psc_ml;
@@ -15,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub use conventional::ConventionalControl;
+pub use mpc::{Mpc, MpcSettings, PlannerReport};
 pub use optimal::{OptimalControl, OptimalReport};
 pub use psc::{Psc, price_factor, storage_factor};
 pub use psc_ml::{OverruleCounts, PscMl};
@@ -52,6 +54,9 @@ pub struct Diagnostics {
     pub solver: Option<OptimalReport>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub overrules: Option<OverruleCounts>,
+    /// What model-predictive control's planner did (horizons solved, soft or failed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planner: Option<PlannerReport>,
 }
 
 pub trait Controller {
@@ -80,6 +85,7 @@ pub fn reference_controller(method: Method) -> Option<Box<dyn Controller>> {
         Method::Conventional => Some(Box::new(ConventionalControl::default())),
         Method::Psc => Some(Box::new(Psc)),
         Method::Optimal => Some(Box::new(OptimalControl::default())),
+        Method::Mpc => Some(Box::new(Mpc::default())),
         Method::PscMl(_) => None,
     }
 }

@@ -217,7 +217,7 @@ impl Controller for OptimalControl {
     fn diagnostics(&self) -> Diagnostics {
         Diagnostics {
             solver: Some(self.report.clone()),
-            overrules: None,
+            ..Diagnostics::default()
         }
     }
 }

@@ -25,7 +25,8 @@ pub struct OverruleCounts {
     pub comfort_cool: u32,
     /// A new start with the start budget spent: kept off.
     pub start_budget: u32,
-    /// The start budget blocked a start but comfort demanded it (comfort outranks the budget).
+    /// A start beyond the spent budget that comfort demanded (comfort outranks the budget), whether
+    /// the model proposed it (and the budget blocked it) or comfort alone did.
     pub start_budget_overridden: u32,
 }
 
@@ -72,9 +73,9 @@ pub fn overrule(raw: f64, obs: &Observation<'_>, counts: &mut OverruleCounts) ->
         x = p.min_modulation;
     }
     // 3. Start budget: no new start once the budget is spent …
-    let mut budget_blocked = false;
-    if x > 0.0 && !obs.running_prev && obs.starts_so_far >= p.max_starts {
-        budget_blocked = true;
+    let budget_spent = !obs.running_prev && obs.starts_so_far >= p.max_starts;
+    let budget_blocked = x > 0.0 && budget_spent;
+    if budget_blocked {
         x = 0.0;
     }
     // 4. … unless comfort demands it. Too cold: the least modulation that keeps T_min (up to 100 %).
@@ -82,7 +83,8 @@ pub fn overrule(raw: f64, obs: &Observation<'_>, counts: &mut OverruleCounts) ->
     if next < p.t_min_c {
         let needed = p.modulation_to_reach(obs.t_prev_c, p.t_min_c, t_out, q);
         x = needed.clamp(p.min_modulation, 1.0);
-        if budget_blocked {
+        // A start beyond the budget, whether the proposal asked for it or not.
+        if budget_spent {
             counts.start_budget_overridden += 1;
         } else {
             counts.comfort_heat += 1;
@@ -143,8 +145,8 @@ impl Controller for PscMl<'_> {
 
     fn diagnostics(&self) -> Diagnostics {
         Diagnostics {
-            solver: None,
             overrules: Some(self.counts),
+            ..Diagnostics::default()
         }
     }
 }

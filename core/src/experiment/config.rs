@@ -2,6 +2,7 @@
 
 use super::ExperimentError;
 use crate::building::{Cluster, EndOfWeek};
+use crate::controller::MpcSettings;
 use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig};
 use crate::method::{Method, ModelKind};
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig};
@@ -46,6 +47,8 @@ pub struct ExperimentConfig {
     pub scenario: ScenarioConfig,
     /// How the heat left at the end of each week counts, for every method (the paper: free).
     pub end_of_week: EndOfWeek,
+    /// Forecasts, horizon and re-planning of model-predictive control (`mpc`).
+    pub mpc: MpcSettings,
 }
 
 impl Default for ExperimentConfig {
@@ -74,6 +77,7 @@ impl Default for ExperimentConfig {
             boosting: BoostingConfig::default(),
             scenario: ScenarioConfig::default(),
             end_of_week: EndOfWeek::Free,
+            mpc: MpcSettings::default(),
         }
     }
 }

@@ -8,7 +8,7 @@ use crate::method::Method;
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear};
 
 /// `(name, what it reproduces)` for every preset.
-pub const PRESETS: [(&str, &str); 19] = [
+pub const PRESETS: [(&str, &str); 21] = [
     (
         "smoke",
         "every method on 2 buildings × 1 week of the 25 kWh cluster, tiny models",
@@ -16,6 +16,14 @@ pub const PRESETS: [(&str, &str); 19] = [
     (
         "table2",
         "Table 2: 50 kWh cluster, 20 buildings × 20 weeks × 3 runs",
+    ),
+    (
+        "figure1-mpc",
+        "Figure 1's weeks and buildings with model-predictive control (day-ahead) beside the reference methods",
+    ),
+    (
+        "figure1-mpc-small",
+        "figure1-mpc in small: 3 clusters × 2 buildings × 2 weeks",
     ),
     (
         "sweep",
@@ -160,13 +168,36 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
                 test_weeks: vec![2],
                 training_weeks: 3,
                 runs: 1,
-                methods: Method::ALL.to_vec(),
+                methods: Method::PAPER.to_vec(),
                 ..base
             };
             quick_models(&mut c, 5);
             c
         }
         "table2" => base,
+        "figure1-mpc" => ExperimentConfig {
+            clusters: Cluster::ALL.to_vec(),
+            methods: vec![
+                Method::Optimal,
+                Method::Conventional,
+                Method::Psc,
+                Method::Mpc,
+            ],
+            ..base
+        },
+        "figure1-mpc-small" => ExperimentConfig {
+            clusters: Cluster::ALL.to_vec(),
+            evaluation_buildings: vec![1, 2],
+            test_weeks: vec![3, 44],
+            runs: 1,
+            methods: vec![
+                Method::Optimal,
+                Method::Conventional,
+                Method::Psc,
+                Method::Mpc,
+            ],
+            ..base
+        },
         "sweep" => ExperimentConfig {
             clusters: Cluster::ALL.to_vec(),
             test_weeks: HEATING_WEEKS.to_vec(),
@@ -205,7 +236,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             clusters: Cluster::ALL.to_vec(),
             evaluation_buildings: (1..=6).collect(),
             runs: 1,
-            methods: Method::ALL.to_vec(),
+            methods: Method::PAPER.to_vec(),
             ..base
         },
         "figure2-small" => {
@@ -215,7 +246,7 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
                 test_weeks: vec![3, 44],
                 training_weeks: 5,
                 runs: 1,
-                methods: Method::ALL.to_vec(),
+                methods: Method::PAPER.to_vec(),
                 ..base
             };
             quick_models(&mut c, 10);

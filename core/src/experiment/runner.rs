@@ -6,7 +6,7 @@
 use super::ExperimentError;
 use super::config::ExperimentConfig;
 use crate::building::{BuildingParams, Cluster};
-use crate::controller::{self, Controller, OverruleCounts, PscMl, Schedule};
+use crate::controller::{self, Controller, Mpc, OverruleCounts, PscMl, Schedule};
 use crate::imitation::expert_week;
 use crate::learning::{Dataset, EpochReport, ModelConfig, Regressor, TrainOutcome, train};
 use crate::method::Method;
@@ -221,8 +221,14 @@ fn mix(parts: &[u64]) -> u64 {
     h
 }
 
-/// The controller of a method that needs no model.
-fn reference_controller(method: Method) -> Result<Box<dyn Controller>, ExperimentError> {
+/// The controller of a method that needs no model, with the experiment's settings.
+fn reference_controller(
+    method: Method,
+    config: &ExperimentConfig,
+) -> Result<Box<dyn Controller>, ExperimentError> {
+    if method == Method::Mpc {
+        return Ok(Box::new(Mpc::new(config.mpc.clone())));
+    }
     controller::reference_controller(method)
         .ok_or_else(|| ExperimentError::Unavailable(method.to_string()))
 }
@@ -248,10 +254,10 @@ impl<'s> Experiment<'s> {
         config.validate()?;
         let needs_expert = config.methods.iter().any(|m| m.is_learned());
         if needs_expert {
-            reference_controller(config.expert)?;
+            reference_controller(config.expert, &config)?;
         }
         for &m in config.methods.iter().filter(|m| !m.is_learned()) {
-            reference_controller(m)?;
+            reference_controller(m, &config)?;
         }
         let mut tasks = Vec::new();
         for &cluster in &config.clusters {
@@ -411,7 +417,7 @@ impl<'s> Experiment<'s> {
         }
         let data = self.week(cluster, building, week)?;
         let params = self.params(cluster, building);
-        let mut expert = reference_controller(self.config.expert)?;
+        let mut expert = reference_controller(self.config.expert, &self.config)?;
         let result = simulate(&data, &params, expert.as_mut())
             .map(|t| t.modulation)
             .map_err(|e| NoSchedule {
@@ -522,7 +528,11 @@ impl<'s> Experiment<'s> {
                         }
                     }
                 } else {
-                    simulate(&data, &params, reference_controller(method)?.as_mut())
+                    simulate(
+                        &data,
+                        &params,
+                        reference_controller(method, &self.config)?.as_mut(),
+                    )
                 };
                 let traj = match traj {
                     Ok(t) => t,

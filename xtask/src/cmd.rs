@@ -3,7 +3,7 @@
 use anyhow::{Context, Result, bail};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, ExitStatus};
 
 /// The workspace root (the parent of xtask/).
 pub fn root() -> PathBuf {
@@ -22,15 +22,18 @@ pub fn cmd(program: &str) -> Command {
 
 /// Runs with inherited stdio; fails with the command line if it cannot start or exits non-zero.
 pub fn run(c: &mut Command) -> Result<()> {
-    let line = describe(c);
-    println!("$ {line}");
-    let status = c
-        .status()
-        .with_context(|| format!("cannot start `{line}`"))?;
+    let status = run_status(c)?;
     if !status.success() {
-        bail!("`{line}` failed with {status}");
+        bail!("`{}` failed with {status}", describe(c));
     }
     Ok(())
+}
+
+/// Runs with inherited stdio and returns how it ended; fails only if it cannot start.
+pub fn run_status(c: &mut Command) -> Result<ExitStatus> {
+    let line = describe(c);
+    println!("$ {line}");
+    c.status().with_context(|| format!("cannot start `{line}`"))
 }
 
 /// Stdout of a successful run, trimmed; `None` if the program is missing or fails (for probing).
@@ -62,57 +65,4 @@ fn describe(c: &Command) -> String {
     parts.push(c.get_program().to_string_lossy().into_owned());
     parts.extend(c.get_args().map(|a| a.to_string_lossy().into_owned()));
     parts.join(" ")
-}
-
-/// Benchmarks time code, so a debug xtask re-runs itself as a release build with the same command.
-/// Returns whether it did (the caller is then done).
-pub fn rerun_optimised(command: &[&str], args: &[String]) -> Result<bool> {
-    if !cfg!(debug_assertions) {
-        return Ok(false);
-    }
-    let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-        .current_dir(root())
-        .args(["run", "--release", "--quiet", "--package", "xtask", "--"])
-        .args(command)
-        .args(args)
-        .status()
-        .context("running the release build of xtask")?;
-    if !status.success() {
-        bail!("{} failed ({status})", command.join(" "));
-    }
-    Ok(true)
-}
-
-/// The middle value (upper middle for an even count), `None` for no values.
-pub fn median(values: &[f64]) -> Option<f64> {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied()
-}
-
-/// A Python that can `import module`, for the reference solvers and trainers of the benchmarks:
-/// the one in `venv` if it has it, else `$PYTHON` / `python3` if that has it, else `venv` created
-/// (if missing) and `package` installed into it from PyPI.
-pub fn python_with(module: &str, package: &str, venv: &Path) -> Result<PathBuf> {
-    let imports = |python: &Path| {
-        Command::new(python)
-            .args(["-c", &format!("import {module}")])
-            .stderr(std::process::Stdio::null())
-            .status()
-            .is_ok_and(|s| s.success())
-    };
-    let in_venv = venv.join("bin/python");
-    if imports(&in_venv) {
-        return Ok(in_venv);
-    }
-    let system = PathBuf::from(std::env::var("PYTHON").unwrap_or_else(|_| "python3".into()));
-    if imports(&system) {
-        return Ok(system);
-    }
-    if !in_venv.exists() {
-        run(Command::new(&system).args(["-m", "venv"]).arg(venv))?;
-    }
-    eprintln!("installing {package} into {} …", venv.display());
-    run(Command::new(venv.join("bin/pip")).args(["install", "--quiet", package]))?;
-    Ok(in_venv)
 }

@@ -1,105 +1,65 @@
-//! `cargo xtask <command>`: the project's build, test and serve tasks in Rust, so that a fresh Debian
-//! machine with rustup, cargo, Python and Node needs nothing else. Add a command with a `mod` line and
-//! one arm in [`main`]'s match.
+//! `cargo xtask <command>`: the project's install, build, test and serve tasks in Rust, so that a
+//! fresh Debian machine with rustup, cargo, Python and Node needs nothing else. The command line is
+//! [`xtask::cli`]; add a command there and one arm in [`main`]'s match. The benchmarks and the data
+//! converter link psc-core, so they live in xtask-bench (xtask/bench), which this runs with cargo:
+//! `install`, `test`, `build` and `serve` never compile the core.
 
-mod bench_app;
-mod bench_learn;
-mod bench_milp;
-mod bench_threads;
-mod cmd;
-mod data;
-mod serve;
 mod test;
-mod tools;
-mod wasm_bench;
-mod web;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
+use clap::Parser;
 use std::process::ExitCode;
-
-const HELP: &str = "usage: cargo xtask <command>
-  serve [--port N] [--no-build]   install what is missing, trunk release build, serve dist/ on 127.0.0.1:8080
-  test [--quick | --steps S,...]  install, fmt, clippy, native tests, wasm tests, release build, browser test
-  install                         only install the missing tools (wasm target, chromium, npm tools, wasm-bindgen, trunk)
-  build                           only the trunk release build (prints the wasm sizes)
-  data [--shared DIR]             regenerate core/assets from DIR/data (default ../shared)
-  bench milp [...]                our week solver vs HiGHS (highspy in a venv), native and in headless Chromium; `bench milp --help`
-  bench learn [...]               MLP training natively, in headless Chromium and with PyTorch; control time
-  bench app [--figure1] [--no-build]  first paint, interactive, wasm sizes; Figure 1 at full scale in the worker pool
-  bench threads [--preset NAME] [--max N]  psclab experiment on 1..N threads: speed-up and efficiency";
+use xtask::cli::{Cli, Command, ServeArgs};
+use xtask::cmd::{cmd, run_status};
+use xtask::{serve, tools, web};
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let (command, rest) = match args.split_first() {
-        Some((c, rest)) => (c.as_str(), rest),
-        None => ("help", &[][..]),
-    };
-    let result = match command {
-        "serve" => serve_cli(rest),
-        "bench" if rest.first().is_some_and(|w| w == "learn") => bench_learn::run_cli(&rest[1..]),
-        "bench" if rest.first().is_some_and(|w| w == "app") => bench_app::run_cli(&rest[1..]),
-        "bench" if rest.first().is_some_and(|w| w == "threads") => {
-            bench_threads::run_cli(&rest[1..])
-        }
-        "bench" => bench_milp::run_cli(rest),
-        "test" => test::run_cli(rest),
-        "install" => tools::ensure_all(),
-        "build" => tools::ensure_all().and_then(|()| web::build_release()),
-        "data" => data_cli(rest),
-        "help" | "--help" | "-h" => {
-            println!("{HELP}");
-            Ok(())
-        }
-        other => Err(anyhow::anyhow!("unknown command `{other}`\n{HELP}")),
+    let cli = Cli::parse();
+    let name = cli.command.name();
+    let result = match cli.command {
+        Command::Serve(args) => serve_cli(&args),
+        Command::Test(args) => test::run_cli(&args),
+        Command::Install => tools::ensure_all(),
+        Command::Build => tools::ensure_all().and_then(|()| web::build_release()),
+        // The benchmarks time code, so theirs is a release build; the converter needs no speed.
+        Command::Bench(_) => return xtask_bench(true),
+        Command::Data(_) => return xtask_bench(false),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("xtask {command}: error: {e:#}");
+            eprintln!("xtask {name}: error: {e:#}");
             ExitCode::FAILURE
         }
     }
 }
 
-fn data_cli(args: &[String]) -> Result<()> {
-    let mut shared = data::default_shared_dir();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--shared" => match it.next() {
-                Some(dir) => shared = std::path::PathBuf::from(dir),
-                None => bail!("--shared needs a directory"),
-            },
-            other => bail!("unexpected argument `{other}`\n{HELP}"),
+/// Runs xtask-bench with this process's arguments (already checked by the same parser), with
+/// cargo's build progress on the terminal (the first build of psc-core takes minutes), and exits
+/// as it does (it reports its own errors).
+fn xtask_bench(release: bool) -> ExitCode {
+    let mut c = cmd("cargo");
+    c.args(["run", "--package", "xtask-bench"]);
+    if release {
+        c.arg("--release");
+    }
+    c.arg("--").args(std::env::args_os().skip(1));
+    match run_status(&mut c) {
+        Ok(status) if status.success() => ExitCode::SUCCESS,
+        Ok(status) => ExitCode::from(status.code().map_or(1, |c| c.clamp(1, 255) as u8)),
+        Err(e) => {
+            eprintln!("xtask: error: {e:#}");
+            ExitCode::FAILURE
         }
     }
-    for path in data::convert(&shared, &data::default_out_dir())? {
-        println!("wrote {}", path.display());
-    }
-    Ok(())
 }
 
-fn serve_cli(args: &[String]) -> Result<()> {
-    let mut port = 8080u16;
-    let mut build = true;
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--port" => {
-                port = match it.next().map(|p| p.parse()) {
-                    Some(Ok(p)) => p,
-                    _ => bail!("--port needs a number"),
-                }
-            }
-            "--no-build" => build = false,
-            other => bail!("unexpected argument `{other}`\n{HELP}"),
-        }
-    }
-    if build {
+fn serve_cli(args: &ServeArgs) -> Result<()> {
+    if !args.no_build {
         tools::ensure_all()?;
         web::build_release()?;
     }
-    let server = serve::StaticServer::bind(&format!("127.0.0.1:{port}"), &web::dist(), "/")?;
+    let server = serve::StaticServer::bind(&format!("127.0.0.1:{}", args.port), &web::dist(), "/")?;
     println!(
         "serving {} at {} (Ctrl-C stops)",
         web::dist().display(),

@@ -1,15 +1,20 @@
-//! A tiny static file server for dist/ (std only): enough for the app and its browser test, with the
-//! right MIME type for wasm. It can mount the directory under a prefix to prove that the build works
-//! under any base path.
+//! Serves dist/ for `cargo xtask serve`, the browser test and `bench app`, under a URL prefix (the
+//! browser test mounts it at `/psc-ml-lab/` to prove that the build works under any base path).
+//! tiny_http speaks HTTP; this file only maps paths under the mount to files, with wasm's MIME type.
+//! Kept rather than `trunk serve` (0.21), which always builds and watches before it serves: it
+//! cannot serve the dist/ that the `build` step or `serve --no-build` already has (the tests would
+//! pay a second release build), and by default it adds its reload script and answers unknown paths
+//! with index.html, so the browser test would no longer test the files that ship.
 
-use anyhow::{Context, Result};
-use std::io::{BufRead, BufReader, Write};
-use std::net::{SocketAddr, TcpListener, TcpStream};
+use anyhow::{Result, anyhow};
+use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use tiny_http::{Header, Method, Request, Response, Server};
 
-/// Serves `dir` under the URL prefix `mount` (e.g. `/` or `/sub/app/`), one thread per connection.
+/// Serves `dir` under the URL prefix `mount` (e.g. `/` or `/sub/app/`), one thread per request.
 pub struct StaticServer {
-    listener: TcpListener,
+    server: Server,
     dir: PathBuf,
     mount: String,
 }
@@ -17,17 +22,20 @@ pub struct StaticServer {
 impl StaticServer {
     /// Binds to `addr`; port 0 picks a free port (see [`Self::addr`]).
     pub fn bind(addr: &str, dir: &Path, mount: &str) -> Result<Self> {
-        let listener = TcpListener::bind(addr).with_context(|| format!("binding {addr}"))?;
+        let server = Server::http(addr).map_err(|e| anyhow!("binding {addr}: {e}"))?;
         let mount = format!("/{}/", mount.trim_matches('/')).replace("//", "/");
         Ok(Self {
-            listener,
+            server,
             dir: dir.to_path_buf(),
             mount,
         })
     }
 
     pub fn addr(&self) -> SocketAddr {
-        self.listener.local_addr().expect("bound listener")
+        self.server
+            .server_addr()
+            .to_ip()
+            .expect("bound to an IP address")
     }
 
     /// The URL of the mounted directory.
@@ -37,12 +45,12 @@ impl StaticServer {
 
     /// Serves until the process ends.
     pub fn serve_forever(self) {
-        for stream in self.listener.incoming().flatten() {
-            let dir = self.dir.clone();
-            let mount = self.mount.clone();
+        let site = Arc::new((self.dir, self.mount));
+        for request in self.server.incoming_requests() {
+            let site = Arc::clone(&site);
             std::thread::spawn(move || {
                 // A client that hangs up early is not the server's problem.
-                let _ = handle(stream, &dir, &mount);
+                let _ = respond(request, &site.0, &site.1);
             });
         }
     }
@@ -55,41 +63,34 @@ impl StaticServer {
     }
 }
 
-fn handle(mut stream: TcpStream, dir: &Path, mount: &str) -> std::io::Result<()> {
-    let mut reader = BufReader::new(stream.try_clone()?);
-    let mut request_line = String::new();
-    reader.read_line(&mut request_line)?;
-    // Skip the headers; nothing in them matters here.
-    let mut header = String::new();
-    while reader.read_line(&mut header)? > 2 {
-        header.clear();
+/// GET and HEAD (tiny_http leaves out HEAD's body) of the files under the mount.
+fn respond(request: Request, dir: &Path, mount: &str) -> std::io::Result<()> {
+    if !matches!(request.method(), Method::Get | Method::Head) {
+        return request.respond(Response::empty(405));
     }
-    let mut parts = request_line.split_whitespace();
-    let (method, target) = (parts.next().unwrap_or(""), parts.next().unwrap_or("/"));
-    if method != "GET" && method != "HEAD" {
-        return respond(
-            &mut stream,
-            "405 Method Not Allowed",
-            "text/plain",
-            b"",
-            false,
-        );
-    }
-    let path = target.split(['?', '#']).next().unwrap_or("/");
-    match resolve(dir, mount, path) {
+    let path = request.url().split(['?', '#']).next().unwrap_or("/");
+    let response = match resolve(dir, mount, path) {
         Some(file) => match std::fs::read(&file) {
-            Ok(body) => respond(&mut stream, "200 OK", mime(&file), &body, method == "GET"),
-            Err(_) => not_found(&mut stream),
+            Ok(body) => Response::from_data(body).with_header(header("Content-Type", mime(&file))),
+            Err(_) => not_found(),
         },
-        None if path == mount.trim_end_matches('/') => {
-            // `/sub/app` → `/sub/app/`, so relative asset paths resolve inside the mount.
-            let head = format!(
-                "HTTP/1.1 301 Moved Permanently\r\nLocation: {mount}\r\nContent-Length: 0\r\nConnection: close\r\n\r\n"
-            );
-            stream.write_all(head.as_bytes())
-        }
-        None => not_found(&mut stream),
-    }
+        // `/sub/app` → `/sub/app/`, so relative asset paths resolve inside the mount.
+        None if path == mount.trim_end_matches('/') => Response::from_data(Vec::new())
+            .with_status_code(301)
+            .with_header(header("Location", mount)),
+        None => not_found(),
+    };
+    request.respond(response.with_header(header("Cache-Control", "no-cache")))
+}
+
+fn header(name: &str, value: &str) -> Header {
+    Header::from_bytes(name, value).expect("ASCII header")
+}
+
+fn not_found() -> Response<std::io::Cursor<Vec<u8>>> {
+    Response::from_string("not found")
+        .with_status_code(404)
+        .with_header(header("Content-Type", "text/plain"))
 }
 
 /// The file for a URL path, if it lies inside `dir` under `mount`; directories give index.html.
@@ -124,28 +125,6 @@ fn mime(file: &Path) -> &'static str {
     }
 }
 
-fn not_found(stream: &mut TcpStream) -> std::io::Result<()> {
-    respond(stream, "404 Not Found", "text/plain", b"not found", true)
-}
-
-fn respond(
-    stream: &mut TcpStream,
-    status: &str,
-    content_type: &str,
-    body: &[u8],
-    with_body: bool,
-) -> std::io::Result<()> {
-    let head = format!(
-        "HTTP/1.1 {status}\r\nContent-Type: {content_type}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n",
-        body.len()
-    );
-    stream.write_all(head.as_bytes())?;
-    if with_body {
-        stream.write_all(body)?;
-    }
-    stream.flush()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,25 +149,45 @@ mod tests {
 
     #[test]
     fn serves_files_over_http() {
-        use std::io::Read;
+        use std::io::{Read, Write};
         let dir = std::env::temp_dir().join(format!("xtask-http-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("index.html"), "hello").unwrap();
+        std::fs::write(dir.join("app_bg.wasm"), "\0asm").unwrap();
         let server = StaticServer::bind("127.0.0.1:0", &dir, "/sub/").unwrap();
         let addr = server.addr();
         server.spawn();
-        let get = |path: &str| {
-            let mut s = TcpStream::connect(addr).unwrap();
-            write!(s, "GET {path} HTTP/1.1\r\nHost: x\r\n\r\n").unwrap();
+        let request = |method: &str, path: &str| {
+            let mut s = std::net::TcpStream::connect(addr).unwrap();
+            write!(
+                s,
+                "{method} {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"
+            )
+            .unwrap();
             let mut text = String::new();
             s.read_to_string(&mut text).unwrap();
             text
         };
-        let ok = get("/sub/?x=1");
+        let ok = request("GET", "/sub/?x=1");
         assert!(ok.starts_with("HTTP/1.1 200 OK"), "{ok}");
-        assert!(ok.ends_with("hello"));
-        assert!(get("/sub").starts_with("HTTP/1.1 301"));
-        assert!(get("/index.html").starts_with("HTTP/1.1 404"));
+        assert!(
+            ok.contains("Content-Type: text/html; charset=utf-8"),
+            "{ok}"
+        );
+        assert!(ok.contains("Cache-Control: no-cache"), "{ok}");
+        assert!(ok.ends_with("\r\n\r\nhello"), "{ok}");
+        let wasm = request("GET", "/sub/app_bg.wasm");
+        assert!(wasm.contains("Content-Type: application/wasm"), "{wasm}");
+        let head = request("HEAD", "/sub/");
+        assert!(
+            head.starts_with("HTTP/1.1 200 OK") && head.ends_with("\r\n\r\n"),
+            "{head}"
+        );
+        let moved = request("GET", "/sub");
+        assert!(moved.starts_with("HTTP/1.1 301"), "{moved}");
+        assert!(moved.contains("Location: /sub/"), "{moved}");
+        assert!(request("GET", "/index.html").starts_with("HTTP/1.1 404"));
+        assert!(request("POST", "/sub/").starts_with("HTTP/1.1 405"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

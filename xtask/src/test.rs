@@ -4,41 +4,19 @@
 use anyhow::{Result, bail};
 use std::time::{Duration, Instant};
 
-use crate::cmd::{cmd, path_with_node_bin, root, run};
-use crate::serve::StaticServer;
-use crate::{tools, web};
+use xtask::cli::{Step, TestArgs};
+use xtask::cmd::{cmd, path_with_node_bin, root, run};
+use xtask::serve::StaticServer;
+use xtask::{tools, web};
 
-/// The steps in running order; `--steps a,b` runs a subset, `--quick` the native ones.
-pub const STEPS: [&str; 7] = ["install", "fmt", "clippy", "native", "wasm", "build", "e2e"];
-const QUICK: [&str; 3] = ["fmt", "clippy", "native"];
-
-const HELP: &str = "cargo xtask test [--quick | --steps STEP,...]
-  steps: install fmt clippy native wasm build e2e (default: all, in this order)
-  --quick   fmt, clippy and native tests only (no installs, no browser)";
-
-pub fn run_cli(args: &[String]) -> Result<()> {
-    let selected: Vec<&str> = match args.iter().map(String::as_str).collect::<Vec<_>>()[..] {
-        [] => STEPS.to_vec(),
-        ["--quick"] => QUICK.to_vec(),
-        ["--steps", list] => {
-            let wanted: Vec<&str> = list.split(',').map(str::trim).collect();
-            if let Some(bad) = wanted.iter().find(|s| !STEPS.contains(s)) {
-                bail!("unknown step `{bad}`\n{HELP}");
-            }
-            // Keep the canonical order whatever the order on the command line.
-            STEPS.into_iter().filter(|s| wanted.contains(s)).collect()
-        }
-        ["--help" | "-h"] => {
-            println!("{HELP}");
-            return Ok(());
-        }
-        _ => bail!("unexpected arguments {args:?}\n{HELP}"),
-    };
+pub fn run_cli(args: &TestArgs) -> Result<()> {
+    let selected = args.selected();
     let mut timings = Vec::new();
     let start = Instant::now();
     for (i, step) in selected.iter().enumerate() {
+        let (step, name) = (*step, step.name());
         println!(
-            "\n==> [{}/{}] {step} (at {})",
+            "\n==> [{}/{}] {name} (at {})",
             i + 1,
             selected.len(),
             format_duration(start.elapsed())
@@ -46,26 +24,26 @@ pub fn run_cli(args: &[String]) -> Result<()> {
         let t = Instant::now();
         let outcome = run_step(step);
         let took = t.elapsed();
-        timings.push((*step, took));
+        timings.push((name, took));
         if let Err(e) = outcome {
             print_summary(&timings, start.elapsed());
             bail!(
-                "step `{step}` failed after {}: {e:#}",
+                "step `{name}` failed after {}: {e:#}",
                 format_duration(took)
             );
         }
-        println!("<== {step} ok in {}", format_duration(took));
+        println!("<== {name} ok in {}", format_duration(took));
     }
     print_summary(&timings, start.elapsed());
     println!("all {} steps passed", selected.len());
     Ok(())
 }
 
-fn run_step(step: &str) -> Result<()> {
+fn run_step(step: Step) -> Result<()> {
     match step {
-        "install" => tools::ensure_all(),
-        "fmt" => run(cmd("cargo").args(["fmt", "--all", "--check"])),
-        "clippy" => run(cmd("cargo").args([
+        Step::Install => tools::ensure_all(),
+        Step::Fmt => run(cmd("cargo").args(["fmt", "--all", "--check"])),
+        Step::Clippy => run(cmd("cargo").args([
             "clippy",
             "--workspace",
             "--all-targets",
@@ -73,8 +51,8 @@ fn run_step(step: &str) -> Result<()> {
             "-D",
             "warnings",
         ])),
-        "native" => run(cmd("cargo").args(["test", "--workspace"])),
-        "wasm" => {
+        Step::Native => run(cmd("cargo").args(["test", "--workspace"])),
+        Step::Wasm => {
             // In headless Chromium (without the variables the files run in Node; the browser is
             // what ships): core in the page, the app's worker protocol in a dedicated worker like the real one,
             // the components mounted into the page's document (they need a DOM; the runner's 20 s
@@ -94,9 +72,8 @@ fn run_step(step: &str) -> Result<()> {
                 ],
             )
         }
-        "build" => web::build_release(),
-        "e2e" => e2e(),
-        other => bail!("no step `{other}`"),
+        Step::Build => web::build_release(),
+        Step::E2e => e2e(),
     }
 }
 
@@ -159,11 +136,5 @@ mod tests {
     fn durations_read_well() {
         assert_eq!(format_duration(Duration::from_millis(3_400)), "3.4 s");
         assert_eq!(format_duration(Duration::from_secs(62)), "1 min 02 s");
-    }
-
-    #[test]
-    fn unknown_steps_are_refused() {
-        let err = run_cli(&["--steps".into(), "fmt,nope".into()]).unwrap_err();
-        assert!(err.to_string().contains("unknown step `nope`"));
     }
 }

@@ -16,9 +16,8 @@ pub const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
 
 /// Everything, cheapest checks first.
 pub fn ensure_all() -> Result<()> {
+    ensure_rust_toolchain()?;
     check_lockfile_wasm_bindgen()?;
-    ensure_wasm_target()?;
-    ensure_rust_components()?;
     ensure_chromium()?;
     ensure_node_tools()?;
     ensure_wasm_bindgen()?;
@@ -27,45 +26,82 @@ pub fn ensure_all() -> Result<()> {
     run(cmd("cargo").arg("fetch"))
 }
 
-/// The CLI and the crate must match exactly, or trunk tries to download another CLI.
+/// The CLI and the crate must match exactly, or trunk tries to download another CLI. The resolved
+/// version comes from `cargo metadata` (which reads Cargo.lock, resolving it first if it is missing).
 fn check_lockfile_wasm_bindgen() -> Result<()> {
-    let lock = std::fs::read_to_string(root().join("Cargo.lock")).context("reading Cargo.lock")?;
-    let locked = lock
-        .split("[[package]]")
-        .find(|p| p.contains("\nname = \"wasm-bindgen\"\n"))
-        .and_then(|p| p.lines().find_map(|l| l.strip_prefix("version = \"")))
-        .map(|v| v.trim_end_matches('"').to_string());
-    match locked {
-        Some(v) if v == WASM_BINDGEN_VERSION => Ok(()),
-        Some(v) => bail!(
-            "Cargo.lock has wasm-bindgen {v}, the tools expect {WASM_BINDGEN_VERSION}: \
+    let out = cmd("cargo")
+        .args(["metadata", "--format-version", "1"])
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .context("running cargo metadata")?;
+    if !out.status.success() {
+        bail!("cargo metadata failed with {}", out.status);
+    }
+    let metadata: serde_json::Value =
+        serde_json::from_slice(&out.stdout).context("parsing cargo metadata")?;
+    let versions: Vec<&str> = metadata["packages"]
+        .as_array()
+        .context("cargo metadata has no packages")?
+        .iter()
+        .filter(|p| p["name"] == "wasm-bindgen")
+        .filter_map(|p| p["version"].as_str())
+        .collect();
+    match versions[..] {
+        [v] if v == WASM_BINDGEN_VERSION => {
+            println!("ok: Cargo.lock has wasm-bindgen {v}");
+            Ok(())
+        }
+        _ => bail!(
+            "Cargo.lock has wasm-bindgen {versions:?}, the tools expect {WASM_BINDGEN_VERSION}: \
              keep `wasm-bindgen = \"={WASM_BINDGEN_VERSION}\"` in app/Cargo.toml"
         ),
-        None => Ok(()), // no lockfile entry yet: cargo will resolve the pinned version
     }
 }
 
-fn ensure_wasm_target() -> Result<()> {
-    let installed = probe("rustup", &["target", "list", "--installed"]).unwrap_or_default();
-    if installed
-        .lines()
-        .any(|l| l.trim() == "wasm32-unknown-unknown")
-    {
-        println!("ok: rust target wasm32-unknown-unknown");
-        return Ok(());
-    }
-    run(cmd("rustup").args(["target", "add", "wasm32-unknown-unknown"]))
-}
+/// What rust-toolchain.toml lists besides the toolchain (a test keeps the two in step).
+const RUST_TARGETS: [&str; 1] = ["wasm32-unknown-unknown"];
+/// Each component with the cargo subcommand that shows it is there.
+const RUST_COMPONENTS: [(&str, &str); 2] = [("rustfmt", "fmt"), ("clippy", "clippy")];
 
-/// rustfmt and clippy for the fmt and clippy steps (a minimal rustup profile lacks them).
-fn ensure_rust_components() -> Result<()> {
-    if probe("cargo", &["fmt", "--version"]).is_some()
-        && probe("cargo", &["clippy", "--version"]).is_some()
-    {
-        println!("ok: rustfmt and clippy");
-        return Ok(());
+/// A fallback for rust-toolchain.toml, which lists the wasm target, rustfmt and clippy. rustup
+/// installs a listed but missing one only with its auto-install on, and then, for the `stable`
+/// channel, by updating the whole toolchain to the newest release first (rustup 1.29, tried);
+/// with `RUSTUP_AUTO_INSTALL=0` (this project's machines and .ci/run) it installs nothing. So this
+/// checks them and adds only what is missing, to the installed version: `rustup target add` /
+/// `component add` with auto-install off fetch just that component, without a channel update.
+fn ensure_rust_toolchain() -> Result<()> {
+    let missing_targets: Vec<&str> = RUST_TARGETS
+        .into_iter()
+        .filter(|t| {
+            let libdir = probe("rustc", &["--print", "target-libdir", "--target", t]);
+            !libdir.is_some_and(|d| Path::new(&d).is_dir())
+        })
+        .collect();
+    let missing_components: Vec<&str> = RUST_COMPONENTS
+        .into_iter()
+        .filter(|(_, subcommand)| probe("cargo", &[subcommand, "--version"]).is_none())
+        .map(|(component, _)| component)
+        .collect();
+    if !missing_targets.is_empty() {
+        run(cmd("rustup")
+            .args(["target", "add"])
+            .args(&missing_targets)
+            .env("RUSTUP_AUTO_INSTALL", "0"))?;
     }
-    run(cmd("rustup").args(["component", "add", "rustfmt", "clippy"]))
+    if !missing_components.is_empty() {
+        run(cmd("rustup")
+            .args(["component", "add"])
+            .args(&missing_components)
+            .env("RUSTUP_AUTO_INSTALL", "0"))?;
+    }
+    let rustc = probe("rustc", &["--version"]).unwrap_or_default();
+    let components: Vec<&str> = RUST_COMPONENTS.iter().map(|c| c.0).collect();
+    println!(
+        "ok: {rustc}, target {}, {}",
+        RUST_TARGETS.join(", "),
+        components.join(", ")
+    );
+    Ok(())
 }
 
 /// Debian's chromium and its matching chromedriver (for wasm-bindgen-test-runner and playwright).
@@ -159,4 +195,18 @@ fn ensure_trunk() -> Result<()> {
         .args(["install", "--locked", "trunk", "--version", TRUNK_VERSION])
         .env("CARGO_PROFILE_RELEASE_LTO", "off")
         .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "16"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fallback_lists_what_rust_toolchain_toml_lists() {
+        let file = std::fs::read_to_string(root().join("rust-toolchain.toml")).unwrap();
+        let components = RUST_COMPONENTS.iter().map(|c| c.0);
+        for name in RUST_TARGETS.into_iter().chain(components) {
+            assert!(file.contains(&format!("\"{name}\"")), "{name} missing");
+        }
+    }
 }

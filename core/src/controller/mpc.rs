@@ -148,7 +148,7 @@ impl Mpc {
         ran_out
             || match self.settings.replan {
                 Replan::EverySlot => true,
-                Replan::Hourly => t % 2 == 0,
+                Replan::Hourly => t.is_multiple_of(2),
                 Replan::NewPrices => known_end != self.known_end,
             }
     }

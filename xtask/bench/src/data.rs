@@ -11,6 +11,7 @@ use anyhow::{Context, Result, anyhow, bail, ensure};
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
+use xtask::cmd::root;
 
 /// Hours of a non-leap year (2015, 2018, 2021–2023 and the TRY).
 const HOURS: usize = 8760;
@@ -30,19 +31,12 @@ fn hours_of_year(year: i32) -> usize {
 
 /// The default location of the shared data: `<workspace>/../shared`.
 pub fn default_shared_dir() -> PathBuf {
-    workspace_root().join("..").join("shared")
+    root().join("..").join("shared")
 }
 
 /// The assets folder of the core crate.
 pub fn default_out_dir() -> PathBuf {
-    workspace_root().join("core").join("assets")
-}
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."))
+    root().join("core").join("assets")
 }
 
 /// Regenerates every asset from `shared_dir/data` into `out_dir`, returning the files written.

@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use std::collections::HashMap;
 use std::process::Stdio;
 
-use crate::cmd::{cmd, root};
+use xtask::cmd::{cmd, root};
 
 /// Runs the ignored test `test` of `core/tests/<file>.rs` in headless Chromium and returns its
 /// `BENCH` lines as name → values (a repeated name keeps its last line). `envs` are set for the

@@ -7,31 +7,14 @@ use anyhow::{Context, Result, bail};
 use std::path::Path;
 use std::time::Instant;
 
-use crate::cmd::{cmd, root, run};
+use xtask::cli::ThreadsArgs;
+use xtask::cmd::{cmd, root, run};
 
-const USAGE: &str = "usage: cargo xtask bench threads [--preset NAME] [--max N]
-  --preset NAME   the experiment preset (default table2-small)
-  --max N         the largest thread count (default: the machine's cores)";
-
-pub fn run_cli(args: &[String]) -> Result<()> {
-    let mut preset = "table2-small".to_string();
-    let mut max = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = || {
-            it.next()
-                .with_context(|| format!("{a} needs a value\n{USAGE}"))
-        };
-        match a.as_str() {
-            "--preset" => preset = value()?.clone(),
-            "--max" => max = value()?.parse().context("--max")?,
-            "--help" | "-h" => {
-                println!("{USAGE}");
-                return Ok(());
-            }
-            other => bail!("unexpected argument `{other}`\n{USAGE}"),
-        }
-    }
+pub fn run_bench(args: &ThreadsArgs) -> Result<()> {
+    let preset = args.preset.as_str();
+    let max = args
+        .max
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     run(cmd("cargo").args(["build", "--release", "--quiet", "-p", "psclab-cli"]))?;
     let psclab = root().join("target/release/psclab");
     let out = root().join("target/bench-threads");
@@ -44,7 +27,7 @@ pub fn run_cli(args: &[String]) -> Result<()> {
             .args([
                 "experiment",
                 "--preset",
-                &preset,
+                preset,
                 "--threads",
                 &threads.to_string(),
                 "--quiet",

@@ -5,10 +5,10 @@
 //! objectives must equal the native ones).
 //!
 //! Weeks come from the scenario module (default: the 26 heating weeks of building 0 of every
-//! cluster) or from `core/tests/data/milp/fixtures` (`--fixtures`). The bench re-runs itself as a release
-//! build, because timing a debug build of the solver would mean nothing.
+//! cluster) or from `core/tests/data/milp/fixtures` (`--fixtures`). `cargo xtask bench milp` runs it
+//! as a release build, because timing a debug build of the solver would mean nothing.
 
-use crate::cmd::{median, python_with};
+use crate::util::{median, python_with};
 use anyhow::{Context, Result, bail};
 use psc_core::milp::week::{WeekCoefficients, WeekModel, WeekOptions};
 use psc_core::milp::{Status, mps, week_dp};
@@ -20,13 +20,8 @@ use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
-
-const USAGE: &str = "usage: cargo xtask bench milp [--fixtures [DIR]] [--clusters 25,50,80] [--weeks 1,2,...]
-       [--building N] [--end-of-week free|valued|as-started] [--rel-gap G] [--time-limit S] [--repeat N] [--no-highs] [--no-wasm] [--out FILE]
-  --fixtures      the weeks of core/tests/data/milp/fixtures instead of the scenario's (no wasm column)
-  --repeat N      native and wasm times are the fastest of N solves (default 5)
-  --no-highs      skip HiGHS (no venv, no Python)
-  --no-wasm       skip the headless-Chromium run (it builds psc-core for wasm32 in release)";
+use xtask::cli::MilpArgs;
+use xtask::cmd::root;
 
 /// The wasm target per week (issue 3).
 const WASM_TARGET_MS: f64 = 100.0;
@@ -112,28 +107,7 @@ struct Highs {
     seconds: Option<f64>,
 }
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."))
-}
-
-pub fn run_cli(args: &[String]) -> Result<()> {
-    match args.split_first() {
-        Some((what, rest)) if what == "milp" => run_milp(rest),
-        _ => bail!("{USAGE}"),
-    }
-}
-
-fn run_milp(args: &[String]) -> Result<()> {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        println!("{USAGE}");
-        return Ok(());
-    }
-    if crate::cmd::rerun_optimised(&["bench", "milp"], args)? {
-        return Ok(());
-    }
+pub fn run_bench(args: &MilpArgs) -> Result<()> {
     let opts = parse(args)?;
     let instances = load(&opts)?;
     let dir = root().join("target/bench-milp");
@@ -279,56 +253,38 @@ fn agree(ours: f64, highs: f64, gap: f64) -> bool {
     (ours - highs).abs() <= gap.max(1e-9) * highs.abs().max(1.0)
 }
 
-fn parse(args: &[String]) -> Result<Options> {
-    let mut o = Options {
-        fixtures: None,
-        clusters: Cluster::ALL.to_vec(),
-        weeks: HEATING_WEEKS.to_vec(),
-        building: 0,
-        end_of_week: EndOfWeek::Free,
-        rel_gap: 1e-6,
-        time_limit: 600.0,
-        repeat: 5,
-        highs: true,
-        wasm: true,
-        out: None,
+/// The options of the command line, with psc-core's types and defaults.
+fn parse(a: &MilpArgs) -> Result<Options> {
+    let clusters = if a.clusters.is_empty() {
+        Cluster::ALL.to_vec()
+    } else {
+        a.clusters
+            .iter()
+            .map(|&c| Cluster::from_kwh_per_m2a(c))
+            .collect::<Result<_, _>>()?
     };
-    let mut it = args.iter().peekable();
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .cloned()
-                .with_context(|| format!("{name} needs a value\n{USAGE}"))
-        };
-        match a.as_str() {
-            "--fixtures" => {
-                o.fixtures = Some(root().join("core/tests/data/milp/fixtures"));
-            }
-            "--fixtures-dir" => o.fixtures = Some(PathBuf::from(value(a)?)),
-            "--clusters" => {
-                o.clusters = value(a)?
-                    .split(',')
-                    .map(|c| Ok(Cluster::from_kwh_per_m2a(c.trim().parse()?)?))
-                    .collect::<Result<_>>()?;
-            }
-            "--weeks" => {
-                o.weeks = value(a)?
-                    .split(',')
-                    .map(|w| Ok(w.trim().parse()?))
-                    .collect::<Result<_>>()?;
-            }
-            "--building" => o.building = value(a)?.parse()?,
-            "--end-of-week" => o.end_of_week = value(a)?.parse()?,
-            "--rel-gap" => o.rel_gap = value(a)?.parse()?,
-            "--time-limit" => o.time_limit = value(a)?.parse()?,
-            "--repeat" => o.repeat = value(a)?.parse()?,
-            "--no-highs" => o.highs = false,
-            "--no-wasm" => o.wasm = false,
-            "--out" => o.out = Some(PathBuf::from(value(a)?)),
-            other => bail!("unexpected argument `{other}`\n{USAGE}"),
-        }
-    }
-    Ok(o)
+    let fixtures = match (&a.fixtures_dir, a.fixtures) {
+        (Some(dir), _) => Some(dir.clone()),
+        (None, true) => Some(root().join("core/tests/data/milp/fixtures")),
+        (None, false) => None,
+    };
+    Ok(Options {
+        fixtures,
+        clusters,
+        weeks: if a.weeks.is_empty() {
+            HEATING_WEEKS.to_vec()
+        } else {
+            a.weeks.clone()
+        },
+        building: a.building,
+        end_of_week: a.end_of_week.parse()?,
+        rel_gap: a.rel_gap,
+        time_limit: a.time_limit,
+        repeat: a.repeat,
+        highs: !a.no_highs,
+        wasm: !a.no_wasm,
+        out: a.out.clone(),
+    })
 }
 
 fn load(o: &Options) -> Result<Vec<Instance>> {

@@ -4,57 +4,26 @@
 //! PyTorch on one CPU thread (installed from PyPI into `target/bench-learn/venv` if missing).
 //! Printed as a Markdown table with ratios. `--no-wasm` / `--no-pytorch` skip those parts.
 
-use crate::cmd::{median, python_with};
+use crate::util::{median, python_with};
 use anyhow::{Context, Result, bail};
 use psc_core::controller::psc_ml::PscMl;
-use psc_core::controller::{Controller, Method};
-use psc_core::learning::{
-    BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, TrainControl, features_along,
-    train,
-};
+use psc_core::controller::reference_controller;
+use psc_core::imitation::expert_week;
+use psc_core::learning::{BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, train};
+use psc_core::method::Method;
 use psc_core::scenario::{HEATING_WEEKS, ScenarioConfig, ScenarioSet};
 use psc_core::simulation::simulate;
 use psc_core::{BuildingParams, Cluster};
-use std::path::{Path, PathBuf};
+use std::ops::ControlFlow;
+use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
+use xtask::cli::LearnArgs;
+use xtask::cmd::root;
 
-const USAGE: &str =
-    "usage: cargo xtask bench learn [--expert optimal|psc] [--repeat N] [--no-wasm] [--no-pytorch]";
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."))
-}
-
-pub fn run_cli(args: &[String]) -> Result<()> {
-    if crate::cmd::rerun_optimised(&["bench", "learn"], args)? {
-        return Ok(());
-    }
-    let mut expert = "optimal".to_string();
-    let mut repeat = 3usize;
-    let mut pytorch = true;
-    let mut wasm = true;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--expert" => expert = it.next().cloned().unwrap_or_default(),
-            "--repeat" => {
-                repeat = it
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .filter(|&n| n > 0)
-                    .context("--repeat N needs a positive number")?
-            }
-            "--no-pytorch" => pytorch = false,
-            "--no-wasm" => wasm = false,
-            _ => bail!("{USAGE}"),
-        }
-    }
-    let method = Method::parse(&expert).with_context(|| format!("unknown expert {expert}"))?;
-    run(method, repeat, pytorch, wasm)
+pub fn run_bench(args: &LearnArgs) -> Result<()> {
+    let method: Method = args.expert.parse()?;
+    run(method, args.repeat, !args.no_pytorch, !args.no_wasm)
 }
 
 fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
@@ -71,10 +40,11 @@ fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
     let mut data = Dataset::default();
     for &w in &weeks {
         let week = set.week(cluster, 0, w)?;
-        let mut controller: Box<dyn Controller> = expert.controller();
-        let (traj, rows) = features_along(&week, &params, controller.as_mut())
+        let mut controller = reference_controller(expert)
+            .with_context(|| format!("the expert {expert} needs a trained model itself"))?;
+        let (week_data, _) = expert_week(&week, &params, controller.as_mut())
             .with_context(|| format!("expert on week {w}"))?;
-        data.extend(Dataset::new(rows, traj.modulation)?);
+        data.extend(week_data);
     }
     let expert_seconds = started.elapsed().as_secs_f64();
     println!(
@@ -108,7 +78,7 @@ fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
         let mut times = Vec::new();
         for r in 0..repeat {
             let t = Instant::now();
-            let out = train(config, &data, r as u64, &mut |_| TrainControl::Continue)?;
+            let out = train(config, &data, r as u64, &mut |_| ControlFlow::Continue(()))?;
             times.push(t.elapsed().as_secs_f64());
             if matches!(config, ModelConfig::Mlp(_)) && mlp_model.is_none() {
                 println!(
@@ -127,7 +97,7 @@ fn run(expert: Method, repeat: usize, pytorch: bool, wasm: bool) -> Result<()> {
     for &w in HEATING_WEEKS.iter().take(10) {
         let week = set.week(cluster, 1, w)?;
         let t = Instant::now();
-        let mut c = PscMl::new("psc-ann", &model);
+        let mut c = PscMl::new(&model);
         simulate(&week, &params, &mut c)?;
         control.push(t.elapsed().as_secs_f64());
     }

@@ -321,7 +321,7 @@ try {
   await page.click('#run-imported');
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   const imported = await checkWeek('imported week');
-  check(imported.length === 3, `every method ran on the imported week (${imported.map((r) => r.method)})`);
+  check(imported.length === 4, `every method ran on the imported week (${imported.map((r) => r.method)})`);
   await page.screenshot({ path: join(artifacts, 'data-imported-week.png'), fullPage: true });
 
   // A bad one: a decimal comma on data row 5 (line 6) is reported with file, line and column.

@@ -25,6 +25,12 @@ pub fn method_color(method: Method) -> RGBColor {
         Method::PscMl(ModelKind::Mlp) => RGBColor(204, 121, 167),
         Method::PscMl(ModelKind::Forest) => RGBColor(184, 120, 0),
         Method::PscMl(ModelKind::Boosting) => RGBColor(43, 140, 196),
+        // DAgger: darker shades of the behaviour-cloning twin's hue.
+        Method::Dagger(ModelKind::Mlp) => RGBColor(136, 34, 85),
+        Method::Dagger(ModelKind::Forest) => RGBColor(120, 78, 0),
+        Method::Dagger(ModelKind::Boosting) => RGBColor(0, 90, 140),
+        // Okabe–Ito's black, lightened: the yellow would not reach 3:1 on white.
+        Method::Mpc => RGBColor(68, 68, 68),
     }
 }
 
@@ -478,7 +484,7 @@ pub fn PanelCanvas(panel: Signal<Option<Panel>>, id: &'static str, label: String
             </figcaption>
             <button type="button" class="png" id=format!("{id}-png")
                 aria-label=format!("Download {label} as PNG")
-                on:click=move |_| set_error.set(crate::workers::download_canvas(id, &format!("{id}.png")).err())>
+                on:click=move |_| set_error.set(crate::files::download_canvas(id, &format!("{id}.png")).err())>
                 "PNG"
             </button>
             <Show when=move || error.get().is_some()>

@@ -6,10 +6,9 @@ use leptos::prelude::*;
 use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
 
-use crate::data;
 use crate::settings::{
-    Settings, TARIFFS, WEATHERS, building_label, end_of_week_label, end_of_week_note, tariff_key,
-    tariff_label, weather_key, weather_label,
+    Settings, TARIFFS, WEATHERS, building_label, end_of_week_label, end_of_week_note,
+    evaluation_buildings, heating_weeks, tariff_key, tariff_label, weather_key, weather_label,
 };
 
 /// The options of a price-year select: every one of [`PriceYear::ALL`], the `current` one selected.
@@ -76,7 +75,7 @@ pub fn Controls(
             }
         })
         .collect_view();
-    let building_options = (0..=data::evaluation_buildings())
+    let building_options = (0..=evaluation_buildings())
         .map(|b| {
             view! {
                 <option value=b.to_string() prop:selected=move || settings.get().building == b>
@@ -85,7 +84,7 @@ pub fn Controls(
             }
         })
         .collect_view();
-    let week_options = data::heating_weeks()
+    let week_options = heating_weeks()
         .iter()
         .map(|&w| {
             view! {
@@ -134,8 +133,7 @@ pub fn Controls(
             <span class="field">
             <label for="cluster">"Cluster"</label>
             <select id="cluster" name="cluster" on:change=move |ev| {
-                let value = event_target_value(&ev);
-                if let Some(c) = value.parse().ok().and_then(|v| Cluster::from_kwh_per_m2a(v).ok()) {
+                if let Ok(c) = event_target_value(&ev).parse::<Cluster>() {
                     settings.update(|s| s.cluster = c);
                 }
             }>{cluster_options}</select></span>

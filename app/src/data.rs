@@ -7,23 +7,11 @@ use std::rc::Rc;
 use psc_core::controller::reference_controller;
 use psc_core::import::PriceSeries;
 use psc_core::scenario::prices::imported_week_prices;
-use psc_core::scenario::{
-    EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig, ScenarioSet, TariffKind,
-};
+use psc_core::scenario::{ScenarioConfig, ScenarioSet, TariffKind};
 use psc_core::{BuildingParams, Method, Trajectory, Week, simulate};
 use serde::{Deserialize, Serialize};
 
 use crate::settings::{Settings, building_label, tariff_label, weather_label};
-
-/// The paper's heating weeks, in calendar order.
-pub fn heating_weeks() -> &'static [u32] {
-    &HEATING_WEEKS
-}
-
-/// Number of evaluation buildings per cluster (building 0 is the training building).
-pub fn evaluation_buildings() -> usize {
-    EVALUATION_BUILDINGS
-}
 
 thread_local! {
     /// Building a set parses the embedded assets and calibrates the clusters: do it once per
@@ -115,7 +103,7 @@ pub struct WeekRun {
     pub title: String,
     pub week: Week,
     pub params: BuildingParams,
-    /// In the order of [`Method::REFERENCE`] (then PSC-ML when a model was applied), without the
+    /// In the order of [`Method::MODEL_FREE`] (then PSC-ML when a model was applied), without the
     /// methods that failed.
     pub trajectories: Vec<Trajectory>,
     /// Methods that could not run this week, with the reason.
@@ -142,7 +130,7 @@ pub fn load_week_with(
     }
 }
 
-/// Loads the week and runs every method without a model ([`Method::REFERENCE`]) on it in the one closed loop of the core, with the
+/// Loads the week and runs every method without a model ([`Method::MODEL_FREE`]) on it in the one closed loop of the core, with the
 /// cluster's default parameters or the user's `custom` ones (edited on the Data page), and the
 /// settings' end of the week ([`Settings::building_params`]).
 pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<WeekRun, String> {
@@ -160,11 +148,11 @@ pub fn run_week_with(
     Ok(run_methods(run_title(settings, prices), week, params))
 }
 
-/// Runs every method without a model ([`Method::REFERENCE`]) on any week (embedded or imported).
+/// Runs every method without a model ([`Method::MODEL_FREE`]) on any week (embedded or imported).
 pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun {
     let mut trajectories = Vec::new();
     let mut failures = Vec::new();
-    let controllers = Method::REFERENCE
+    let controllers = Method::MODEL_FREE
         .into_iter()
         .filter_map(|m| reference_controller(m).map(|c| (m, c)));
     for (method, mut controller) in controllers {
@@ -180,30 +168,6 @@ pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun
         trajectories,
         failures,
     }
-}
-
-/// Reads the file chosen in an `<input type=file>` and calls `done(name, text)`, with `None` when the
-/// browser could not read it as text. The input is reset so that choosing the same file again fires.
-pub fn read_chosen_file(
-    ev: leptos::ev::Event,
-    done: impl FnOnce(String, Option<String>) + 'static,
-) {
-    use wasm_bindgen::JsCast;
-    let Some(input) = ev
-        .target()
-        .and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok())
-    else {
-        return;
-    };
-    let Some(file) = input.files().and_then(|f| f.get(0)) else {
-        return;
-    };
-    input.set_value("");
-    let name = file.name();
-    leptos::task::spawn_local(async move {
-        let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
-        done(name, text.ok().and_then(|t| t.as_string()));
-    });
 }
 
 #[cfg(test)]
@@ -355,7 +319,7 @@ mod tests {
                     .iter()
                     .map(|t| t.method)
                     .collect::<Vec<_>>(),
-                Method::REFERENCE
+                Method::MODEL_FREE
             );
             for t in &run.trajectories {
                 assert_eq!(t.temperature_c.len(), run.week.slots());

@@ -12,13 +12,12 @@ use psc_core::import::{
 use psc_core::scenario::YearSeries;
 use psc_core::{BuildingParams, Cluster};
 
-use crate::AppState;
 use crate::chart::{Figure, Panel, SLOT_DAYS, Series, WeekChart};
-use crate::data::{
-    ImportedPrices, WeekRun, evaluation_buildings, read_chosen_file, run_methods, scenarios_for,
-};
+use crate::data::{ImportedPrices, WeekRun, run_methods, scenarios_for};
+use crate::files::read_chosen_file;
 use crate::results::ResultsTable;
-use crate::settings::{Settings, building_label};
+use crate::settings::{Settings, building_label, evaluation_buildings};
+use crate::state::AppState;
 
 const INK: plotters::style::RGBColor = plotters::style::RGBColor(60, 60, 60);
 
@@ -251,7 +250,7 @@ fn EmbeddedData() -> impl IntoView {
             <div class="controls">
                 <label for="data-cluster">"Cluster"</label>
                 <select id="data-cluster" on:change=move |ev| {
-                    if let Some(c) = event_target_value(&ev).parse().ok().and_then(|v| Cluster::from_kwh_per_m2a(v).ok()) {
+                    if let Ok(c) = event_target_value(&ev).parse::<Cluster>() {
                         cluster.set(c);
                     }
                 }>{cluster_options}</select>
@@ -357,7 +356,7 @@ fn ImportData() -> impl IntoView {
                 <div class="controls">
                     <label for="import-cluster">"Heat pump of cluster"</label>
                     <select id="import-cluster" on:change=move |ev| {
-                        if let Some(c) = event_target_value(&ev).parse().ok().and_then(|v| Cluster::from_kwh_per_m2a(v).ok()) {
+                        if let Ok(c) = event_target_value(&ev).parse::<Cluster>() {
                             cluster.set(c);
                         }
                     }>{cluster_options}</select>

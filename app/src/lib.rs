@@ -1,102 +1,56 @@
 //! PSC-ML Lab in the browser (issue 5). One component per page: [`week_page::WeekPage`],
 //! [`train_page::TrainPage`], [`experiments_page::ExperimentsPage`], [`data_page::DataPage`],
 //! [`about_page::AboutPage`], chosen by the URL hash ([`route`]). Parts:
-//! [`controls::Controls`], [`chart::WeekChart`], [`results::ResultsTable`]; the data and runs in
-//! [`data`], the week explorer's URL state in [`settings`].
+//! [`controls::Controls`], [`chart::WeekChart`], [`results::ResultsTable`]. The pages hold no
+//! domain logic: their state is plain Rust, tested natively — the week explorer's URL state in
+//! [`settings`], the data and runs in [`data`], the Train form and model in [`train`], the
+//! Experiments form, worker pool and outcome in [`experiment`] and what its tables show in
+//! [`experiment_results`], the state the pages share in [`state`]. The browser's services have
+//! modules of their own: [`storage`] (local storage), [`files`] (downloads, reading a chosen
+//! file), [`workers`] (Web Workers, speaking [`protocol`]).
+//!
+//! Imports run one way: pages → parts → plain modules → browser services, and no page imports
+//! another.
 
+// Pages (components only; each one uses the plain modules below, never another page).
 pub mod about_page;
-pub mod chart;
-pub mod controls;
-pub mod data;
 pub mod data_page;
 pub mod experiments_page;
-pub mod price_years;
-pub mod protocol;
-pub mod results;
-pub mod route;
-pub mod settings;
 pub mod train_page;
 pub mod week_page;
+
+// Parts of pages (components).
+pub mod chart;
+pub mod controls;
+pub mod price_years;
+pub mod results;
+
+// Page state and domain logic as plain Rust (tested natively, without a DOM).
+pub mod data;
+pub mod experiment;
+pub mod experiment_results;
+pub mod form;
+pub mod protocol;
+pub mod settings;
+pub mod state;
+pub mod train;
+
+// The browser: URL hash, local storage, files, Web Workers.
+pub mod files;
+pub mod route;
+pub mod storage;
 pub mod workers;
 
-use std::sync::Arc;
-
 use leptos::prelude::*;
-use psc_core::BuildingParams;
 
 use crate::about_page::AboutPage;
-use crate::data::{ImportedPrices, params_from_stored};
 use crate::data_page::DataPage;
 use crate::experiments_page::ExperimentsPage;
 use crate::route::{Nav, Page, location_hash};
 use crate::settings::Settings;
+use crate::state::AppState;
 use crate::train_page::TrainPage;
 use crate::week_page::WeekPage;
-
-/// What the pages share: the week explorer's settings (so the navigation link keeps them), and the
-/// building parameters and imported prices chosen on the Data page (both kept in local storage, so
-/// a reload keeps them: set them through [`AppState::set_params`] and [`AppState::set_prices`]).
-#[derive(Clone, Copy)]
-pub struct AppState {
-    pub settings: RwSignal<Settings>,
-    /// `None`: the cluster's defaults.
-    pub params: RwSignal<Option<BuildingParams>>,
-    /// `None`: the embedded prices of the chosen price year.
-    pub prices: RwSignal<Option<Arc<ImportedPrices>>>,
-}
-
-/// Local-storage keys of what the Data page chose.
-pub const PARAMS_KEY: &str = "psc-ml-lab.params";
-pub const PRICES_KEY: &str = "psc-ml-lab.prices";
-
-/// The stored entry under `key` as read by `parse`; an entry that no longer parses is removed.
-fn restore<T>(key: &str, parse: impl FnOnce(&str) -> Option<T>) -> Option<T> {
-    let text = workers::load(key)?;
-    let value = parse(&text);
-    if value.is_none() {
-        workers::forget(key);
-    }
-    value
-}
-
-/// Stores `value` as JSON under `key`, or removes the entry for `None`; `false` if it could not be
-/// stored (full or disabled storage: it then holds until the reload only, and no older entry
-/// comes back instead).
-fn persist<T: serde::Serialize>(key: &str, value: Option<&T>) -> bool {
-    let stored = match value.map(serde_json::to_string) {
-        Some(Ok(text)) => workers::store(key, &text),
-        _ => false,
-    };
-    if !stored {
-        workers::forget(key);
-    }
-    stored || value.is_none()
-}
-
-impl AppState {
-    /// The state at start: settings from the URL, the Data page's choices from local storage.
-    pub fn restored(hash: &str) -> Self {
-        Self {
-            settings: RwSignal::new(Settings::from_query(hash)),
-            params: RwSignal::new(restore(PARAMS_KEY, params_from_stored)),
-            prices: RwSignal::new(restore(PRICES_KEY, ImportedPrices::from_stored).map(Arc::new)),
-        }
-    }
-
-    /// Uses (and stores) custom parameters, or the cluster's defaults for `None`.
-    pub fn set_params(&self, params: Option<BuildingParams>) -> bool {
-        let stored = persist(PARAMS_KEY, params.as_ref());
-        self.params.set(params);
-        stored
-    }
-
-    /// Uses (and stores) imported prices, or the embedded ones for `None`.
-    pub fn set_prices(&self, prices: Option<Arc<ImportedPrices>>) -> bool {
-        let stored = persist(PRICES_KEY, prices.as_deref());
-        self.prices.set(prices);
-        stored
-    }
-}
 
 /// Moves the keyboard focus to the new page's heading, so screen readers announce the page.
 fn focus_page_title() {

@@ -14,7 +14,7 @@ use psc_core::Method;
 use serde::Deserialize;
 
 use crate::chart::{BarAxes, grouped_bars, method_color, shade};
-use crate::workers;
+use crate::files;
 
 /// The embedded results (`psc_core::experiment::MethodSummary` does not fit: the rows carry only
 /// the costs and savings, without variant, weeks, comfort …).
@@ -252,7 +252,7 @@ pub fn PriceYearsSection() -> impl IntoView {
                     <figcaption id="price-years-chart-desc" class="sr-only">{describe(study)}</figcaption>
                     <button type="button" class="png" id="price-years-chart-png"
                         aria-label="Download the bar chart of the price years as PNG"
-                        on:click=move |_| set_error.set(workers::download_canvas("price-years-chart", "price-years.png").err())>
+                        on:click=move |_| set_error.set(files::download_canvas("price-years-chart", "price-years.png").err())>
                         "PNG"
                     </button>
                     <Show when=move || error.get().is_some()>

@@ -3,10 +3,20 @@
 //! (`#page=week&cluster=50&building=3&week=2&tariff=scaled&prices=2021&weather=average&end=free`)
 //! so that a link reproduces a run on any static host.
 
-use psc_core::scenario::{PriceYear, ScenarioConfig, TariffKind, WeatherYear};
+use psc_core::scenario::{
+    EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear, ScenarioConfig, TariffKind, WeatherYear,
+};
 use psc_core::{BuildingParams, Cluster, EndOfWeek};
 
-use crate::data;
+/// The paper's heating weeks, in calendar order.
+pub fn heating_weeks() -> &'static [u32] {
+    &HEATING_WEEKS
+}
+
+/// Number of evaluation buildings per cluster (building 0 is the training building).
+pub fn evaluation_buildings() -> usize {
+    EVALUATION_BUILDINGS
+}
 
 /// The user's choice of scenario.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -122,29 +132,17 @@ impl Settings {
             };
             match key {
                 "cluster" => {
-                    if let Some(c) = value
-                        .parse()
-                        .ok()
-                        .and_then(|v| Cluster::from_kwh_per_m2a(v).ok())
-                    {
+                    if let Ok(c) = value.parse::<Cluster>() {
                         settings.cluster = c;
                     }
                 }
                 "building" => {
-                    if let Some(b) = value
-                        .parse()
-                        .ok()
-                        .filter(|b| *b <= data::evaluation_buildings())
-                    {
+                    if let Some(b) = value.parse().ok().filter(|b| *b <= evaluation_buildings()) {
                         settings.building = b;
                     }
                 }
                 "week" => {
-                    if let Some(w) = value
-                        .parse()
-                        .ok()
-                        .filter(|w| data::heating_weeks().contains(w))
-                    {
+                    if let Some(w) = value.parse().ok().filter(|w| heating_weeks().contains(w)) {
                         settings.week = w;
                     }
                 }

@@ -1,129 +1,47 @@
 //! The Train page: a training building and weeks, the price year, a model and its hyperparameters;
 //! training runs in a Web Worker with the loss per epoch live (the paper's Figure 4); then the model
 //! controls a chosen week (PSC-ML) beside the other methods, with a chosen end of the week. The form
-//! is kept in the URL (`#page=train&cluster=50&…&prices=2021&end=free`).
+//! is kept in the URL (`#page=train&cluster=50&…&prices=2021&end=free`). The state and its logic are
+//! plain Rust in [`crate::train`]; this component only binds them to the DOM and the worker.
 
 use std::sync::Arc;
 
 use leptos::prelude::*;
-use psc_core::controller::PscMl;
-use psc_core::learning::{
-    BoostingConfig, EpochReport, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainedModel,
-};
+use psc_core::learning::EpochReport;
 use psc_core::scenario::PriceYear;
-use psc_core::{BuildingParams, Cluster, EndOfWeek, Method, ModelKind, simulate};
-use serde::{Deserialize, Serialize};
+use psc_core::{Cluster, EndOfWeek, Method, ModelKind};
 use web_sys::Worker;
 
-use crate::AppState;
-use crate::chart::{Figure, Panel, Series, WeekChart, method_color, shade};
+use crate::chart::{Figure, WeekChart};
 use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
-use crate::data::{
-    WeekRun, evaluation_buildings, heating_weeks, load_week, read_chosen_file, run_methods,
-    run_title,
-};
-use crate::protocol::{Request, Response, TrainJob};
+use crate::data::WeekRun;
+use crate::files::{download_text, read_chosen_file};
+use crate::form::ignored_note;
+use crate::protocol::{Request, Response};
 use crate::results::ResultsTable;
-use crate::route::{
-    compact_list, end_of_week_in, hash_value, location_hash, price_year_in, replace_hash,
-    scenario_query,
+use crate::route::{location_hash, replace_hash};
+use crate::settings::{building_label, evaluation_buildings, heating_weeks};
+use crate::state::AppState;
+use crate::storage;
+use crate::train::{
+    STORE_KEY, TrainForm, Trained, apply_model, epoch_fraction, epoch_status, job_title, loss_panel,
 };
-use crate::settings::{Settings, building_label};
 use crate::workers;
 
-/// Local-storage key of the last trained (or loaded) model.
-pub const STORE_KEY: &str = "psc-ml-lab.train";
-
-/// The last trained model and its curve (what survives a reload).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Trained {
-    pub title: String,
-    pub model_json: String,
-    pub validation_mse: f64,
-    pub best_epoch: Option<usize>,
-    pub rows: usize,
-    pub epochs: Vec<EpochReport>,
-}
-
-/// Parses a list of weeks such as `1, 2, 40`; every one must be a heating week.
-pub fn parse_weeks(text: &str) -> Result<Vec<u32>, String> {
-    let mut weeks = Vec::new();
-    for part in text.split([',', ' ', ';']).filter(|p| !p.trim().is_empty()) {
-        let w: u32 = part
-            .trim()
-            .parse()
-            .map_err(|_| format!("`{}` is not a week number", part.trim()))?;
-        if !heating_weeks().contains(&w) {
-            return Err(format!("week {w} is not a heating week (1–12, 39–52)"));
-        }
-        if !weeks.contains(&w) {
-            weeks.push(w);
-        }
-    }
-    if weeks.is_empty() {
-        return Err("give at least one training week".into());
-    }
-    Ok(weeks)
-}
-
-/// The loss curves as a chart panel (epochs on the x axis). Only the networks train by epochs, so
-/// both curves are PSC-ANN's colour: validation in the colour itself, training in a darker shade.
-pub fn loss_panel(epochs: &[EpochReport]) -> Panel {
-    let color = method_color(Method::PSC_ANN);
-    let series = |name: &str, color, f: fn(&EpochReport) -> f64| Series {
-        name: name.into(),
-        color,
-        values: epochs.iter().map(f).collect(),
-        steps: false,
-    };
-    Panel {
-        id: "loss-chart",
-        title: "Loss per epoch (MSE, standardised modulation)".into(),
-        unit: "MSE",
-        series: vec![
-            series("training", shade(color, 1, 2), |e| e.train_loss),
-            series("validation", color, |e| e.validation_loss),
-        ],
-        band: None,
-        y_range: None,
-        start_level: None,
-        x_step_days: 1.0,
-        x_label: "epoch",
-    }
-}
-
-/// Runs every method and the trained model (PSC-ML) on one week, with the settings' price year and
-/// end of the week.
-pub fn apply_model(
-    trained: &Trained,
-    settings: &Settings,
-    custom: Option<&BuildingParams>,
-) -> Result<WeekRun, String> {
-    let model = TrainedModel::from_json(&trained.model_json).map_err(|e| e.to_string())?;
-    let week = load_week(settings)?;
-    let params = settings.building_params(custom);
-    let mut run = run_methods(run_title(settings, None), week, params);
-    let mut controller = PscMl::new(&model);
-    match simulate(&run.week, &run.params, &mut controller) {
-        Ok(t) => run.trajectories.push(t),
-        Err(e) => run
-            .failures
-            .push((Method::PscMl(model.kind()), e.to_string())),
-    }
-    Ok(run)
-}
-
-fn num<T: std::str::FromStr + std::fmt::Display + Copy + Send + Sync + 'static>(
+/// A number field of the form: `get` reads it, `set` writes a value that parses.
+fn num<T: std::str::FromStr + std::fmt::Display + 'static>(
+    form: RwSignal<TrainForm>,
     id: &'static str,
     label: &'static str,
-    value: RwSignal<T>,
+    get: fn(&TrainForm) -> T,
+    set: fn(&mut TrainForm, T),
 ) -> impl IntoView {
     view! {
         <label for=id>{label}
-            <input id=id type="number" step="any" prop:value=move || value.get().to_string()
+            <input id=id type="number" step="any" prop:value=move || form.with(|f| get(f).to_string())
                 on:change=move |ev| {
                     if let Ok(v) = event_target_value(&ev).trim().parse() {
-                        value.set(v);
+                        form.update(|f| set(f, v));
                     }
                 }/>
         </label>
@@ -136,42 +54,17 @@ pub fn TrainPage() -> impl IntoView {
     let state = expect_context::<AppState>();
     let start = state.settings.get_untracked();
     // The form's settings come from the URL when it has them (a link reproduces a training).
-    let hash = location_hash();
-    let from_url = |key: &str| hash_value(&hash, key);
-    fn or<T: std::str::FromStr>(v: Option<String>, default: T) -> T {
-        v.and_then(|v| v.parse().ok()).unwrap_or(default)
-    }
-    let cluster = RwSignal::new(
-        from_url("cluster")
-            .and_then(|v| v.parse().ok())
-            .and_then(|v| Cluster::from_kwh_per_m2a(v).ok())
-            .unwrap_or(start.cluster),
-    );
-    let building = RwSignal::new(or(from_url("building"), 0usize).min(evaluation_buildings()));
-    let weeks = RwSignal::new(from_url("weeks").unwrap_or_else(|| "1, 3, 5, 7, 9".to_string()));
-    let kind = RwSignal::new(or(from_url("model"), ModelKind::Mlp));
-    let d = MlpConfig::default();
-    let (layers, neurons, batch, lr, epochs) = (
-        RwSignal::new(or(from_url("layers"), d.hidden_layers)),
-        RwSignal::new(or(from_url("neurons"), d.neurons)),
-        RwSignal::new(or(from_url("batch"), d.batch_size)),
-        RwSignal::new(or(from_url("lr"), d.learning_rate)),
-        RwSignal::new(or(from_url("epochs"), d.epochs)),
-    );
-    let trees = RwSignal::new(or(from_url("trees"), 50usize));
-    let depth = RwSignal::new(or(from_url("depth"), 6u16));
-    let seed = RwSignal::new(or(from_url("seed"), 1u64));
-    // The scenario's price year (training and applying) and the end of the applied week.
-    let price_year = RwSignal::new(price_year_in(&hash).unwrap_or(start.price_year));
-    let end_of_week = RwSignal::new(end_of_week_in(&hash).unwrap_or(start.end_of_week));
+    let (initial, ignored) = TrainForm::from_query(&location_hash(), &start);
+    let form = RwSignal::new(initial);
+    let kind = Signal::derive(move || form.with(|f| f.kind));
+    let price_year = Signal::derive(move || form.with(|f| f.price_year));
+    let end_of_week = Signal::derive(move || form.with(|f| f.end_of_week));
 
     let running = RwSignal::new(false);
-    let status = RwSignal::new(String::new());
+    let status = RwSignal::new(ignored_note(&ignored).unwrap_or_default());
     let fraction = RwSignal::new(0.0f64);
     let live = RwSignal::new(Vec::<EpochReport>::new());
-    let stored: Option<Trained> =
-        workers::load(STORE_KEY).and_then(|t| serde_json::from_str(&t).ok());
-    let trained = RwSignal::new(stored);
+    let trained = RwSignal::new(storage::load_json::<Trained>(STORE_KEY));
     let worker = StoredValue::new_local(None::<Worker>);
     let apply_week = RwSignal::new(start.week);
     let apply_building = RwSignal::new(1usize);
@@ -187,49 +80,22 @@ pub fn TrainPage() -> impl IntoView {
     };
     on_cleanup(stop_worker);
 
-    let model_config = move || match kind.get_untracked() {
-        ModelKind::Forest => ModelConfig::Forest(ForestConfig {
-            trees: trees.get_untracked(),
-            max_depth: depth.get_untracked(),
-            ..ForestConfig::default()
-        }),
-        ModelKind::Boosting => ModelConfig::Boosting(BoostingConfig {
-            trees: trees.get_untracked(),
-            max_depth: depth.get_untracked(),
-            ..BoostingConfig::default()
-        }),
-        ModelKind::Mlp => ModelConfig::Mlp(MlpConfig {
-            hidden_layers: layers.get_untracked(),
-            neurons: neurons.get_untracked(),
-            batch_size: batch.get_untracked(),
-            learning_rate: lr.get_untracked(),
-            epochs: epochs.get_untracked(),
-            ..MlpConfig::default()
-        }),
-    };
     // The URL of the form, so that a link reproduces the training and the applied week's scenario.
     let write_hash = move || {
         replace_hash(&format!(
-            "#page=train&cluster={}&building={}&weeks={}&model={}&layers={}&neurons={}&batch={}&lr={}&epochs={}&trees={}&depth={}&seed={}&{}",
-            cluster.get_untracked(),
-            building.get_untracked(),
-            compact_list(&weeks.get_untracked()),
-            kind.get_untracked(),
-            layers.get_untracked(),
-            neurons.get_untracked(),
-            batch.get_untracked(),
-            lr.get_untracked(),
-            epochs.get_untracked(),
-            trees.get_untracked(),
-            depth.get_untracked(),
-            seed.get_untracked(),
-            scenario_query(price_year.get_untracked(), end_of_week.get_untracked())
-        ));
+            "#page=train&{}",
+            form.with_untracked(TrainForm::to_query)
+        ))
     };
     let start_training = move |ev: leptos::ev::SubmitEvent| {
         ev.prevent_default();
-        let week_list = match parse_weeks(&weeks.get_untracked()) {
-            Ok(w) => w,
+        let job = match form.with_untracked(|f| {
+            f.to_job(
+                &state.settings.get_untracked(),
+                state.params.get_untracked(),
+            )
+        }) {
+            Ok(j) => j,
             Err(e) => {
                 status.set(e);
                 return;
@@ -237,40 +103,13 @@ pub fn TrainPage() -> impl IntoView {
         };
         stop_worker();
         write_hash();
-        let scenario = Settings {
-            price_year: price_year.get_untracked(),
-            ..state.settings.get_untracked()
-        }
-        .scenario_config();
-        let job = TrainJob {
-            cluster: cluster.get_untracked(),
-            building: building.get_untracked(),
-            weeks: week_list.clone(),
-            scenario,
-            params: state.params.get_untracked(),
-            model: model_config(),
-            seed: seed.get_untracked(),
-        };
-        let title = format!(
-            "{} on {}, cluster {}, weeks {:?}, {} prices",
-            kind.get_untracked().label(),
-            building_label(job.building),
-            job.cluster,
-            week_list,
-            job.scenario.price_year
-        );
+        let title = job_title(&job);
+        let model = job.model.clone();
         live.set(Vec::new());
         fraction.set(0.0);
         running.set(true);
         status.set("Starting the worker …".into());
         let request = Request::Train(Box::new(job));
-        let total_epochs = match &request {
-            Request::Train(j) => match &j.model {
-                ModelConfig::Mlp(m) => m.epochs,
-                _ => 0,
-            },
-            _ => 0,
-        };
         let spawned = workers::spawn(move |r| match r {
             Response::Ready => {
                 if let Some(w) = worker.get_value()
@@ -284,16 +123,13 @@ pub fn TrainPage() -> impl IntoView {
                 message,
             } => {
                 fraction.set(f * 0.5);
-                status.set(format!("{}: {message}", title));
+                status.set(format!("{title}: {message}"));
             }
             Response::Epoch(e) => {
-                if total_epochs > 0 {
-                    fraction.set(0.5 + 0.5 * e.epoch as f64 / total_epochs as f64);
+                if let Some(f) = epoch_fraction(&model, e.epoch) {
+                    fraction.set(f);
                 }
-                status.set(format!(
-                    "epoch {} of {}: training loss {:.4}, validation loss {:.4}",
-                    e.epoch, e.epochs, e.train_loss, e.validation_loss
-                ));
+                status.set(epoch_status(&e));
                 live.update(|l| l.push(e));
             }
             Response::Trained {
@@ -312,14 +148,8 @@ pub fn TrainPage() -> impl IntoView {
                     epochs,
                 };
                 // Full storage: the model is still here until the page closes.
-                let _ = serde_json::to_string(&t).map(|text| workers::store(STORE_KEY, &text));
-                status.set(format!(
-                    "Trained {} on {rows} rows: validation MSE {validation_mse:.4}{}.",
-                    t.title,
-                    best_epoch
-                        .map(|b| format!(", best epoch {b}"))
-                        .unwrap_or_default()
-                ));
+                storage::store_json(STORE_KEY, &t);
+                status.set(t.status());
                 fraction.set(1.0);
                 trained.set(Some(t));
                 stop_worker();
@@ -345,30 +175,23 @@ pub fn TrainPage() -> impl IntoView {
     // A model saved earlier (its JSON): checked by loading it, then usable like a trained one.
     let load_model = move |ev: leptos::ev::Event| {
         read_chosen_file(ev, move |name, text| {
-            let text = text.unwrap_or_default();
-            match TrainedModel::from_json(&text) {
-                Ok(model) => {
+            match Trained::loaded(name, text.unwrap_or_default()) {
+                Ok((t, kind)) => {
                     status.set(format!(
-                        "Loaded the {} model from {name}.",
-                        model.kind().label()
+                        "Loaded the {} model from {}.",
+                        kind.label(),
+                        t.title
                     ));
                     live.set(Vec::new());
                     applied.set(None);
-                    trained.set(Some(Trained {
-                        title: name,
-                        model_json: text,
-                        validation_mse: f64::NAN,
-                        best_epoch: None,
-                        rows: 0,
-                        epochs: Vec::new(),
-                    }));
+                    trained.set(Some(t));
                 }
-                Err(e) => status.set(format!("{name} is no model of this app: {e}")),
+                Err(e) => status.set(e),
             }
         });
     };
     let clear = move |_| {
-        workers::forget(STORE_KEY);
+        storage::forget(STORE_KEY);
         trained.set(None);
         applied.set(None);
         live.set(Vec::new());
@@ -379,14 +202,13 @@ pub fn TrainPage() -> impl IntoView {
             return;
         };
         write_hash();
-        let s = Settings {
-            cluster: cluster.get_untracked(),
-            building: apply_building.get_untracked(),
-            week: apply_week.get_untracked(),
-            price_year: price_year.get_untracked(),
-            end_of_week: end_of_week.get_untracked(),
-            ..state.settings.get_untracked()
-        };
+        let s = form.with_untracked(|f| {
+            f.applied_settings(
+                &state.settings.get_untracked(),
+                apply_building.get_untracked(),
+                apply_week.get_untracked(),
+            )
+        });
         match apply_model(&t, &s, state.params.get_untracked().as_ref()) {
             Ok(r) => {
                 apply_error.set(None);
@@ -418,9 +240,9 @@ pub fn TrainPage() -> impl IntoView {
         .collect_view();
     let cluster_options = Cluster::ALL
         .into_iter()
-        .map(|c| view! { <option value=c.to_string() prop:selected=move || cluster.get() == c>{format!("{c} kWh/(m²·a)")}</option> })
+        .map(|c| view! { <option value=c.to_string() prop:selected=move || form.with(|f| f.cluster == c)>{format!("{c} kWh/(m²·a)")}</option> })
         .collect_view();
-    let building_options = move |sel: RwSignal<usize>| {
+    let building_options = move |sel: Signal<usize>| {
         (0..=evaluation_buildings())
             .map(|b| view! { <option value=b.to_string() prop:selected=move || sel.get() == b>{building_label(b)}</option> })
             .collect_view()
@@ -433,7 +255,7 @@ pub fn TrainPage() -> impl IntoView {
     };
     let download_model = move |_| {
         if let Some(t) = trained.get_untracked()
-            && let Err(e) = workers::download_text("model.json", "application/json", &t.model_json)
+            && let Err(e) = download_text("model.json", "application/json", &t.model_json)
         {
             status.set(e);
         }
@@ -449,40 +271,40 @@ pub fn TrainPage() -> impl IntoView {
             <div class="params">
                 <label for="train-cluster">"Cluster"
                     <select id="train-cluster" on:change=move |ev| {
-                        if let Some(c) = event_target_value(&ev).parse().ok().and_then(|v| Cluster::from_kwh_per_m2a(v).ok()) { cluster.set(c) }
+                        if let Ok(c) = event_target_value(&ev).parse::<Cluster>() { form.update(|f| f.cluster = c) }
                     }>{cluster_options}</select>
                 </label>
                 <label for="train-building">"Training building"
                     <select id="train-building" on:change=move |ev| {
-                        if let Ok(b) = event_target_value(&ev).parse() { building.set(b) }
-                    }>{building_options(building)}</select>
+                        if let Ok(b) = event_target_value(&ev).parse() { form.update(|f| f.building = b) }
+                    }>{building_options(Signal::derive(move || form.with(|f| f.building)))}</select>
                 </label>
                 <label for="train-prices">"Price year"
                     <select id="train-prices" on:change=move |ev| {
-                        if let Ok(y) = event_target_value(&ev).parse::<PriceYear>() { price_year.set(y) }
-                    }>{price_year_options(price_year.into())}</select>
+                        if let Ok(y) = event_target_value(&ev).parse::<PriceYear>() { form.update(|f| f.price_year = y) }
+                    }>{price_year_options(price_year)}</select>
                 </label>
                 <label for="train-weeks">"Training weeks (heating weeks, comma-separated)"
-                    <input id="train-weeks" type="text" prop:value=move || weeks.get()
-                        on:change=move |ev| weeks.set(event_target_value(&ev))/>
+                    <input id="train-weeks" type="text" prop:value=move || form.with(|f| f.weeks.clone())
+                        on:change=move |ev| form.update(|f| f.weeks = event_target_value(&ev))/>
                 </label>
                 <label for="train-model">"Model"
                     <select id="train-model" on:change=move |ev| {
-                        if let Ok(k) = event_target_value(&ev).parse::<ModelKind>() { kind.set(k) }
+                        if let Ok(k) = event_target_value(&ev).parse::<ModelKind>() { form.update(|f| f.kind = k) }
                     }>{model_options}</select>
                 </label>
                 <Show when=move || kind.get() == ModelKind::Mlp>
-                    {num("train-layers", "Hidden layers", layers)}
-                    {num("train-neurons", "Neurons per layer", neurons)}
-                    {num("train-batch", "Batch size", batch)}
-                    {num("train-lr", "Learning rate", lr)}
-                    {num("train-epochs", "Epochs", epochs)}
+                    {num(form, "train-layers", "Hidden layers", |f| f.layers, |f, v| f.layers = v)}
+                    {num(form, "train-neurons", "Neurons per layer", |f| f.neurons, |f, v| f.neurons = v)}
+                    {num(form, "train-batch", "Batch size", |f| f.batch, |f, v| f.batch = v)}
+                    {num(form, "train-lr", "Learning rate", |f| f.lr, |f, v| f.lr = v)}
+                    {num(form, "train-epochs", "Epochs", |f| f.epochs, |f, v| f.epochs = v)}
                 </Show>
                 <Show when=move || kind.get() != ModelKind::Mlp>
-                    {num("train-trees", "Trees", trees)}
-                    {num("train-depth", "Max. depth", depth)}
+                    {num(form, "train-trees", "Trees", |f| f.trees, |f, v| f.trees = v)}
+                    {num(form, "train-depth", "Max. depth", |f| f.depth, |f, v| f.depth = v)}
                 </Show>
-                {num("train-seed", "Seed", seed)}
+                {num(form, "train-seed", "Seed", |f| f.seed, |f, v| f.seed = v)}
             </div>
             <button id="train-start" class="btn" type="submit" prop:disabled=move || running.get()>"Train"</button>
             <button id="train-cancel" class="btn secondary" type="button" on:click=cancel prop:disabled=move || !running.get()>"Cancel"</button>
@@ -499,28 +321,24 @@ pub fn TrainPage() -> impl IntoView {
         <Show when=move || trained.get().is_some()>
             <section class="card" aria-labelledby="apply-title">
                 <h3 id="apply-title">"Apply the model to a week"</h3>
-                <p id="trained-summary">{move || trained.get().map(|t| if t.rows == 0 {
-                    format!("Model: loaded from {}.", t.title)
-                } else {
-                    format!("Model: {} ({} rows, validation MSE {:.4}).", t.title, t.rows, t.validation_mse)
-                })}
+                <p id="trained-summary">{move || trained.get().map(|t| t.summary())}
                     " "<button id="model-download" class="btn secondary" type="button" on:click=download_model>"Download the model (JSON)"</button>
                 </p>
                 <div class="controls">
                     <label for="apply-building">"Building"</label>
                     <select id="apply-building" on:change=move |ev| {
                         if let Ok(b) = event_target_value(&ev).parse() { apply_building.set(b) }
-                    }>{building_options(apply_building)}</select>
+                    }>{building_options(apply_building.into())}</select>
                     <label for="apply-week">"Week"</label>
                     <select id="apply-week" on:change=move |ev| {
                         if let Ok(w) = event_target_value(&ev).parse() { apply_week.set(w) }
                     }>{week_options()}</select>
                     <span class="field"><label for="apply-end-of-week">"End of week"</label>
                     <select id="apply-end-of-week" aria-describedby="apply-end-of-week-hint" on:change=move |ev| {
-                        if let Ok(e) = event_target_value(&ev).parse::<EndOfWeek>() { end_of_week.set(e) }
-                    }>{end_of_week_options(end_of_week.into())}</select></span>
+                        if let Ok(e) = event_target_value(&ev).parse::<EndOfWeek>() { form.update(|f| f.end_of_week = e) }
+                    }>{end_of_week_options(end_of_week)}</select></span>
                     <button id="apply-run" type="button" on:click=apply>"Run PSC-ML on this week"</button>
-                    {end_of_week_hint("apply-end-of-week-hint", end_of_week.into())}
+                    {end_of_week_hint("apply-end-of-week-hint", end_of_week)}
                 </div>
                 <p class="error" role="alert">{move || apply_error.get()}</p>
                 <Show when=move || applied.get().is_some()>
@@ -529,38 +347,5 @@ pub fn TrainPage() -> impl IntoView {
                 </Show>
             </section>
         </Show>
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn week_lists() {
-        assert_eq!(parse_weeks("1, 2 40;2").unwrap(), vec![1, 2, 40]);
-        assert!(
-            parse_weeks("20")
-                .unwrap_err()
-                .contains("not a heating week")
-        );
-        assert!(parse_weeks("x").is_err());
-        assert!(parse_weeks(" ").is_err());
-    }
-
-    #[test]
-    fn loss_panel_has_both_curves() {
-        let e = |k| EpochReport {
-            epoch: k,
-            epochs: 2,
-            train_loss: 1.0 / k as f64,
-            validation_loss: 2.0,
-        };
-        let p = loss_panel(&[e(1), e(2)]);
-        assert_eq!(p.series.len(), 2);
-        assert_eq!(p.series[0].values, vec![1.0, 0.5]);
-        // A network's curves: PSC-ANN's colour, training in a darker shade.
-        assert_eq!(p.series[1].color, method_color(Method::PSC_ANN));
-        assert_ne!(p.series[0].color, p.series[1].color);
     }
 }

@@ -6,12 +6,12 @@ use std::time::Duration;
 
 use leptos::prelude::*;
 
-use crate::AppState;
 use crate::chart::WeekChart;
 use crate::controls::Controls;
 use crate::data::{WeekRun, run_week_with};
 use crate::results::ResultsTable;
 use crate::route::replace_hash;
+use crate::state::AppState;
 
 /// Controls, status line, results table and the figure. Runs the week from the URL at mount.
 #[component]

@@ -1,5 +1,6 @@
-//! The page's side of the Web Workers: start one (its messages arrive as [`Response`]s), size the
-//! pool by `navigator.hardwareConcurrency`, and the local storage of the last results.
+//! The page's side of the Web Workers: start one (its messages arrive as [`Response`]s), post it a
+//! [`Request`], size the pool by `navigator.hardwareConcurrency`, and the clock of time-left
+//! estimates.
 
 use std::rc::Rc;
 
@@ -55,67 +56,4 @@ pub fn post(worker: &Worker, request: &Request) -> Result<(), String> {
     worker
         .post_message(&JsValue::from_str(&request.to_json()))
         .map_err(|e| format!("cannot reach the worker: {e:?}"))
-}
-
-fn storage() -> Option<web_sys::Storage> {
-    web_sys::window().and_then(|w| w.local_storage().ok().flatten())
-}
-
-/// Saves text under `key`; `false` when the storage is full or disabled (only the convenience is
-/// lost).
-pub fn store(key: &str, value: &str) -> bool {
-    storage().is_some_and(|s| s.set_item(key, value).is_ok())
-}
-
-pub fn load(key: &str) -> Option<String> {
-    storage().and_then(|s| s.get_item(key).ok().flatten())
-}
-
-pub fn forget(key: &str) {
-    if let Some(s) = storage() {
-        let _ = s.remove_item(key);
-    }
-}
-
-/// Offers `text` as a file download through a Blob URL (no size limit of `data:` URLs).
-pub fn download_text(file_name: &str, mime: &str, text: &str) -> Result<(), String> {
-    let parts = js_sys::Array::of1(&JsValue::from_str(text));
-    let options = web_sys::BlobPropertyBag::new();
-    options.set_type(mime);
-    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)
-        .map_err(|e| format!("cannot make the file: {e:?}"))?;
-    let url = web_sys::Url::create_object_url_with_blob(&blob)
-        .map_err(|e| format!("cannot make the file: {e:?}"))?;
-    let outcome = click_link(&url, file_name);
-    // The download has started from the click; the URL is no longer needed.
-    let _ = web_sys::Url::revoke_object_url(&url);
-    outcome
-}
-
-/// Clicks a temporary `<a download>` for `url`.
-fn click_link(url: &str, file_name: &str) -> Result<(), String> {
-    let a = web_sys::window()
-        .and_then(|w| w.document())
-        .and_then(|d| d.create_element("a").ok())
-        .and_then(|e| e.dyn_into::<web_sys::HtmlAnchorElement>().ok())
-        .ok_or("cannot create a link")?;
-    a.set_href(url);
-    a.set_download(file_name);
-    a.click();
-    Ok(())
-}
-
-/// Saves the canvas `id` as a PNG file through a temporary download link.
-pub fn download_canvas(id: &str, file_name: &str) -> Result<(), String> {
-    let document = web_sys::window()
-        .and_then(|w| w.document())
-        .ok_or("no document")?;
-    let canvas = document
-        .get_element_by_id(id)
-        .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
-        .ok_or_else(|| format!("no canvas {id}"))?;
-    let url = canvas
-        .to_data_url()
-        .map_err(|e| format!("cannot encode the figure: {e:?}"))?;
-    click_link(&url, file_name)
 }

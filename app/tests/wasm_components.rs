@@ -13,17 +13,21 @@ use leptos::mount::mount_to;
 use leptos::prelude::*;
 use psc_app::chart::{WeekChart, css_color, describe, method_color, panels};
 use psc_app::controls::Controls;
-use psc_app::data::{WeekRun, evaluation_buildings, heating_weeks, load_week, run_week};
+use psc_app::data::{WeekRun, load_week, run_week};
 use psc_app::data_page::{DataPage, ImportKind, Imported, error_context, import_text};
-use psc_app::experiments_page::{
-    ExperimentsPage, Outcome, STORE_KEY as EXPERIMENT_STORE_KEY, method_headers,
-};
+use psc_app::experiment::{Outcome, STORE_KEY as EXPERIMENT_STORE_KEY};
+use psc_app::experiment_results::method_headers;
+use psc_app::experiments_page::ExperimentsPage;
 use psc_app::price_years::{PriceYearsSection, describe as describe_price_years, study};
 use psc_app::results::ResultsTable;
 use psc_app::route::Page;
-use psc_app::settings::{Settings, TARIFFS, end_of_week_note, tariff_key};
-use psc_app::train_page::{STORE_KEY as TRAIN_STORE_KEY, TrainPage, Trained, apply_model};
-use psc_app::{App, AppState, PARAMS_KEY, PRICES_KEY, workers};
+use psc_app::settings::{
+    Settings, TARIFFS, end_of_week_note, evaluation_buildings, heating_weeks, tariff_key,
+};
+use psc_app::state::{AppState, PARAMS_KEY, PRICES_KEY};
+use psc_app::train::{STORE_KEY as TRAIN_STORE_KEY, Trained, apply_model};
+use psc_app::train_page::TrainPage;
+use psc_app::{App, storage};
 use psc_core::experiment::saving;
 use psc_core::import::week_to_csv;
 use psc_core::scenario::{PriceYear, TariffKind};
@@ -125,8 +129,8 @@ fn choose_file(input: &HtmlInputElement, name: &str, text: &str) {
 
 /// Stored choices of an earlier visit would change what the app runs: start without them.
 fn forget_stored_choices() {
-    workers::forget(PARAMS_KEY);
-    workers::forget(PRICES_KEY);
+    storage::forget(PARAMS_KEY);
+    storage::forget(PRICES_KEY);
 }
 
 thread_local! {
@@ -291,22 +295,22 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
     // The first run is deferred by a timer so the status line shows first: wait for its rows.
     let tbody = find(&root, "#results tbody");
     until("the first run's rows", || {
-        tbody.children().length() as usize >= Method::REFERENCE.len()
+        tbody.children().length() as usize >= Method::MODEL_FREE.len()
     })
     .await;
     let rows = table_rows(&root);
-    assert_eq!(rows.len(), Method::REFERENCE.len());
+    assert_eq!(rows.len(), Method::MODEL_FREE.len());
     let methods: Vec<String> = children(&tbody)
         .iter()
         .map(|tr| tr.get_attribute("data-method").unwrap_or_default())
         .collect();
-    assert_eq!(methods, Method::REFERENCE.map(|m| m.name().to_string()));
+    assert_eq!(methods, Method::MODEL_FREE.map(|m| m.name().to_string()));
     assert_eq!(rows, expected_rows(&week_run()));
     assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
     let status = text(&find(&root, "#status"));
     assert!(
         status.starts_with("Simulated ")
-            && status.ends_with(&format!("with {} method(s).", Method::REFERENCE.len())),
+            && status.ends_with(&format!("with {} method(s).", Method::MODEL_FREE.len())),
         "{status}"
     );
     // The week explorer's link now carries the settings of the run.
@@ -753,7 +757,7 @@ fn small_model() -> Trained {
 async fn the_train_page_takes_the_price_year_and_the_end_of_the_week_from_its_link() {
     forget_stored_choices();
     let model = small_model();
-    assert!(workers::store(
+    assert!(storage::store(
         TRAIN_STORE_KEY,
         &serde_json::to_string(&model).expect("JSON")
     ));
@@ -830,7 +834,7 @@ async fn the_train_page_takes_the_price_year_and_the_end_of_the_week_from_its_li
     );
     drop(handle);
     root.remove();
-    workers::forget(TRAIN_STORE_KEY);
+    storage::forget(TRAIN_STORE_KEY);
     set_hash("");
 }
 
@@ -893,7 +897,7 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
         seconds: 2.0,
         workers: 1,
     };
-    assert!(workers::store(
+    assert!(storage::store(
         EXPERIMENT_STORE_KEY,
         &serde_json::to_string(&outcome).expect("JSON")
     ));
@@ -1001,7 +1005,7 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     );
     drop(handle);
     root.remove();
-    workers::forget(EXPERIMENT_STORE_KEY);
+    storage::forget(EXPERIMENT_STORE_KEY);
     set_hash("");
 }
 

@@ -7,7 +7,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use psc_app::data::scenarios_for;
-use psc_app::experiments_page::finish;
+use psc_app::experiment::finish;
 use psc_app::protocol::{Request, Response, TrainJob, handle};
 use psc_core::experiment::{Experiment, ExperimentConfig, Task, TaskOutput, preset};
 use psc_core::learning::{ForestConfig, ModelConfig, Regressor, TrainedModel};

@@ -4,12 +4,20 @@
 //! code used a 24-h mean outside temperature in training but the current one in control). The
 //! experiment runner, the CLI's `train`, the app's Train page and the benchmarks all use
 //! [`expert_week`].
+//!
+//! Beyond the paper, DAgger ([`dagger_week`]): the learned controller runs on a training week, the
+//! states it visits are recorded ([`StateRecorder`]) and each is labelled with the expert's optimal
+//! decision *from that state*, read off the week's value functions ([`expert_value_functions`]), so
+//! the model also learns how to recover from its own mistakes.
 
 use crate::building::BuildingParams;
+use crate::controller::optimal::{ComfortMode, OptimalSettings};
 use crate::controller::psc_ml::features;
 use crate::controller::{ControlError, Controller, Diagnostics, Observation};
 use crate::learning::{Dataset, Features, LearnError};
 use crate::method::Method;
+use crate::milp::week::{WeekCoefficients, WeekOptions};
+use crate::milp::week_dp::{ValueFunctions, value_functions};
 use crate::simulation::{SimError, Trajectory, simulate};
 use crate::week::Week;
 use thiserror::Error;
@@ -81,6 +89,139 @@ pub fn expert_week(
     let (trajectory, rows) = features_along(week, params, expert)?;
     let data = Dataset::new(rows, trajectory.modulation.clone())?;
     Ok((data, trajectory))
+}
+
+/// The state a controller was in before deciding a slot: what the expert's value functions need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VisitedState {
+    pub slot: usize,
+    /// Storage temperature at the end of the previous slot, °C.
+    pub t_prev_c: f64,
+    /// Starts of the heat pump so far this week, before this slot.
+    pub starts_so_far: u32,
+    /// The heat pump ran in the previous slot.
+    pub running_prev: bool,
+}
+
+/// Like [`FeatureRecorder`], and also records the state of every slot (for DAgger's labels).
+pub struct StateRecorder<'c> {
+    pub inner: &'c mut dyn Controller,
+    pub rows: Vec<Features>,
+    pub states: Vec<VisitedState>,
+}
+
+impl<'c> StateRecorder<'c> {
+    pub fn new(inner: &'c mut dyn Controller) -> Self {
+        Self {
+            inner,
+            rows: Vec::new(),
+            states: Vec::new(),
+        }
+    }
+}
+
+impl Controller for StateRecorder<'_> {
+    fn method(&self) -> Method {
+        self.inner.method()
+    }
+
+    fn begin_week(&mut self, week: &Week, params: &BuildingParams) -> Result<(), ControlError> {
+        self.rows.clear();
+        self.states.clear();
+        self.inner.begin_week(week, params)
+    }
+
+    fn decide(&mut self, obs: &Observation<'_>) -> f64 {
+        self.rows.push(features(obs));
+        self.states.push(VisitedState {
+            slot: obs.slot,
+            t_prev_c: obs.t_prev_c,
+            starts_so_far: obs.starts_so_far,
+            running_prev: obs.running_prev,
+        });
+        self.inner.decide(obs)
+    }
+
+    fn diagnostics(&self) -> Diagnostics {
+        self.inner.diagnostics()
+    }
+}
+
+/// The expert's value functions of a week, posed as [`crate::controller::OptimalControl`] poses it
+/// with `settings`: hard comfort first and, under [`ComfortMode::SoftIfInfeasible`], the soft
+/// variant if the week is infeasible (always soft under [`ComfortMode::Soft`]). `None` when the
+/// expert has no schedule for the week. Built with the full recursion over the starts left, so it
+/// is slower than the expert's own solve (which usually takes a shortcut).
+pub fn expert_value_functions(
+    week: &Week,
+    params: &BuildingParams,
+    settings: &OptimalSettings,
+) -> Option<ValueFunctions> {
+    let coef = WeekCoefficients::new(week, params);
+    let options = |soft: bool| WeekOptions {
+        soft_comfort_eur_per_kh: soft.then_some(settings.soft_comfort_eur_per_kh),
+        ..WeekOptions::default()
+    };
+    let first_soft = settings.comfort == ComfortMode::Soft;
+    value_functions(&coef, &options(first_soft)).or_else(|| {
+        (settings.comfort == ComfortMode::SoftIfInfeasible)
+            .then(|| value_functions(&coef, &options(true)))
+            .flatten()
+    })
+}
+
+/// The expert's label of a visited state: its optimal modulation from that state. From a state
+/// that the expert's posing of the week cannot recover from (no feasible decision, e.g. the
+/// storage already below T_min with hard comfort, or the start budget spent before a cold spell),
+/// the label is what PSC-ML's comfort rule does: off if that keeps T_min, else the least
+/// modulation that keeps T_min (at least the minimum modulation, at most 100 %). Returns the label
+/// and whether it is such a fallback.
+pub fn expert_label(
+    vf: &ValueFunctions,
+    week: &Week,
+    params: &BuildingParams,
+    state: &VisitedState,
+) -> (f64, bool) {
+    let starts_left = params.max_starts.saturating_sub(state.starts_so_far);
+    match vf.decide(state.slot, state.t_prev_c, starts_left, state.running_prev) {
+        Some(x) => (x, false),
+        None => {
+            let (t_out, q) = (week.t_out_c[state.slot], week.q_heat_w[state.slot]);
+            let x = if params.next_temperature(state.t_prev_c, 0.0, t_out, q) >= params.t_min_c {
+                0.0
+            } else {
+                params
+                    .modulation_to_reach(state.t_prev_c, params.t_min_c, t_out, q)
+                    .clamp(params.min_modulation, 1.0)
+            };
+            (x, true)
+        }
+    }
+}
+
+/// One DAgger week: runs `controller` (the learned one) over the week, and labels every state it
+/// visits with the expert's decision ([`expert_label`]). One row per slot of the week. Returns the
+/// rows, the controller's trajectory and how many labels were fallbacks.
+pub fn dagger_week(
+    week: &Week,
+    params: &BuildingParams,
+    controller: &mut dyn Controller,
+    expert: &ValueFunctions,
+) -> Result<(Dataset, Trajectory, usize), ImitationError> {
+    let mut recorder = StateRecorder::new(controller);
+    let trajectory = simulate(week, params, &mut recorder)?;
+    let mut fallbacks = 0;
+    let labels = recorder
+        .states
+        .iter()
+        .map(|s| {
+            let (x, fallback) = expert_label(expert, week, params, s);
+            fallbacks += usize::from(fallback);
+            x
+        })
+        .collect();
+    let data = Dataset::new(recorder.rows, labels)?;
+    Ok((data, trajectory, fallbacks))
 }
 
 #[cfg(test)]

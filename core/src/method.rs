@@ -69,10 +69,14 @@ pub enum Method {
     Mpc,
     /// PSC with a trained model proposing the modulation (PSC-ANN, PSC-RF, PSC-GBDT).
     PscMl(ModelKind),
+    /// PSC-ML whose model is trained with DAgger (beyond the paper): behaviour cloning first, then
+    /// rounds that add the states the controller itself visits, labelled with the expert's optimal
+    /// decision from each of them. The same controller, features and safety rules as [`Method::PscMl`].
+    Dagger(ModelKind),
 }
 
 impl Method {
-    pub const ALL: [Method; 7] = [
+    pub const ALL: [Method; 10] = [
         Method::Optimal,
         Method::Conventional,
         Method::Psc,
@@ -80,10 +84,22 @@ impl Method {
         Method::PscMl(ModelKind::Mlp),
         Method::PscMl(ModelKind::Forest),
         Method::PscMl(ModelKind::Boosting),
+        Method::Dagger(ModelKind::Mlp),
+        Method::Dagger(ModelKind::Forest),
+        Method::Dagger(ModelKind::Boosting),
     ];
 
     /// The paper's methods that run without a trained model.
     pub const REFERENCE: [Method; 3] = [Method::Conventional, Method::Psc, Method::Optimal];
+
+    /// Every method that runs without a trained model: the paper's three and model-predictive
+    /// control (what the week explorer shows before any training).
+    pub const MODEL_FREE: [Method; 4] = [
+        Method::Conventional,
+        Method::Psc,
+        Method::Optimal,
+        Method::Mpc,
+    ];
 
     /// The paper's methods and the two tree models of its Figure 2.
     pub const PAPER: [Method; 6] = [
@@ -98,7 +114,11 @@ impl Method {
     /// The paper's PSC-ANN.
     pub const PSC_ANN: Method = Method::PscMl(ModelKind::Mlp);
 
-    /// The machine name: `optimal`, `conventional`, `psc`, `psc-ann`, `psc-rf`, `psc-gbdt`.
+    /// PSC-ANN trained with DAgger.
+    pub const PSC_ANN_DAGGER: Method = Method::Dagger(ModelKind::Mlp);
+
+    /// The machine name: `optimal`, `conventional`, `psc`, `psc-ann`, `psc-rf`, `psc-gbdt`,
+    /// `psc-ann-dagger`, …
     pub fn name(self) -> &'static str {
         match self {
             Method::Optimal => "optimal",
@@ -108,6 +128,9 @@ impl Method {
             Method::PscMl(ModelKind::Mlp) => "psc-ann",
             Method::PscMl(ModelKind::Forest) => "psc-rf",
             Method::PscMl(ModelKind::Boosting) => "psc-gbdt",
+            Method::Dagger(ModelKind::Mlp) => "psc-ann-dagger",
+            Method::Dagger(ModelKind::Forest) => "psc-rf-dagger",
+            Method::Dagger(ModelKind::Boosting) => "psc-gbdt-dagger",
         }
     }
 
@@ -121,18 +144,27 @@ impl Method {
             Method::PscMl(ModelKind::Mlp) => "PSC-ANN",
             Method::PscMl(ModelKind::Forest) => "PSC-RF",
             Method::PscMl(ModelKind::Boosting) => "PSC-GBDT",
+            Method::Dagger(ModelKind::Mlp) => "PSC-ANN (DAgger)",
+            Method::Dagger(ModelKind::Forest) => "PSC-RF (DAgger)",
+            Method::Dagger(ModelKind::Boosting) => "PSC-GBDT (DAgger)",
         }
     }
 
     /// The model a PSC-ML method embeds; `None` for the methods that need none.
     pub fn model_kind(self) -> Option<ModelKind> {
         match self {
-            Method::PscMl(kind) => Some(kind),
+            Method::PscMl(kind) | Method::Dagger(kind) => Some(kind),
             _ => None,
         }
     }
 
-    /// PSC-ML methods need a trained model; the others run as they are.
+    /// Trained with DAgger (on the states it visits itself, not only the expert's).
+    pub fn is_dagger(self) -> bool {
+        matches!(self, Method::Dagger(_))
+    }
+
+    /// PSC-ML methods (also those trained with DAgger) need a trained model; the others run as
+    /// they are.
     pub fn is_learned(self) -> bool {
         self.model_kind().is_some()
     }
@@ -214,9 +246,10 @@ mod tests {
         let e = "psc-svm".parse::<Method>().unwrap_err();
         assert_eq!(
             e.to_string(),
-            "unknown method `psc-svm`: expected one of optimal, conventional, psc, mpc, psc-ann, psc-rf, psc-gbdt"
+            "unknown method `psc-svm`: expected one of optimal, conventional, psc, mpc, psc-ann, psc-rf, psc-gbdt, psc-ann-dagger, psc-rf-dagger, psc-gbdt-dagger"
         );
-        assert!(serde_json::from_str::<Method>("\"mpc\"").is_err());
+        // Names are case-sensitive.
+        assert!(serde_json::from_str::<Method>("\"MPC\"").is_err());
     }
 
     #[test]
@@ -229,5 +262,8 @@ mod tests {
             );
         }
         assert_eq!(Method::PSC_ANN.model_kind(), Some(ModelKind::Mlp));
+        assert_eq!(Method::PSC_ANN_DAGGER.model_kind(), Some(ModelKind::Mlp));
+        assert!(Method::PSC_ANN_DAGGER.is_dagger() && !Method::PSC_ANN.is_dagger());
+        assert!(Method::PSC_ANN < Method::PSC_ANN_DAGGER);
     }
 }

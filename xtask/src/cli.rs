@@ -130,6 +130,21 @@ pub enum Bench {
     App(AppArgs),
     /// psclab experiment on 1..N threads: speed-up and efficiency
     Threads(ThreadsArgs),
+    /// Model-predictive control's time per week against optimal control's, native and in Chromium
+    Mpc(MpcArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct MpcArgs {
+    /// Clusters in kWh/(m²·a), comma-separated (default: all)
+    #[arg(long, value_delimiter = ',', value_name = "25,50,80")]
+    pub clusters: Vec<u32>,
+    /// Heating weeks, comma-separated (default: 2,6)
+    #[arg(long, value_delimiter = ',', value_name = "2,6")]
+    pub weeks: Vec<u32>,
+    /// Skip the headless-Chromium run
+    #[arg(long)]
+    pub no_wasm: bool,
 }
 
 #[derive(Args, Debug)]

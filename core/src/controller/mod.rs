@@ -86,6 +86,6 @@ pub fn reference_controller(method: Method) -> Option<Box<dyn Controller>> {
         Method::Psc => Some(Box::new(Psc)),
         Method::Optimal => Some(Box::new(OptimalControl::default())),
         Method::Mpc => Some(Box::new(Mpc::default())),
-        Method::PscMl(_) => None,
+        Method::PscMl(_) | Method::Dagger(_) => None,
     }
 }

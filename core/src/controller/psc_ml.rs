@@ -111,14 +111,23 @@ pub fn overrule(raw: f64, obs: &Observation<'_>, counts: &mut OverruleCounts) ->
 /// The PSC-ML controller around any trained [`Regressor`].
 pub struct PscMl<'m> {
     model: &'m dyn Regressor,
+    method: Method,
     counts: OverruleCounts,
 }
 
 impl<'m> PscMl<'m> {
     /// The method (PSC-ANN, PSC-RF, PSC-GBDT) follows from the model's kind.
     pub fn new(model: &'m dyn Regressor) -> Self {
+        Self::with_method(Method::PscMl(model.kind()), model)
+    }
+
+    /// The same controller reporting another learned method: `Method::Dagger(kind)` for a model
+    /// trained with DAgger (same features, same rules; only the training differs).
+    pub fn with_method(method: Method, model: &'m dyn Regressor) -> Self {
+        debug_assert_eq!(method.model_kind(), Some(model.kind()));
         Self {
             model,
+            method,
             counts: OverruleCounts::default(),
         }
     }
@@ -130,7 +139,7 @@ impl<'m> PscMl<'m> {
 
 impl Controller for PscMl<'_> {
     fn method(&self) -> Method {
-        Method::PscMl(self.model.kind())
+        self.method
     }
 
     fn begin_week(&mut self, _week: &Week, _params: &BuildingParams) -> Result<(), ControlError> {

@@ -49,6 +49,10 @@ pub struct ExperimentConfig {
     pub end_of_week: EndOfWeek,
     /// Forecasts, horizon and re-planning of model-predictive control (`mpc`).
     pub mpc: MpcSettings,
+    /// DAgger rounds of the `*-dagger` methods: after behaviour cloning, each round runs the
+    /// current model on the training weeks, labels the states it visits with the expert's optimal
+    /// decision and retrains on everything so far (0 = behaviour cloning only).
+    pub dagger_rounds: usize,
 }
 
 impl Default for ExperimentConfig {
@@ -78,9 +82,16 @@ impl Default for ExperimentConfig {
             scenario: ScenarioConfig::default(),
             end_of_week: EndOfWeek::Free,
             mpc: MpcSettings::default(),
+            dagger_rounds: DAGGER_ROUNDS,
         }
     }
 }
+
+/// The default number of DAgger rounds (see [`ExperimentConfig::dagger_rounds`]).
+pub const DAGGER_ROUNDS: usize = 2;
+
+/// The most DAgger rounds a configuration may ask for.
+pub const MAX_DAGGER_ROUNDS: usize = 10;
 
 /// The test weeks of the paper's Table 2: 1–12 and 39–46.
 pub const TABLE2_WEEKS: [u32; 20] = [
@@ -195,6 +206,23 @@ impl ExperimentConfig {
             return bad(
                 "expert",
                 format!("{} cannot be the expert: it is itself learned", self.expert),
+            );
+        }
+        if let Some(m) = self.methods.iter().find(|m| m.is_dagger())
+            && self.expert != Method::Optimal
+        {
+            return bad(
+                "expert",
+                format!(
+                    "{m} labels the states it visits with optimal control's decisions: the expert must be optimal, not {}",
+                    self.expert
+                ),
+            );
+        }
+        if self.dagger_rounds > MAX_DAGGER_ROUNDS {
+            return bad(
+                "dagger_rounds",
+                format!("{}: expected 0–{MAX_DAGGER_ROUNDS}", self.dagger_rounds),
             );
         }
         let result = self

@@ -8,7 +8,7 @@ use crate::method::Method;
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear};
 
 /// `(name, what it reproduces)` for every preset.
-pub const PRESETS: [(&str, &str); 21] = [
+pub const PRESETS: [(&str, &str); 23] = [
     (
         "smoke",
         "every method on 2 buildings × 1 week of the 25 kWh cluster, tiny models",
@@ -90,6 +90,14 @@ pub const PRESETS: [(&str, &str); 21] = [
         "generalisation-small",
         "generalisation in small: 3 clusters × 2 buildings × 2 weeks",
     ),
+    (
+        "dagger",
+        "PSC-ANN trained with DAgger beside behaviour cloning: 3 clusters × 20 buildings × 20 weeks × 3 runs",
+    ),
+    (
+        "dagger-small",
+        "dagger in small: 3 clusters × 2 buildings × 2 weeks, small models",
+    ),
 ];
 
 fn all_buildings() -> Vec<usize> {
@@ -154,6 +162,27 @@ fn figure3_grid() -> Vec<MlpVariant> {
     grid
 }
 
+/// Figure 1's methods and PSC-ANN trained with DAgger.
+impl ExperimentConfig {
+    /// The same experiment under another name (a preset made from another).
+    fn renamed(self, name: &str) -> Self {
+        Self {
+            name: name.to_string(),
+            ..self
+        }
+    }
+}
+
+fn dagger_methods() -> Vec<Method> {
+    vec![
+        Method::Optimal,
+        Method::Conventional,
+        Method::Psc,
+        Method::PSC_ANN,
+        Method::PSC_ANN_DAGGER,
+    ]
+}
+
 /// The preset of that name, or `None`.
 pub fn preset(name: &str) -> Option<ExperimentConfig> {
     let base = ExperimentConfig {
@@ -186,18 +215,15 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             ..base
         },
         "figure1-mpc-small" => ExperimentConfig {
-            clusters: Cluster::ALL.to_vec(),
-            evaluation_buildings: vec![1, 2],
-            test_weeks: vec![3, 44],
-            runs: 1,
             methods: vec![
                 Method::Optimal,
                 Method::Conventional,
                 Method::Psc,
                 Method::Mpc,
             ],
-            ..base
-        },
+            ..preset("figure1-small")?
+        }
+        .renamed(name),
         "sweep" => ExperimentConfig {
             clusters: Cluster::ALL.to_vec(),
             test_weeks: HEATING_WEEKS.to_vec(),
@@ -320,6 +346,16 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             quick_models(&mut c, 10);
             c
         }
+        "dagger" => ExperimentConfig {
+            clusters: Cluster::ALL.to_vec(),
+            methods: dagger_methods(),
+            ..base
+        },
+        "dagger-small" => ExperimentConfig {
+            methods: dagger_methods(),
+            ..preset("figure1-small")?
+        }
+        .renamed(name),
         other => {
             // The price-year study: Figure 1 on another year's prices (`figure1` is 2021).
             let year: PriceYear = other.strip_prefix("figure1-")?.parse().ok()?;

@@ -6,10 +6,12 @@
 use super::ExperimentError;
 use super::config::ExperimentConfig;
 use crate::building::{BuildingParams, Cluster};
+use crate::controller::optimal::OptimalSettings;
 use crate::controller::{self, Controller, Mpc, OverruleCounts, PscMl, Schedule};
-use crate::imitation::expert_week;
+use crate::imitation::{dagger_week, expert_value_functions, expert_week};
 use crate::learning::{Dataset, EpochReport, ModelConfig, Regressor, TrainOutcome, train};
 use crate::method::Method;
+use crate::milp::week_dp::ValueFunctions;
 use crate::scenario::{HEATING_WEEKS, ScenarioError, ScenarioSet};
 use crate::simulation::{Trajectory, simulate};
 use crate::week::Week;
@@ -231,6 +233,19 @@ fn reference_controller(
     }
     controller::reference_controller(method)
         .ok_or_else(|| ExperimentError::Unavailable(method.to_string()))
+}
+
+/// A training week of DAgger: its number, data and the expert's value functions.
+type DaggerWeek = (u32, Week, ValueFunctions);
+
+/// What one DAgger training needs besides the data.
+struct DaggerRun<'a> {
+    method: Method,
+    config: &'a ModelConfig,
+    params: &'a BuildingParams,
+    experts: &'a [DaggerWeek],
+    seed: u64,
+    label: &'a str,
 }
 
 pub struct Experiment<'s> {
@@ -597,6 +612,7 @@ impl<'s> Experiment<'s> {
     #[allow(clippy::too_many_arguments)]
     fn evaluate(
         &self,
+        method: Method,
         cluster: Cluster,
         building: usize,
         week: u32,
@@ -609,7 +625,7 @@ impl<'s> Experiment<'s> {
         let data = self.week(cluster, building, week)?;
         let params = self.params(cluster, building);
         let model: &dyn Regressor = &trained.0.model;
-        let mut controller = PscMl::new(model);
+        let mut controller = PscMl::with_method(method, model);
         let traj = simulate(&data, &params, &mut controller)?;
         let mut r = Record::new(cluster, building, week, run, &traj);
         r.variant = variant.to_string();
@@ -619,6 +635,82 @@ impl<'s> Experiment<'s> {
         r.validation_mse = Some(trained.0.validation_mse);
         r.best_epoch = trained.0.best_epoch;
         Ok(r)
+    }
+
+    /// The expert's value functions of a building's training weeks (weeks without any are skipped
+    /// with a note). The expert is optimal control with its default settings, as in
+    /// [`reference_controller`].
+    fn dagger_experts(
+        &self,
+        cluster: Cluster,
+        building: usize,
+        weeks: &[u32],
+        out: &mut TaskOutput,
+    ) -> Result<Vec<DaggerWeek>, ExperimentError> {
+        let params = self.params(cluster, building);
+        let settings = OptimalSettings::default();
+        let mut experts = Vec::with_capacity(weeks.len());
+        for &w in weeks {
+            let week = self.week(cluster, building, w)?;
+            match expert_value_functions(&week, &params, &settings) {
+                Some(vf) => experts.push((w, week, vf)),
+                None => out.notes.push(format!(
+                    "cluster {cluster}, building {building}, week {w}: no optimal value functions for DAgger"
+                )),
+            }
+        }
+        Ok(experts)
+    }
+
+    /// DAgger after behaviour cloning (`trained` on `data`): each round runs the current model on
+    /// every training week, labels the states it visits with the expert's decisions, adds them to
+    /// the data and retrains with the same configuration and seed. Returns the final model (its
+    /// training time: behaviour cloning plus all rounds) and the final number of rows.
+    fn dagger(
+        &self,
+        index: usize,
+        run: &DaggerRun<'_>,
+        mut data: Dataset,
+        mut trained: (TrainOutcome, Option<f64>),
+        out: &mut TaskOutput,
+        progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
+    ) -> Result<((TrainOutcome, Option<f64>), usize), ExperimentError> {
+        let bc_seconds = trained.1;
+        let start = self.now();
+        let rounds = self.config.dagger_rounds;
+        let (mut visited, mut fallbacks) = (0usize, 0usize);
+        for round in 0..rounds {
+            let mut added = Dataset::default();
+            for (w, week, vf) in run.experts {
+                let model: &dyn Regressor = &trained.0.model;
+                let mut controller = PscMl::with_method(run.method, model);
+                match dagger_week(week, run.params, &mut controller, vf) {
+                    Ok((rows, _, fb)) => {
+                        visited += rows.len();
+                        fallbacks += fb;
+                        added.extend(rows);
+                    }
+                    Err(e) => out
+                        .notes
+                        .push(format!("{}: DAgger week {w} failed ({e})", run.label)),
+                }
+            }
+            data.extend(added);
+            let label = format!("{}, DAgger round {}/{rounds}", run.label, round + 1);
+            trained = self.train_model(index, run.config, &data, run.seed, &label, progress)?;
+        }
+        if fallbacks > 0 {
+            out.notes.push(format!(
+                "{}: {fallbacks} of {visited} visited states had no feasible optimal decision; \
+                 labelled with the least modulation that keeps T_min",
+                run.label
+            ));
+        }
+        trained.1 = match (bc_seconds, start, self.now()) {
+            (Some(bc), Some(a), Some(b)) => Some(bc + (b - a)),
+            _ => None,
+        };
+        Ok((trained, data.len()))
     }
 
     fn learn(
@@ -653,6 +745,9 @@ impl<'s> Experiment<'s> {
                 progress,
             )?;
             let data = self.training_data(cluster, train_building, &weeks, out)?;
+            // The expert's value functions of the training weeks, for the DAgger methods: computed
+            // once, reused by every round and every such method.
+            let mut experts: Option<Vec<DaggerWeek>> = None;
             for (mi, (method, variant, model_config)) in models.iter().enumerate() {
                 let variant = match only {
                     Some(_) if variant.is_empty() => "self".to_string(),
@@ -678,7 +773,31 @@ impl<'s> Experiment<'s> {
                 ]);
                 let trained =
                     self.train_model(index, model_config, &data, seed, &label, progress)?;
-                if !trained.0.epochs.is_empty() {
+                let (trained, rows) = if method.is_dagger() {
+                    let experts = match &mut experts {
+                        Some(e) => e,
+                        None => experts.insert(self.dagger_experts(
+                            cluster,
+                            train_building,
+                            &weeks,
+                            out,
+                        )?),
+                    };
+                    let params = self.params(cluster, train_building);
+                    let run = DaggerRun {
+                        method: *method,
+                        config: model_config,
+                        params: &params,
+                        experts,
+                        seed,
+                        label: &label,
+                    };
+                    self.dagger(index, &run, data.clone(), trained, out, progress)?
+                } else {
+                    (trained, data.len())
+                };
+                // A DAgger model's loss curve would mix with its behaviour-cloning twin's.
+                if !trained.0.epochs.is_empty() && !method.is_dagger() {
                     out.loss_curves.push(LossCurve {
                         cluster,
                         week,
@@ -695,6 +814,7 @@ impl<'s> Experiment<'s> {
                 };
                 for &building in &targets {
                     out.records.push(self.evaluate(
+                        *method,
                         cluster,
                         building,
                         week,
@@ -702,7 +822,7 @@ impl<'s> Experiment<'s> {
                         &variant,
                         &trained,
                         train_building,
-                        data.len(),
+                        rows,
                     )?);
                 }
             }

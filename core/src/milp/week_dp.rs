@@ -107,13 +107,31 @@ pub fn solve_exhaustive(coef: &WeekCoefficients, options: &WeekOptions) -> DpRes
 /// Start prices tried before the full recursion over starts left.
 const LAGRANGE_PROBES: usize = 12;
 
-/// The recursion with (`budget`) or without the limit on starts.
-fn solve_budget(
+/// The value functions of one recursion and what reading decisions off them needs.
+struct Recursion {
+    /// after[t][r][s]: cost of slots t+1.. as a function of T_t (incl. T_t's own penalty), with r
+    /// starts left and the heat pump on (s = 1) or off in slot t.
+    after: Vec<Vec<[F; 2]>>,
+    /// The optimum from the start state (without the household's constant cost).
+    best: f64,
+    max_pieces: usize,
+    functions: usize,
+    k_max: usize,
+    free_starts: bool,
+    start_price: f64,
+    min_modulation: f64,
+    lo: f64,
+    hi: f64,
+    soft: Option<f64>,
+}
+
+/// The recursion with (`budget`) or without the limit on starts; `None` for a week of no slots.
+fn backward(
     coef: &WeekCoefficients,
     options: &WeekOptions,
     budget: bool,
     start_price: f64,
-) -> DpResult {
+) -> Option<Recursion> {
     let n = coef.slots();
     // Without the budget every state has "starts left" 0 and starting costs nothing.
     let k_max = if budget { coef.max_starts as usize } else { 0 };
@@ -142,7 +160,7 @@ fn solve_budget(
     ));
     let mut after: Vec<Vec<[F; 2]>> = vec![Vec::new(); n];
     if n == 0 {
-        return infeasible_or_empty(coef, 0);
+        return None;
     }
     after[n - 1] = (0..=cap_enter(n))
         .map(|_| [terminal.clone(), terminal.clone()])
@@ -230,21 +248,37 @@ fn solve_budget(
     }
     let root = &enter0[k_max.min(enter0.len() - 1)][usize::from(coef.running_at_start)];
     let best = root.eval(coef.t_start_c);
-    if !best.is_finite() {
-        return DpResult {
-            max_pieces,
-            functions,
-            ..infeasible_or_empty(coef, n)
-        };
-    }
-    // Forward pass.
-    let mut schedule = Vec::with_capacity(n);
-    let mut temp = coef.t_start_c;
-    let mut r = k_max;
-    let mut running = coef.running_at_start;
-    let mut penalty = 0.0;
-    let mut starts = 0u32;
-    for (t, next) in after.iter().enumerate() {
+    Some(Recursion {
+        after,
+        best,
+        max_pieces,
+        functions,
+        k_max,
+        free_starts,
+        start_price,
+        min_modulation: m,
+        lo,
+        hi,
+        soft,
+    })
+}
+
+impl Recursion {
+    /// The optimal decision in slot `t` from storage temperature `temp` (before the slot), `r`
+    /// starts left and the heat pump `running` in the previous slot: the modulation (0 = off, else
+    /// in [min_modulation, 1]) and the cost-to-go it attains (infinite when no decision is feasible,
+    /// then the modulation is 0). The forward pass reads its schedule with this function.
+    fn decide(
+        &self,
+        coef: &WeekCoefficients,
+        t: usize,
+        temp: f64,
+        r: usize,
+        running: bool,
+    ) -> (f64, f64) {
+        let (m, lo, hi) = (self.min_modulation, self.lo, self.hi);
+        let (free_starts, start_price) = (self.free_starts, self.start_price);
+        let next = &self.after[t];
         let (a, d, c) = (coef.gain_k[t], coef.drop_k[t], coef.cost_eur[t]);
         let get = |r: usize, s: usize| -> &F { &next[r.min(next.len() - 1)][s] };
         let off_val = get(r, 0).eval(temp - d);
@@ -275,7 +309,45 @@ fn solve_budget(
                 }
             }
         }
-        let x = if off_val <= on_best.0 { 0.0 } else { on_best.1 };
+        if off_val <= on_best.0 {
+            (0.0, off_val)
+        } else {
+            (on_best.1, on_best.0)
+        }
+    }
+}
+
+/// The recursion with (`budget`) or without the limit on starts.
+fn solve_budget(
+    coef: &WeekCoefficients,
+    options: &WeekOptions,
+    budget: bool,
+    start_price: f64,
+) -> DpResult {
+    let n = coef.slots();
+    let Some(rec) = backward(coef, options, budget, start_price) else {
+        return infeasible_or_empty(coef, 0);
+    };
+    let (best, max_pieces, functions) = (rec.best, rec.max_pieces, rec.functions);
+    if !best.is_finite() {
+        return DpResult {
+            max_pieces,
+            functions,
+            ..infeasible_or_empty(coef, n)
+        };
+    }
+    // Forward pass.
+    let (free_starts, soft) = (rec.free_starts, rec.soft);
+    let mut schedule = Vec::with_capacity(n);
+    let mut temp = coef.t_start_c;
+    let mut r = rec.k_max;
+    let mut running = coef.running_at_start;
+    let mut penalty = 0.0;
+    let mut starts = 0u32;
+    for t in 0..n {
+        let a = coef.gain_k[t];
+        let d = coef.drop_k[t];
+        let (x, _) = rec.decide(coef, t, temp, r, running);
         if x > 0.0 && !running {
             if !free_starts {
                 r -= 1;
@@ -326,6 +398,63 @@ fn solve_budget(
         max_pieces,
         functions,
         failure: None,
+    }
+}
+
+/// The week's optimal cost-to-go from every state, from the full recursion over the starts left
+/// (the path of [`solve_exhaustive`]): what labels states that the expert itself never visits
+/// (imitation learning's DAgger). The shortcuts of [`solve`] (budget not binding, a price per
+/// start) drop the starts left from the state, so they could not label a state whose start count
+/// differs from the expert's.
+pub struct ValueFunctions {
+    coef: WeekCoefficients,
+    rec: Recursion,
+}
+
+/// The value functions of the week as posed by `options`; `None` when no schedule is feasible
+/// from the start state (or the week has no slots).
+pub fn value_functions(coef: &WeekCoefficients, options: &WeekOptions) -> Option<ValueFunctions> {
+    let rec = backward(coef, options, true, 0.0)?;
+    rec.best.is_finite().then(|| ValueFunctions {
+        coef: coef.clone(),
+        rec,
+    })
+}
+
+impl ValueFunctions {
+    pub fn slots(&self) -> usize {
+        self.coef.slots()
+    }
+
+    /// The optimum from the start state, € (heat pump, household, penalty and end of the week).
+    pub fn objective(&self) -> f64 {
+        self.rec.best + self.coef.household_eur
+    }
+
+    /// Largest number of linear pieces in one value function.
+    pub fn max_pieces(&self) -> usize {
+        self.rec.max_pieces
+    }
+
+    /// The optimal modulation of slot `slot` from the state before it: storage temperature
+    /// `temp_c` at the end of the previous slot, `starts_left` starts of the budget left (more
+    /// than the budget counts as the budget), the heat pump running in the previous slot. `None`
+    /// when the slot is out of range or no decision from that state keeps the week feasible (a
+    /// temperature outside the band, or one from which T_min or the end condition can no longer
+    /// be kept with the starts left). The same decision rule as the forward pass of [`solve`].
+    pub fn decide(
+        &self,
+        slot: usize,
+        temp_c: f64,
+        starts_left: u32,
+        running_prev: bool,
+    ) -> Option<f64> {
+        if slot >= self.slots() || !temp_c.is_finite() {
+            return None;
+        }
+        let r = (starts_left as usize).min(self.rec.k_max);
+        let (x, value) = self.rec.decide(&self.coef, slot, temp_c, r, running_prev);
+        value.is_finite().then_some(x)
     }
 }
 

@@ -6,6 +6,7 @@
 mod bench_app;
 mod bench_learn;
 mod bench_milp;
+mod bench_mpc;
 mod bench_threads;
 mod data;
 mod util;
@@ -27,6 +28,7 @@ fn main() -> ExitCode {
         BenchCli::Bench(Bench::Learn(args)) => timed(|| bench_learn::run_bench(&args)),
         BenchCli::Bench(Bench::App(args)) => bench_app::run_bench(&args),
         BenchCli::Bench(Bench::Threads(args)) => bench_threads::run_bench(&args),
+        BenchCli::Bench(Bench::Mpc(args)) => timed(|| bench_mpc::run_bench(&args)),
         BenchCli::Data(args) => data_cli(&args),
     };
     match result {

@@ -1,0 +1,502 @@
+//! The Experiments page's state as plain Rust: the form ([`ExperimentForm`]: a preset with what the
+//! custom fields override, kept in the URL `#page=experiments&preset=smoke&…&prices=2021&end=free`),
+//! the scheduling of the tasks on the pool of Web Workers ([`WorkerPool`]) with its progress and
+//! time-left estimate, and the finished experiment ([`Outcome`], kept in local storage).
+
+use psc_core::experiment::{
+    Experiment, ExperimentConfig, Record, Summary, Task, TaskOutput, preset,
+};
+use psc_core::scenario::PriceYear;
+use psc_core::{Cluster, EndOfWeek};
+use serde::{Deserialize, Serialize};
+
+use crate::data::scenarios_for;
+use crate::form::{Link, join_list, parse_buildings, parse_weeks, parse_whole};
+use crate::protocol::Request;
+use crate::route::{compact_list, scenario_query};
+
+/// Local-storage key of the last finished experiment ([`Outcome`]).
+pub const STORE_KEY: &str = "psc-ml-lab.experiment";
+
+/// The preset of a link without (a valid) one.
+pub const DEFAULT_PRESET: &str = "smoke";
+
+/// The experiment form: a preset, and the custom fields that start from it (texts, checked by
+/// [`ExperimentForm::to_config`]); the scenario's price year (the `figure1-2015` … presets have
+/// their own) and end of the week.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExperimentForm {
+    pub preset: String,
+    pub clusters: Vec<Cluster>,
+    pub weeks: String,
+    pub buildings: String,
+    pub training_weeks: String,
+    pub runs: String,
+    pub epochs: String,
+    pub price_year: PriceYear,
+    pub end_of_week: EndOfWeek,
+}
+
+/// The text fields of [`ExperimentForm`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TextField {
+    Weeks,
+    Buildings,
+    TrainingWeeks,
+    Runs,
+    Epochs,
+}
+
+impl TextField {
+    pub const ALL: [TextField; 5] = [
+        TextField::Weeks,
+        TextField::Buildings,
+        TextField::TrainingWeeks,
+        TextField::Runs,
+        TextField::Epochs,
+    ];
+
+    /// Its key in the URL.
+    pub fn key(self) -> &'static str {
+        match self {
+            TextField::Weeks => "weeks",
+            TextField::Buildings => "buildings",
+            TextField::TrainingWeeks => "training_weeks",
+            TextField::Runs => "runs",
+            TextField::Epochs => "epochs",
+        }
+    }
+}
+
+impl ExperimentForm {
+    /// The form filled with the preset `name` (the core's default configuration for an unknown
+    /// one).
+    pub fn for_preset(name: &str) -> Self {
+        let c = preset(name).unwrap_or_default();
+        Self {
+            preset: name.to_string(),
+            clusters: c.clusters.clone(),
+            weeks: join_list(&c.test_weeks),
+            buildings: join_list(&c.evaluation_buildings),
+            training_weeks: c.training_weeks.to_string(),
+            runs: c.runs.to_string(),
+            epochs: c.mlp.epochs.to_string(),
+            price_year: c.scenario.price_year,
+            end_of_week: c.end_of_week,
+        }
+    }
+
+    /// The form a link gives: its preset (or [`DEFAULT_PRESET`]), overridden by the link's values;
+    /// and the values of the link that were not valid ([`Link::ignored`]).
+    pub fn from_query(hash: &str) -> (Self, Vec<String>) {
+        let mut link = Link::new(hash);
+        let name = link
+            .value_if("preset", |p: &String| preset(p).is_some())
+            .unwrap_or_else(|| DEFAULT_PRESET.to_string());
+        let mut form = Self::for_preset(&name);
+        // The text fields are checked when the experiment starts (with the field in the error).
+        for field in TextField::ALL {
+            if let Some(v) = link.text(field.key()) {
+                *form.text_mut(field) = v;
+            }
+        }
+        if let Some(y) = link.value("prices") {
+            form.price_year = y;
+        }
+        if let Some(e) = link.value("end") {
+            form.end_of_week = e;
+        }
+        if let Some(c) = link.list("clusters") {
+            form.clusters = c;
+        }
+        (form, link.ignored)
+    }
+
+    /// The inverse of [`Self::from_query`], without `#page=experiments&`.
+    pub fn to_query(&self) -> String {
+        format!(
+            "preset={}&clusters={}&weeks={}&buildings={}&training_weeks={}&runs={}&epochs={}&{}",
+            self.preset,
+            self.clusters
+                .iter()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            compact_list(&self.weeks),
+            compact_list(&self.buildings),
+            self.training_weeks.trim(),
+            self.runs.trim(),
+            self.epochs.trim(),
+            scenario_query(self.price_year, self.end_of_week)
+        )
+    }
+
+    /// The experiment: the preset with the form's values, validated by the core; an error names
+    /// the first bad field.
+    pub fn to_config(&self) -> Result<ExperimentConfig, String> {
+        let mut c = preset(&self.preset).unwrap_or_default();
+        c.test_weeks = parse_weeks(&self.weeks)?;
+        c.evaluation_buildings = parse_buildings(&self.buildings)?;
+        c.training_weeks = parse_whole(&self.training_weeks, "training weeks")?;
+        c.runs = parse_whole(&self.runs, "runs")?;
+        c.mlp.epochs = parse_whole(&self.epochs, "epochs")?;
+        c.clusters = self.clusters.clone();
+        c.scenario.price_year = self.price_year;
+        c.end_of_week = self.end_of_week;
+        c.validate().map_err(|e| e.to_string())?;
+        Ok(c)
+    }
+
+    /// The text of a field.
+    pub fn text(&self, field: TextField) -> &str {
+        match field {
+            TextField::Weeks => &self.weeks,
+            TextField::Buildings => &self.buildings,
+            TextField::TrainingWeeks => &self.training_weeks,
+            TextField::Runs => &self.runs,
+            TextField::Epochs => &self.epochs,
+        }
+    }
+
+    /// The text of a field, to edit.
+    pub fn text_mut(&mut self, field: TextField) -> &mut String {
+        match field {
+            TextField::Weeks => &mut self.weeks,
+            TextField::Buildings => &mut self.buildings,
+            TextField::TrainingWeeks => &mut self.training_weeks,
+            TextField::Runs => &mut self.runs,
+            TextField::Epochs => &mut self.epochs,
+        }
+    }
+
+    /// Adds or removes a cluster (its checkbox).
+    pub fn set_cluster(&mut self, cluster: Cluster, on: bool) {
+        self.clusters.retain(|x| *x != cluster);
+        if on {
+            self.clusters.push(cluster);
+        }
+    }
+}
+
+/// The tasks of an experiment, as the workers will plan them.
+pub fn plan(config: &ExperimentConfig) -> Result<Vec<Task>, String> {
+    let set = scenarios_for(&config.scenario)?;
+    Experiment::new(config.clone(), &*set)
+        .map(|e| e.tasks().to_vec())
+        .map_err(|e| format!("Not started: {e}"))
+}
+
+/// Merges the tasks' outputs in task order into the core's summary.
+pub fn finish(
+    config: &ExperimentConfig,
+    mut outputs: Vec<(usize, TaskOutput)>,
+) -> Result<(Summary, Vec<Record>), String> {
+    let set = scenarios_for(&config.scenario)?;
+    let mut experiment = Experiment::new(config.clone(), &*set).map_err(|e| e.to_string())?;
+    outputs.sort_by_key(|(i, _)| *i);
+    for (_, o) in outputs {
+        experiment.absorb(o);
+    }
+    Ok((experiment.summary(), experiment.records().to_vec()))
+}
+
+/// A finished experiment: what is shown, downloaded and stored.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    pub config: ExperimentConfig,
+    pub summary: Summary,
+    pub records: Vec<Record>,
+    pub seconds: f64,
+    pub workers: usize,
+}
+
+impl Outcome {
+    /// The status line once it is done.
+    pub fn status(&self) -> String {
+        format!(
+            "Done: {} records in {} with {} worker(s).",
+            self.records.len(),
+            format_seconds(self.seconds),
+            self.workers
+        )
+    }
+}
+
+/// "1 min 05 s" or "12 s".
+pub fn format_seconds(s: f64) -> String {
+    if s < 10.0 {
+        return format!("{:.1} s", s.max(0.0));
+    }
+    let s = s.round() as u64;
+    if s >= 60 {
+        format!("{} min {:02} s", s / 60, s % 60)
+    } else {
+        format!("{s} s")
+    }
+}
+
+/// The seconds left when `done` (0–1) of the work took `elapsed` seconds, at the same pace; `None`
+/// while too little is done to tell.
+pub fn time_left(elapsed: f64, done: f64) -> Option<f64> {
+    (done > 0.01).then(|| elapsed * (1.0 - done) / done)
+}
+
+/// The scheduling of a running experiment on a pool of workers (numbered `0..size`): which task
+/// each one runs and how far it is, and the outputs so far. The page owns the workers themselves
+/// and posts what [`WorkerPool::next_request`] gives.
+#[derive(Clone, Debug)]
+pub struct WorkerPool {
+    config: ExperimentConfig,
+    tasks: Vec<Task>,
+    next: usize,
+    outputs: Vec<(usize, TaskOutput)>,
+    /// Per worker: its task and the share of it done.
+    current: Vec<Option<(usize, f64)>>,
+    started_ms: f64,
+}
+
+/// The outputs of a finished experiment, to [`finish`].
+#[derive(Clone, Debug)]
+pub struct Finished {
+    pub config: ExperimentConfig,
+    pub outputs: Vec<(usize, TaskOutput)>,
+    pub seconds: f64,
+    pub workers: usize,
+}
+
+impl WorkerPool {
+    /// A pool of `workers` (at least one, at most one per task) for the `tasks` of `config`,
+    /// started at `now_ms`.
+    pub fn new(config: ExperimentConfig, tasks: Vec<Task>, workers: usize, now_ms: f64) -> Self {
+        let n = workers.min(tasks.len()).max(1);
+        Self {
+            config,
+            tasks,
+            next: 0,
+            outputs: Vec::new(),
+            current: vec![None; n],
+            started_ms: now_ms,
+        }
+    }
+
+    /// The number of workers.
+    pub fn size(&self) -> usize {
+        self.current.len()
+    }
+
+    /// The next task for worker `i` as its request, or `None` when none is left (it is then idle).
+    pub fn next_request(&mut self, i: usize) -> Option<Request> {
+        if self.next >= self.tasks.len() {
+            self.current[i] = None;
+            return None;
+        }
+        let index = self.next;
+        self.next += 1;
+        self.current[i] = Some((index, 0.0));
+        Some(Request::Task {
+            config: Box::new(self.config.clone()),
+            index,
+            task: self.tasks[index].clone(),
+        })
+    }
+
+    /// The share of the whole experiment done: finished tasks and the parts of running ones.
+    pub fn overall(&self) -> f64 {
+        let within: f64 = self.current.iter().flatten().map(|(_, f)| f).sum();
+        (self.outputs.len() as f64 + within) / self.tasks.len().max(1) as f64
+    }
+
+    /// Worker `i` reports `fraction` of the whole experiment (as the core counts it in its task)
+    /// and what it does; the status line at `now_ms`, with the time left.
+    pub fn progress(&mut self, i: usize, fraction: f64, message: &str, now_ms: f64) -> String {
+        let n = self.tasks.len() as f64;
+        if let Some((index, within)) = self.current[i].as_mut() {
+            *within = (fraction * n - *index as f64).clamp(0.0, 1.0);
+        }
+        let overall = self.overall();
+        let left = time_left(self.seconds(now_ms), overall)
+            .map(|s| format!(", about {} left", format_seconds(s)))
+            .unwrap_or_default();
+        format!(
+            "{:.0} % — {message} ({} of {} tasks done{left})",
+            100.0 * overall,
+            self.outputs.len(),
+            self.tasks.len()
+        )
+    }
+
+    /// Worker `i` finished task `index` (it is then idle).
+    pub fn done(&mut self, i: usize, index: usize, output: TaskOutput) {
+        self.outputs.push((index, output));
+        self.current[i] = None;
+    }
+
+    /// Once every task is done, all the outputs at `now_ms` (the pool is then spent).
+    pub fn take_finished(&mut self, now_ms: f64) -> Option<Finished> {
+        (!self.tasks.is_empty() && self.outputs.len() == self.tasks.len()).then(|| Finished {
+            config: self.config.clone(),
+            outputs: std::mem::take(&mut self.outputs),
+            seconds: self.seconds(now_ms),
+            workers: self.size(),
+        })
+    }
+
+    fn seconds(&self, now_ms: f64) -> f64 {
+        (now_ms - self.started_ms) / 1000.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seconds_read_well() {
+        assert_eq!(format_seconds(12.4), "12 s");
+        assert_eq!(format_seconds(0.44), "0.4 s");
+        assert_eq!(format_seconds(65.0), "1 min 05 s");
+        assert_eq!(time_left(10.0, 0.25), Some(30.0));
+        assert_eq!(time_left(10.0, 0.005), None, "too early to tell");
+    }
+
+    #[test]
+    fn a_bare_link_is_the_smoke_preset() {
+        let (form, ignored) = ExperimentForm::from_query("#page=experiments");
+        assert_eq!(ignored, Vec::<String>::new());
+        assert_eq!(form, ExperimentForm::for_preset(DEFAULT_PRESET));
+        let smoke = preset(DEFAULT_PRESET).unwrap();
+        assert_eq!(
+            form.to_config().unwrap(),
+            smoke,
+            "the form of a preset is the preset"
+        );
+        assert_eq!(form.clusters, smoke.clusters);
+        assert_eq!(form.weeks, join_list(&smoke.test_weeks));
+    }
+
+    #[test]
+    fn query_form_query_round_trip() {
+        let query = "preset=smoke&clusters=80,25&weeks=1,40&buildings=2,3&training_weeks=2&runs=1&epochs=3&prices=2018&end=as-started";
+        let (form, ignored) = ExperimentForm::from_query(&format!("#page=experiments&{query}"));
+        assert_eq!(ignored, Vec::<String>::new());
+        assert_eq!(form.to_query(), query);
+        assert_eq!(form.clusters, [Cluster::C80, Cluster::C25]);
+        assert_eq!(
+            (form.price_year, form.end_of_week),
+            (PriceYear::Y2018, EndOfWeek::AsStarted)
+        );
+        // Every preset's form survives its URL (as its config).
+        for (name, _) in psc_core::experiment::PRESETS {
+            let form = ExperimentForm::for_preset(name);
+            let (back, ignored) = ExperimentForm::from_query(&form.to_query());
+            assert_eq!(ignored, Vec::<String>::new(), "{name}");
+            assert_eq!(back.to_query(), form.to_query(), "{name}");
+            assert_eq!(back.to_config(), form.to_config(), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_form_makes_the_config() {
+        let (mut form, _) = ExperimentForm::from_query(
+            "#preset=smoke&weeks=2,%2040&buildings=1%203&runs=2&epochs=5&clusters=50&prices=2015&end=valued",
+        );
+        let c = form.to_config().unwrap();
+        assert_eq!(c.test_weeks, vec![2, 40]);
+        assert_eq!(c.evaluation_buildings, vec![1, 3]);
+        assert_eq!((c.runs, c.mlp.epochs), (2, 5));
+        assert_eq!(c.clusters, vec![Cluster::C50]);
+        assert_eq!(c.scenario.price_year, PriceYear::Y2015);
+        assert_eq!(c.end_of_week, EndOfWeek::Valued);
+        form.set_cluster(Cluster::C80, true);
+        form.set_cluster(Cluster::C50, false);
+        assert_eq!(form.clusters, vec![Cluster::C80]);
+        // A bad field is named when the experiment would start.
+        for (field, value, error) in [
+            ("runs", "x", "runs: a whole number"),
+            ("epochs", "", "epochs: a whole number"),
+            ("training_weeks", "1.5", "training weeks: a whole number"),
+            ("buildings", "1,b", "`b` is not a building"),
+            ("weeks", "20", "week 20 is not a heating week (1–12, 39–52)"),
+        ] {
+            let (form, ignored) = ExperimentForm::from_query(&format!("#{field}={value}"));
+            assert_eq!(ignored, Vec::<String>::new(), "texts are checked later");
+            assert_eq!(form.to_config().unwrap_err(), error, "{field}={value}");
+        }
+    }
+
+    #[test]
+    fn bad_link_values_are_reported_and_fall_back() {
+        let (form, ignored) =
+            ExperimentForm::from_query("#preset=nope&clusters=25,33&prices=1999&end=paid");
+        assert_eq!(
+            ignored,
+            ["preset=nope", "prices=1999", "end=paid", "clusters=33"]
+        );
+        let smoke = ExperimentForm::for_preset(DEFAULT_PRESET);
+        assert_eq!(form.preset, DEFAULT_PRESET);
+        assert_eq!(form.clusters, vec![Cluster::C25]);
+        assert_eq!(
+            (form.price_year, form.end_of_week),
+            (smoke.price_year, smoke.end_of_week)
+        );
+    }
+
+    #[test]
+    fn the_pool_hands_out_every_task_once_and_counts_progress() {
+        let config = preset(DEFAULT_PRESET).unwrap();
+        let tasks = plan(&config).unwrap();
+        let n = tasks.len();
+        assert!(n >= 2, "the smoke preset has tasks to share");
+        let mut pool = WorkerPool::new(config.clone(), tasks, 8, 1_000.0);
+        assert_eq!(pool.size(), n.min(8));
+        let mut pool2 = WorkerPool::new(config.clone(), plan(&config).unwrap(), 0, 0.0);
+        assert_eq!(pool2.size(), 1, "at least one worker");
+        assert!(pool2.next_request(0).is_some());
+        // Each worker gets the next task in order.
+        let Some(Request::Task { index, .. }) = pool.next_request(0) else {
+            panic!("a task")
+        };
+        assert_eq!(index, 0);
+        let Some(Request::Task { index, .. }) = pool.next_request(1) else {
+            panic!("a task")
+        };
+        assert_eq!(index, 1);
+        // Worker 1 is halfway through task 1 (the core counts the fraction of the experiment).
+        let status = pool.progress(1, 1.5 / n as f64, "solving", 3_000.0);
+        assert!((pool.overall() - 0.5 / n as f64).abs() < 1e-9);
+        assert!(status.contains("— solving (0 of "), "{status}");
+        let left = format_seconds((4 * n - 2) as f64);
+        assert!(
+            status.ends_with(&format!("of {n} tasks done, about {left} left)")),
+            "{status}"
+        );
+        assert!(pool.take_finished(3_000.0).is_none());
+        // Every task done (in any order, by any worker): the outputs, for `finish`.
+        let output = || TaskOutput {
+            records: vec![],
+            loss_curves: vec![],
+            notes: vec![],
+            solved: vec![],
+        };
+        pool.done(1, 1, output());
+        pool.done(0, 0, output());
+        assert!((pool.overall() - 2.0 / n as f64).abs() < 1e-9);
+        while let Some(Request::Task { index, .. }) = pool.next_request(0) {
+            pool.done(0, index, output());
+        }
+        assert!(pool.next_request(1).is_none(), "none left");
+        assert_eq!(pool.overall(), 1.0);
+        let f = pool.take_finished(5_500.0).expect("finished");
+        assert_eq!((f.outputs.len(), f.seconds, f.workers), (n, 4.5, n.min(8)));
+        let mut indices: Vec<usize> = f.outputs.iter().map(|(i, _)| *i).collect();
+        indices.sort();
+        assert_eq!(indices, (0..n).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn an_unknown_preset_is_the_default_config() {
+        let form = ExperimentForm::for_preset("nope");
+        assert_eq!(form.preset, "nope");
+        assert_eq!(form.runs, ExperimentConfig::default().runs.to_string());
+    }
+}

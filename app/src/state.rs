@@ -1,0 +1,53 @@
+//! What the pages share (provided as a leptos context by [`crate::App`]): the week explorer's
+//! settings, and the building parameters and imported prices chosen on the Data page, kept in
+//! local storage so a reload keeps them.
+
+use std::sync::Arc;
+
+use leptos::prelude::*;
+use psc_core::BuildingParams;
+
+use crate::data::{ImportedPrices, params_from_stored};
+use crate::settings::Settings;
+use crate::storage::{persist, restore};
+
+/// Local-storage keys of what the Data page chose.
+pub const PARAMS_KEY: &str = "psc-ml-lab.params";
+pub const PRICES_KEY: &str = "psc-ml-lab.prices";
+
+/// What the pages share: the week explorer's settings (so the navigation link keeps them), and the
+/// building parameters and imported prices chosen on the Data page (both kept in local storage, so
+/// a reload keeps them: set them through [`AppState::set_params`] and [`AppState::set_prices`]).
+#[derive(Clone, Copy)]
+pub struct AppState {
+    pub settings: RwSignal<Settings>,
+    /// `None`: the cluster's defaults.
+    pub params: RwSignal<Option<BuildingParams>>,
+    /// `None`: the embedded prices of the chosen price year.
+    pub prices: RwSignal<Option<Arc<ImportedPrices>>>,
+}
+
+impl AppState {
+    /// The state at start: settings from the URL, the Data page's choices from local storage.
+    pub fn restored(hash: &str) -> Self {
+        Self {
+            settings: RwSignal::new(Settings::from_query(hash)),
+            params: RwSignal::new(restore(PARAMS_KEY, params_from_stored)),
+            prices: RwSignal::new(restore(PRICES_KEY, ImportedPrices::from_stored).map(Arc::new)),
+        }
+    }
+
+    /// Uses (and stores) custom parameters, or the cluster's defaults for `None`.
+    pub fn set_params(&self, params: Option<BuildingParams>) -> bool {
+        let stored = persist(PARAMS_KEY, params.as_ref());
+        self.params.set(params);
+        stored
+    }
+
+    /// Uses (and stores) imported prices, or the embedded ones for `None`.
+    pub fn set_prices(&self, prices: Option<Arc<ImportedPrices>>) -> bool {
+        let stored = persist(PRICES_KEY, prices.as_deref());
+        self.prices.set(prices);
+        stored
+    }
+}

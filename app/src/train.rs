@@ -1,0 +1,431 @@
+//! The Train page's state as plain Rust: the form ([`TrainForm`], kept in the URL
+//! `#page=train&cluster=50&…&prices=2021&end=free`), the training job it makes, the trained model
+//! that survives a reload ([`Trained`]), the loss curves as a chart panel, and the run of a trained
+//! model on a week.
+
+use psc_core::controller::PscMl;
+use psc_core::learning::{
+    BoostingConfig, EpochReport, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainedModel,
+};
+use psc_core::scenario::PriceYear;
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Method, ModelKind, simulate};
+use serde::{Deserialize, Serialize};
+
+use crate::chart::{Panel, Series, method_color, shade};
+use crate::data::{WeekRun, load_week, run_methods, run_title};
+use crate::form::{Link, parse_weeks};
+use crate::protocol::TrainJob;
+use crate::route::{compact_list, scenario_query};
+use crate::settings::{Settings, building_label, evaluation_buildings};
+
+/// Local-storage key of the last trained (or loaded) model.
+pub const STORE_KEY: &str = "psc-ml-lab.train";
+
+/// The training form: building, weeks, model and hyperparameters, the scenario's price year
+/// (training and applying) and the end of the applied week.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrainForm {
+    pub cluster: Cluster,
+    pub building: usize,
+    /// The text of the weeks field (checked by [`TrainForm::to_job`]).
+    pub weeks: String,
+    pub kind: ModelKind,
+    pub layers: usize,
+    pub neurons: usize,
+    pub batch: usize,
+    pub lr: f64,
+    pub epochs: usize,
+    pub trees: usize,
+    pub depth: u16,
+    pub seed: u64,
+    pub price_year: PriceYear,
+    pub end_of_week: EndOfWeek,
+}
+
+impl TrainForm {
+    /// The form a link gives (`start`: the week explorer's settings, for what the link lacks), and
+    /// the values of the link that were not valid ([`Link::ignored`]).
+    pub fn from_query(hash: &str, start: &Settings) -> (Self, Vec<String>) {
+        let mut link = Link::new(hash);
+        let d = MlpConfig::default();
+        let form = Self {
+            cluster: link.value("cluster").unwrap_or(start.cluster),
+            building: link
+                .value("building")
+                .unwrap_or(0usize)
+                .min(evaluation_buildings()),
+            weeks: link
+                .text("weeks")
+                .unwrap_or_else(|| "1, 3, 5, 7, 9".to_string()),
+            kind: link.value("model").unwrap_or(ModelKind::Mlp),
+            layers: link.value("layers").unwrap_or(d.hidden_layers),
+            neurons: link.value("neurons").unwrap_or(d.neurons),
+            batch: link.value("batch").unwrap_or(d.batch_size),
+            lr: link.value("lr").unwrap_or(d.learning_rate),
+            epochs: link.value("epochs").unwrap_or(d.epochs),
+            trees: link.value("trees").unwrap_or(50),
+            depth: link.value("depth").unwrap_or(6),
+            seed: link.value("seed").unwrap_or(1),
+            price_year: link.value("prices").unwrap_or(start.price_year),
+            end_of_week: link.value("end").unwrap_or(start.end_of_week),
+        };
+        (form, link.ignored)
+    }
+
+    /// The inverse of [`Self::from_query`], without `#page=train&`.
+    pub fn to_query(&self) -> String {
+        format!(
+            "cluster={}&building={}&weeks={}&model={}&layers={}&neurons={}&batch={}&lr={}&epochs={}&trees={}&depth={}&seed={}&{}",
+            self.cluster,
+            self.building,
+            compact_list(&self.weeks),
+            self.kind,
+            self.layers,
+            self.neurons,
+            self.batch,
+            self.lr,
+            self.epochs,
+            self.trees,
+            self.depth,
+            self.seed,
+            scenario_query(self.price_year, self.end_of_week)
+        )
+    }
+
+    /// The model and its hyperparameters (the others of the kind: the core's defaults).
+    pub fn model_config(&self) -> ModelConfig {
+        match self.kind {
+            ModelKind::Forest => ModelConfig::Forest(ForestConfig {
+                trees: self.trees,
+                max_depth: self.depth,
+                ..ForestConfig::default()
+            }),
+            ModelKind::Boosting => ModelConfig::Boosting(BoostingConfig {
+                trees: self.trees,
+                max_depth: self.depth,
+                ..BoostingConfig::default()
+            }),
+            ModelKind::Mlp => ModelConfig::Mlp(MlpConfig {
+                hidden_layers: self.layers,
+                neurons: self.neurons,
+                batch_size: self.batch,
+                learning_rate: self.lr,
+                epochs: self.epochs,
+                ..MlpConfig::default()
+            }),
+        }
+    }
+
+    /// The training job of the form, in the scenario of `settings` with the form's price year and
+    /// the `params` of the Data page; an error names the first bad field.
+    pub fn to_job(
+        &self,
+        settings: &Settings,
+        params: Option<BuildingParams>,
+    ) -> Result<TrainJob, String> {
+        let scenario = Settings {
+            price_year: self.price_year,
+            ..*settings
+        }
+        .scenario_config();
+        Ok(TrainJob {
+            cluster: self.cluster,
+            building: self.building,
+            weeks: parse_weeks(&self.weeks)?,
+            scenario,
+            params,
+            model: self.model_config(),
+            seed: self.seed,
+        })
+    }
+
+    /// The settings of the week a trained model is applied to: the form's cluster, price year and
+    /// end of the week, the chosen building and week, the rest from `settings`.
+    pub fn applied_settings(&self, settings: &Settings, building: usize, week: u32) -> Settings {
+        Settings {
+            cluster: self.cluster,
+            building,
+            week,
+            price_year: self.price_year,
+            end_of_week: self.end_of_week,
+            ..*settings
+        }
+    }
+}
+
+/// What a job trains, in words: `neural network on training building, cluster 50, weeks [1, 3],
+/// 2021 prices`.
+pub fn job_title(job: &TrainJob) -> String {
+    format!(
+        "{} on {}, cluster {}, weeks {:?}, {} prices",
+        job.model.kind().label(),
+        building_label(job.building),
+        job.cluster,
+        job.weeks,
+        job.scenario.price_year
+    )
+}
+
+/// The share of a training done after `epoch` (the first half is solving the weeks, the second
+/// the epochs), `None` for a model that does not train by epochs.
+pub fn epoch_fraction(model: &ModelConfig, epoch: usize) -> Option<f64> {
+    match model {
+        ModelConfig::Mlp(m) if m.epochs > 0 => Some(0.5 + 0.5 * epoch as f64 / m.epochs as f64),
+        _ => None,
+    }
+}
+
+/// The status line of an epoch.
+pub fn epoch_status(e: &EpochReport) -> String {
+    format!(
+        "epoch {} of {}: training loss {:.4}, validation loss {:.4}",
+        e.epoch, e.epochs, e.train_loss, e.validation_loss
+    )
+}
+
+/// The last trained model and its curve (what survives a reload).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Trained {
+    pub title: String,
+    pub model_json: String,
+    pub validation_mse: f64,
+    pub best_epoch: Option<usize>,
+    pub rows: usize,
+    pub epochs: Vec<EpochReport>,
+}
+
+impl Trained {
+    /// A model loaded from the file `name` (its JSON `text`), checked by loading it; the error
+    /// says why it is none.
+    pub fn loaded(name: String, text: String) -> Result<(Self, ModelKind), String> {
+        match TrainedModel::from_json(&text) {
+            Ok(model) => Ok((
+                Self {
+                    title: name,
+                    model_json: text,
+                    validation_mse: f64::NAN,
+                    best_epoch: None,
+                    rows: 0,
+                    epochs: Vec::new(),
+                },
+                model.kind(),
+            )),
+            Err(e) => Err(format!("{name} is no model of this app: {e}")),
+        }
+    }
+
+    /// The status line after training.
+    pub fn status(&self) -> String {
+        format!(
+            "Trained {} on {} rows: validation MSE {:.4}{}.",
+            self.title,
+            self.rows,
+            self.validation_mse,
+            self.best_epoch
+                .map(|b| format!(", best epoch {b}"))
+                .unwrap_or_default()
+        )
+    }
+
+    /// The model in one line, above the apply form.
+    pub fn summary(&self) -> String {
+        if self.rows == 0 {
+            format!("Model: loaded from {}.", self.title)
+        } else {
+            format!(
+                "Model: {} ({} rows, validation MSE {:.4}).",
+                self.title, self.rows, self.validation_mse
+            )
+        }
+    }
+}
+
+/// The loss curves as a chart panel (epochs on the x axis). Only the networks train by epochs, so
+/// both curves are PSC-ANN's colour: validation in the colour itself, training in a darker shade.
+pub fn loss_panel(epochs: &[EpochReport]) -> Panel {
+    let color = method_color(Method::PSC_ANN);
+    let series = |name: &str, color, f: fn(&EpochReport) -> f64| Series {
+        name: name.into(),
+        color,
+        values: epochs.iter().map(f).collect(),
+        steps: false,
+    };
+    Panel {
+        id: "loss-chart",
+        title: "Loss per epoch (MSE, standardised modulation)".into(),
+        unit: "MSE",
+        series: vec![
+            series("training", shade(color, 1, 2), |e| e.train_loss),
+            series("validation", color, |e| e.validation_loss),
+        ],
+        band: None,
+        y_range: None,
+        start_level: None,
+        x_step_days: 1.0,
+        x_label: "epoch",
+    }
+}
+
+/// Runs every method and the trained model (PSC-ML) on one week, with the settings' price year and
+/// end of the week.
+pub fn apply_model(
+    trained: &Trained,
+    settings: &Settings,
+    custom: Option<&BuildingParams>,
+) -> Result<WeekRun, String> {
+    let model = TrainedModel::from_json(&trained.model_json).map_err(|e| e.to_string())?;
+    let week = load_week(settings)?;
+    let params = settings.building_params(custom);
+    let mut run = run_methods(run_title(settings, None), week, params);
+    let mut controller = PscMl::new(&model);
+    match simulate(&run.week, &run.params, &mut controller) {
+        Ok(t) => run.trajectories.push(t),
+        Err(e) => run
+            .failures
+            .push((Method::PscMl(model.kind()), e.to_string())),
+    }
+    Ok(run)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn start() -> Settings {
+        Settings::default()
+    }
+
+    #[test]
+    fn a_bare_link_gives_the_defaults() {
+        let (form, link) = TrainForm::from_query("#page=train", &start());
+        assert_eq!(link, Vec::<String>::new());
+        let d = MlpConfig::default();
+        assert_eq!(
+            (form.cluster, form.building, form.weeks.as_str()),
+            (start().cluster, 0, "1, 3, 5, 7, 9")
+        );
+        assert_eq!(
+            (form.kind, form.layers, form.epochs),
+            (ModelKind::Mlp, d.hidden_layers, d.epochs)
+        );
+        assert_eq!((form.trees, form.depth, form.seed), (50, 6, 1));
+        assert_eq!(
+            (form.price_year, form.end_of_week),
+            (start().price_year, start().end_of_week)
+        );
+    }
+
+    #[test]
+    fn query_form_query_round_trip() {
+        let query = "cluster=25&building=2&weeks=1,2,40&model=forest&layers=3&neurons=16&batch=64&lr=0.005&epochs=4&trees=20&depth=4&seed=9&prices=2015&end=valued";
+        let (form, link) = TrainForm::from_query(&format!("#page=train&{query}"), &start());
+        assert_eq!(link, Vec::<String>::new());
+        assert_eq!(form.to_query(), query);
+        assert_eq!(
+            (form.cluster, form.building, form.kind, form.lr),
+            (Cluster::C25, 2, ModelKind::Forest, 0.005)
+        );
+        assert_eq!(
+            (form.price_year, form.end_of_week),
+            (PriceYear::Y2015, EndOfWeek::Valued)
+        );
+        // And the other way: a form survives its URL (the weeks in the URL's compact form).
+        let form = TrainForm {
+            weeks: "1,3".into(),
+            ..form
+        };
+        assert_eq!(TrainForm::from_query(&form.to_query(), &start()).0, form);
+        // Spaces of an edited link (`%20`) are read.
+        let (spaced, _) = TrainForm::from_query("#weeks=1,%202", &start());
+        assert_eq!(spaced.weeks, "1, 2");
+        assert!(spaced.to_query().contains("&weeks=1,2&"));
+    }
+
+    #[test]
+    fn bad_link_values_are_reported_and_fall_back() {
+        let (form, link) = TrainForm::from_query(
+            "#page=train&cluster=33&building=99&model=svm&epochs=many&prices=1999&end=paid&seed=3",
+            &start(),
+        );
+        assert_eq!(
+            link,
+            [
+                "cluster=33",
+                "model=svm",
+                "epochs=many",
+                "prices=1999",
+                "end=paid"
+            ]
+        );
+        assert_eq!(form.cluster, start().cluster);
+        assert_eq!(form.building, evaluation_buildings(), "the last building");
+        assert_eq!(form.kind, ModelKind::Mlp);
+        assert_eq!(form.epochs, MlpConfig::default().epochs);
+        assert_eq!(form.price_year, start().price_year);
+        assert_eq!(form.seed, 3);
+    }
+
+    #[test]
+    fn the_form_makes_the_job() {
+        let (mut form, _) =
+            TrainForm::from_query("#weeks=2,%201&epochs=7&seed=5&prices=2018", &start());
+        let job = form.to_job(&start(), None).unwrap();
+        assert_eq!(job.weeks, vec![2, 1]);
+        assert_eq!(job.seed, 5);
+        assert_eq!(job.scenario.price_year, PriceYear::Y2018);
+        assert_eq!(job.scenario.tariff, start().tariff);
+        let ModelConfig::Mlp(m) = &job.model else {
+            panic!("an MLP")
+        };
+        assert_eq!(m.epochs, 7);
+        assert_eq!(epoch_fraction(&job.model, 7), Some(1.0));
+        assert!(
+            job_title(&job).contains("weeks [2, 1], 2018 prices"),
+            "{}",
+            job_title(&job)
+        );
+        form.kind = ModelKind::Boosting;
+        form.trees = 12;
+        let ModelConfig::Boosting(b) = form.model_config() else {
+            panic!("boosting")
+        };
+        assert_eq!((b.trees, b.max_depth), (12, 6));
+        assert_eq!(epoch_fraction(&form.model_config(), 3), None);
+        form.weeks = "20".into();
+        assert!(
+            form.to_job(&start(), None)
+                .unwrap_err()
+                .contains("not a heating week")
+        );
+        let applied = form.applied_settings(&start(), 3, 40);
+        assert_eq!(
+            (applied.building, applied.week, applied.price_year),
+            (3, 40, PriceYear::Y2018)
+        );
+    }
+
+    #[test]
+    fn a_loaded_model_is_checked() {
+        let err = Trained::loaded("junk.json".into(), "{}".into()).unwrap_err();
+        assert!(
+            err.starts_with("junk.json is no model of this app: "),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn loss_panel_has_both_curves() {
+        let e = |k| EpochReport {
+            epoch: k,
+            epochs: 2,
+            train_loss: 1.0 / k as f64,
+            validation_loss: 2.0,
+        };
+        let p = loss_panel(&[e(1), e(2)]);
+        assert_eq!(p.series.len(), 2);
+        assert_eq!(p.series[0].values, vec![1.0, 0.5]);
+        // A network's curves: PSC-ANN's colour, training in a darker shade.
+        assert_eq!(p.series[1].color, method_color(Method::PSC_ANN));
+        assert_ne!(p.series[0].color, p.series[1].color);
+    }
+}

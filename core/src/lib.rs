@@ -5,6 +5,28 @@
 //! modulation slot by slot, and [`simulation`] applies the physics of [`building`] and records the
 //! [`simulation::Trajectory`]. The core does no I/O and reads no clock, so the same code runs natively
 //! and in the browser.
+//!
+//! A week of the embedded 2021 scenario, run by conventional control and by optimal control in the
+//! one closed loop (this example runs as a test):
+//!
+//! ```
+//! use psc_core::controller::reference_controller;
+//! use psc_core::scenario::{ScenarioConfig, ScenarioSet};
+//! use psc_core::{BuildingParams, Cluster, Method, simulate};
+//!
+//! let scenarios = ScenarioSet::new(&ScenarioConfig::default())?;
+//! let week = scenarios.week(Cluster::C50, 3, 2)?; // building 3, heating week 2
+//! let params = BuildingParams::for_cluster(Cluster::C50);
+//! let mut costs = Vec::new();
+//! for method in [Method::Conventional, Method::Optimal] {
+//!     let mut controller = reference_controller(method).expect("needs no model");
+//!     let trajectory = simulate(&week, &params, controller.as_mut())?;
+//!     assert!(trajectory.comfort_kh < 1e-9); // both keep the comfort band
+//!     costs.push(trajectory.total_cost_eur);
+//! }
+//! assert!(costs[1] < costs[0]); // perfect foresight is cheaper
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod building;
 pub mod controller;

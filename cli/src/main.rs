@@ -13,7 +13,7 @@ use psc_core::controller::mpc::{Forecast, Horizon, Replan};
 use psc_core::controller::{Mpc, MpcSettings, PscMl, reference_controller};
 use psc_core::scenario::{PriceYear, ScenarioConfig, ScenarioSet};
 use psc_core::simulation::SimError;
-use psc_core::{BuildingParams, Cluster, EndOfWeek, Week, simulate};
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Week, simulate_explained};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -287,11 +287,12 @@ fn run_method(
         bail!("{method} needs a trained model: give it with --model FILE (see `psclab train`)");
     };
     let started = Instant::now();
-    let trajectory = simulate(week, params, controller.as_mut()).map_err(|e| match e {
-        // Names the method itself (`optimal: the week cannot be controlled: …`).
-        SimError::Control { .. } => anyhow::Error::new(e),
-        other => anyhow::Error::new(other).context(format!("method {method}")),
-    })?;
+    let trajectory =
+        simulate_explained(week, params, controller.as_mut()).map_err(|e| match e {
+            // Names the method itself (`optimal: the week cannot be controlled: …`).
+            SimError::Control { .. } => anyhow::Error::new(e),
+            other => anyhow::Error::new(other).context(format!("method {method}")),
+        })?;
     Ok(MethodRun {
         trajectory,
         seconds: started.elapsed().as_secs_f64(),
@@ -306,7 +307,7 @@ fn run_model(path: &std::path::Path, week: &Week, params: &BuildingParams) -> Re
         .with_context(|| format!("{}: not a model file", path.display()))?;
     let mut controller = PscMl::new(&model);
     let started = Instant::now();
-    let trajectory = simulate(week, params, &mut controller)?;
+    let trajectory = simulate_explained(week, params, &mut controller)?;
     Ok(MethodRun {
         trajectory,
         seconds: started.elapsed().as_secs_f64(),

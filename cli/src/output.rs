@@ -2,7 +2,7 @@
 
 use crate::MethodRun;
 use anyhow::{Context, Result};
-use psc_core::controller::Diagnostics;
+use psc_core::controller::{Diagnostics, Explanation};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -41,6 +41,10 @@ struct TrajectoryJson<'a> {
     heat_w: &'a [f64],
     hp_power_w: &'a [f64],
     cost_eur: &'a [f64],
+    /// Per slot: the price and storage factors, the proposal before the safety rules and the
+    /// rule that decided, where the method has them (docs/model.md §6).
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    explanations: &'a [Explanation],
 }
 
 /// An object keyed by method name.
@@ -65,6 +69,7 @@ pub fn run_json(runs: &[MethodRun]) -> Result<String> {
                     heat_w: &t.heat_w,
                     hp_power_w: &t.hp_power_w,
                     cost_eur: &t.cost_eur,
+                    explanations: &t.explanations,
                 },
             };
             (t.method.name(), json)

@@ -43,5 +43,5 @@ pub mod week;
 pub use building::{BuildingParams, Cluster, EndOfWeek};
 pub use controller::Controller;
 pub use method::{Method, ModelKind};
-pub use simulation::{Trajectory, simulate};
+pub use simulation::{Trajectory, simulate, simulate_explained};
 pub use week::Week;

@@ -1,7 +1,7 @@
 //! The one closed loop every controller runs in.
 
 use crate::building::{BuildingParams, ParamError, is_start};
-use crate::controller::{ControlError, Controller, Diagnostics, Observation};
+use crate::controller::{ControlError, Controller, Diagnostics, Explanation, Observation};
 use crate::method::Method;
 use crate::week::{Week, WeekError};
 use serde::{Deserialize, Serialize};
@@ -50,6 +50,9 @@ pub struct Trajectory {
     pub comfort_kh: f64,
     /// What the controller reported about the week (see [`Controller::diagnostics`]).
     pub diagnostics: Diagnostics,
+    /// Why each slot was decided as it was; empty unless run by [`simulate_explained`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub explanations: Vec<Explanation>,
 }
 
 impl Trajectory {
@@ -64,6 +67,25 @@ pub fn simulate(
     week: &Week,
     params: &BuildingParams,
     controller: &mut dyn Controller,
+) -> Result<Trajectory, SimError> {
+    run(week, params, controller, false)
+}
+
+/// [`simulate`], and the controller's explanation of every slot in
+/// [`Trajectory::explanations`] (for the week explorer and `psclab run --json`).
+pub fn simulate_explained(
+    week: &Week,
+    params: &BuildingParams,
+    controller: &mut dyn Controller,
+) -> Result<Trajectory, SimError> {
+    run(week, params, controller, true)
+}
+
+fn run(
+    week: &Week,
+    params: &BuildingParams,
+    controller: &mut dyn Controller,
+    explain: bool,
 ) -> Result<Trajectory, SimError> {
     week.validate()?;
     params.validate()?;
@@ -87,6 +109,7 @@ pub fn simulate(
         starts: 0,
         comfort_kh: 0.0,
         diagnostics: Diagnostics::default(),
+        explanations: Vec::new(),
     };
     let mut t_prev = params.t_start_c;
     let mut running_prev = false;
@@ -99,7 +122,11 @@ pub fn simulate(
             week,
             params,
         };
-        let x = params.admissible_modulation(controller.decide(&obs));
+        let decided = controller.decide(&obs);
+        if explain {
+            traj.explanations.push(controller.explain(&obs, decided));
+        }
+        let x = params.admissible_modulation(decided);
         let (t_out, q) = (week.t_out_c[slot], week.q_heat_w[slot]);
         let t = params.next_temperature(t_prev, x, t_out, q);
         if is_start(running_prev, x) {

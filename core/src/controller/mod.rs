@@ -59,6 +59,70 @@ pub struct Diagnostics {
     pub planner: Option<PlannerReport>,
 }
 
+/// Which rule decided a slot's modulation (PSC-ML and model-predictive control).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rule {
+    /// The model's proposal (or the plan) stood.
+    Proposal,
+    /// The proposal lay outside [0, 1] and was clipped.
+    Clipped,
+    /// Below half the minimum modulation: switched off.
+    OffSmall,
+    /// Between half the minimum and the minimum: lifted to the minimum.
+    LiftedToMin,
+    /// The storage would have fallen below T_min: heated.
+    ComfortHeat,
+    /// The storage would have risen above T_max: reduced or switched off.
+    ComfortCool,
+    /// A new start with the budget spent: kept off.
+    StartBudget,
+    /// A start beyond the budget that comfort demanded.
+    StartBudgetOverridden,
+}
+
+/// Why a controller decided what it did in one slot: the inputs of its rule, as it used them
+/// (docs/model.md §6). Fields a method does not have stay empty.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Explanation {
+    /// PSC's price factor PF_t (PSC; a feature of PSC-ML).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub price_factor: Option<f64>,
+    /// PSC's storage factor SF_t from T_{t−1} (PSC; a feature of PSC-ML).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub storage_factor: Option<f64>,
+    /// The model's raw output (PSC-ML) or the planned modulation (model-predictive control),
+    /// before the safety rules.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub proposal: Option<f64>,
+    /// The rule that decided (PSC-ML, model-predictive control).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rule: Option<Rule>,
+}
+
+impl Rule {
+    /// The rule that decided, from the overrule counts before and after one slot: comfort and the
+    /// budget outrank the modulation rules, which outrank clipping.
+    pub fn from_counts(before: &OverruleCounts, after: &OverruleCounts) -> Rule {
+        let rose = |f: fn(&OverruleCounts) -> u32| f(after) > f(before);
+        [
+            (
+                Rule::StartBudgetOverridden,
+                rose(|c| c.start_budget_overridden),
+            ),
+            (Rule::ComfortHeat, rose(|c| c.comfort_heat)),
+            (Rule::StartBudget, rose(|c| c.start_budget)),
+            (Rule::ComfortCool, rose(|c| c.comfort_cool)),
+            (Rule::LiftedToMin, rose(|c| c.lifted_to_min)),
+            (Rule::OffSmall, rose(|c| c.off_small)),
+            (Rule::Clipped, rose(|c| c.clipped)),
+        ]
+        .into_iter()
+        .find_map(|(rule, fired)| fired.then_some(rule))
+        .unwrap_or(Rule::Proposal)
+    }
+}
+
 pub trait Controller {
     /// The method this controller implements: its name in tables, CSV and JSON.
     fn method(&self) -> Method;
@@ -75,6 +139,12 @@ pub trait Controller {
     /// What the controller has to say about the last week (solver report, overrule counts).
     fn diagnostics(&self) -> Diagnostics {
         Diagnostics::default()
+    }
+
+    /// Why it decided `decided` in the slot of `obs` (called right after [`Self::decide`] by
+    /// [`crate::simulation::simulate_explained`] only, so control itself pays nothing for it).
+    fn explain(&self, _obs: &Observation<'_>, _decided: f64) -> Explanation {
+        Explanation::default()
     }
 }
 

@@ -13,7 +13,7 @@
 //! ([`super::psc_ml::overrule`]): comfort first, then the start budget.
 
 use super::psc_ml::{OverruleCounts, overrule};
-use super::{Controller, Diagnostics, Observation};
+use super::{Controller, Diagnostics, Explanation, Observation, Rule};
 use crate::building::{BuildingParams, EndOfWeek};
 use crate::method::Method;
 use crate::milp::Status;
@@ -248,14 +248,7 @@ impl Controller for Mpc {
             self.plan(obs, end);
         }
         let planned = self.plan[obs.slot - self.plan_start];
-        // A plan that keeps the band (up to the solver's rounding) and the budget stands; the
-        // safety rules act only where a forecast error would break one of them.
-        let p = obs.params;
-        let (t_out, q) = (obs.week.t_out_c[obs.slot], obs.week.q_heat_w[obs.slot]);
-        let next = p.next_temperature(obs.t_prev_c, planned, t_out, q);
-        let in_band = (p.t_min_c - BAND_TOL_K..=p.t_max_c + BAND_TOL_K).contains(&next);
-        let new_start = planned > 0.0 && !obs.running_prev;
-        if in_band && !(new_start && obs.starts_so_far >= p.max_starts) {
+        if plan_stands(obs, planned) {
             return planned;
         }
         overrule(planned, obs, &mut self.counts)
@@ -268,6 +261,37 @@ impl Controller for Mpc {
             ..Diagnostics::default()
         }
     }
+
+    fn explain(&self, obs: &Observation<'_>, _decided: f64) -> Explanation {
+        let planned = self
+            .plan
+            .get(obs.slot.wrapping_sub(self.plan_start))
+            .copied();
+        let rule = planned.map(|x| {
+            if plan_stands(obs, x) {
+                return Rule::Proposal;
+            }
+            let mut counts = OverruleCounts::default();
+            overrule(x, obs, &mut counts);
+            Rule::from_counts(&OverruleCounts::default(), &counts)
+        });
+        Explanation {
+            proposal: planned,
+            rule,
+            ..Explanation::default()
+        }
+    }
+}
+
+/// A plan that keeps the band (up to the solver's rounding) and the budget stands; the safety
+/// rules act only where a forecast error would break one of them.
+fn plan_stands(obs: &Observation<'_>, planned: f64) -> bool {
+    let p = obs.params;
+    let (t_out, q) = (obs.week.t_out_c[obs.slot], obs.week.q_heat_w[obs.slot]);
+    let next = p.next_temperature(obs.t_prev_c, planned, t_out, q);
+    let in_band = (p.t_min_c - BAND_TOL_K..=p.t_max_c + BAND_TOL_K).contains(&next);
+    let new_start = planned > 0.0 && !obs.running_prev;
+    in_band && !(new_start && obs.starts_so_far >= p.max_starts)
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! guards near the comfort limits (docs/model.md §8). Both factors are also PSC-ML's features, so they
 //! are defined here once.
 
-use super::{Controller, Observation};
+use super::{Controller, Explanation, Observation};
 use crate::building::BuildingParams;
 use crate::method::Method;
 use crate::week::Week;
@@ -59,6 +59,14 @@ impl Controller for Psc {
             price_factor(obs.week, obs.slot),
             obs.params.min_modulation,
         )
+    }
+
+    fn explain(&self, obs: &Observation<'_>, _decided: f64) -> Explanation {
+        Explanation {
+            price_factor: Some(price_factor(obs.week, obs.slot)),
+            storage_factor: Some(storage_factor(obs.params, obs.t_prev_c)),
+            ..Explanation::default()
+        }
     }
 }
 

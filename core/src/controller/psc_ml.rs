@@ -2,7 +2,7 @@
 //! super-ordinate rules of docs/model.md §10.3 overrule it where it would break a limit. Comfort outranks
 //! the start budget; every overrule is counted and reported through [`Controller::diagnostics`].
 
-use super::{ControlError, Controller, Diagnostics, Observation};
+use super::{ControlError, Controller, Diagnostics, Explanation, Observation, Rule};
 use super::{price_factor, storage_factor};
 use crate::building::BuildingParams;
 use crate::learning::{Features, Regressor};
@@ -150,6 +150,21 @@ impl Controller for PscMl<'_> {
     fn decide(&mut self, obs: &Observation<'_>) -> f64 {
         let raw = self.model.predict(&features(obs));
         overrule(raw, obs, &mut self.counts)
+    }
+
+    /// The rules re-applied to the same proposal (they are pure), so the rule that decided is
+    /// the one that fired.
+    fn explain(&self, obs: &Observation<'_>, _decided: f64) -> Explanation {
+        let x = features(obs);
+        let raw = self.model.predict(&x);
+        let mut counts = OverruleCounts::default();
+        overrule(raw, obs, &mut counts);
+        Explanation {
+            price_factor: Some(x[3]),
+            storage_factor: Some(x[4]),
+            proposal: Some(raw),
+            rule: Some(Rule::from_counts(&OverruleCounts::default(), &counts)),
+        }
     }
 
     fn diagnostics(&self) -> Diagnostics {

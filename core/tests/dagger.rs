@@ -280,6 +280,24 @@ fn a_dagger_experiment_runs_end_to_end_and_its_data_grows_per_round() {
     assert_eq!(exp0.records()[0].training_rows, Some(bc_rows));
 }
 
+/// DAgger starts from its behaviour-cloning twin's seed: with zero rounds it is PSC-ANN, record for
+/// record, so the comparison with PSC-ANN is paired.
+#[test]
+fn with_zero_rounds_dagger_is_its_behaviour_cloning_twin() {
+    let exp = run(ExperimentConfig {
+        methods: vec![Method::PSC_ANN, Method::PSC_ANN_DAGGER],
+        ..dagger_config(0)
+    });
+    let cost = |m: Method| {
+        exp.records()
+            .iter()
+            .find(|r| r.method == m)
+            .map(|r| (r.cost_eur, r.starts, r.validation_mse))
+            .unwrap()
+    };
+    assert_eq!(cost(Method::PSC_ANN), cost(Method::PSC_ANN_DAGGER));
+}
+
 #[test]
 fn dagger_runs_are_seeded_and_reproducible() {
     let config = ExperimentConfig {

@@ -749,6 +749,15 @@ impl<'s> Experiment<'s> {
             // once, reused by every round and every such method.
             let mut experts: Option<Vec<DaggerWeek>> = None;
             for (mi, (method, variant, model_config)) in models.iter().enumerate() {
+                // DAgger starts from its behaviour-cloning twin's seed, so that round 0 is the
+                // very PSC-ML model it is compared with (a paired comparison).
+                let seed_index = match method {
+                    Method::Dagger(kind) => models
+                        .iter()
+                        .position(|(m, v, _)| *m == Method::PscMl(*kind) && v == variant)
+                        .unwrap_or(mi),
+                    _ => mi,
+                };
                 let variant = match only {
                     Some(_) if variant.is_empty() => "self".to_string(),
                     Some(_) => format!("self/{variant}"),
@@ -768,7 +777,7 @@ impl<'s> Experiment<'s> {
                     u64::from(cluster.kwh_per_m2a()),
                     u64::from(week),
                     run as u64,
-                    mi as u64,
+                    seed_index as u64,
                     train_building as u64,
                 ]);
                 let trained =

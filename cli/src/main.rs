@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use psc_core::Method;
 use psc_core::controller::mpc::{Forecast, Horizon, Replan};
-use psc_core::controller::{Mpc, MpcSettings, PscMl, reference_controller};
+use psc_core::controller::{MpcSettings, PscMl, model_free_controller};
 use psc_core::scenario::{PriceYear, ScenarioConfig, ScenarioSet};
 use psc_core::simulation::SimError;
 use psc_core::{BuildingParams, Cluster, EndOfWeek, Week, simulate_explained};
@@ -279,11 +279,7 @@ fn run_method(
     params: &BuildingParams,
     mpc: &MpcSettings,
 ) -> Result<MethodRun> {
-    let controller = match method {
-        Method::Mpc => Some(Box::new(Mpc::new(mpc.clone())) as Box<dyn psc_core::Controller>),
-        other => reference_controller(other),
-    };
-    let Some(mut controller) = controller else {
+    let Some(mut controller) = model_free_controller(method, mpc) else {
         bail!("{method} needs a trained model: give it with --model FILE (see `psclab train`)");
     };
     let started = Instant::now();

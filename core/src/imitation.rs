@@ -6,17 +6,18 @@
 //! [`expert_week`].
 //!
 //! Beyond the paper, DAgger ([`dagger_week`]): the learned controller runs on a training week, the
-//! states it visits are recorded ([`StateRecorder`]) and each is labelled with the expert's optimal
+//! states it visits are recorded ([`FeatureRecorder`]) and each is labelled with the expert's optimal
 //! decision *from that state*, read off the week's value functions ([`expert_value_functions`]), so
 //! the model also learns how to recover from its own mistakes.
 
 use crate::building::BuildingParams;
-use crate::controller::optimal::{ComfortMode, OptimalSettings};
+use crate::controller::optimal::OptimalSettings;
 use crate::controller::psc_ml::features;
+use crate::controller::psc_ml::overrule_explained;
 use crate::controller::{ControlError, Controller, Diagnostics, Observation};
 use crate::learning::{Dataset, Features, LearnError};
 use crate::method::Method;
-use crate::milp::week::{WeekCoefficients, WeekOptions};
+use crate::milp::week::WeekCoefficients;
 use crate::milp::week_dp::{ValueFunctions, value_functions};
 use crate::simulation::{SimError, Trajectory, simulate};
 use crate::week::Week;
@@ -30,11 +31,24 @@ pub enum ImitationError {
     Data(#[from] LearnError),
 }
 
-/// Wraps a controller and records the features of every slot it is asked about, so training rows
-/// come out of the very same closed loop that control runs in.
+/// The state a controller was in before deciding a slot: what the expert's value functions need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VisitedState {
+    pub slot: usize,
+    /// Storage temperature at the end of the previous slot, °C.
+    pub t_prev_c: f64,
+    /// Starts of the heat pump so far this week, before this slot.
+    pub starts_so_far: u32,
+    /// The heat pump ran in the previous slot.
+    pub running_prev: bool,
+}
+
+/// Wraps a controller and records the features and the state of every slot it is asked about, so
+/// training rows (and DAgger's visited states) come out of the very closed loop control runs in.
 pub struct FeatureRecorder<'c> {
     pub inner: &'c mut dyn Controller,
     pub rows: Vec<Features>,
+    pub states: Vec<VisitedState>,
 }
 
 impl<'c> FeatureRecorder<'c> {
@@ -42,6 +56,7 @@ impl<'c> FeatureRecorder<'c> {
         Self {
             inner,
             rows: Vec::new(),
+            states: Vec::new(),
         }
     }
 }
@@ -53,11 +68,18 @@ impl Controller for FeatureRecorder<'_> {
 
     fn begin_week(&mut self, week: &Week, params: &BuildingParams) -> Result<(), ControlError> {
         self.rows.clear();
+        self.states.clear();
         self.inner.begin_week(week, params)
     }
 
     fn decide(&mut self, obs: &Observation<'_>) -> f64 {
         self.rows.push(features(obs));
+        self.states.push(VisitedState {
+            slot: obs.slot,
+            t_prev_c: obs.t_prev_c,
+            starts_so_far: obs.starts_so_far,
+            running_prev: obs.running_prev,
+        });
         self.inner.decide(obs)
     }
 
@@ -91,65 +113,9 @@ pub fn expert_week(
     Ok((data, trajectory))
 }
 
-/// The state a controller was in before deciding a slot: what the expert's value functions need.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct VisitedState {
-    pub slot: usize,
-    /// Storage temperature at the end of the previous slot, °C.
-    pub t_prev_c: f64,
-    /// Starts of the heat pump so far this week, before this slot.
-    pub starts_so_far: u32,
-    /// The heat pump ran in the previous slot.
-    pub running_prev: bool,
-}
-
-/// Like [`FeatureRecorder`], and also records the state of every slot (for DAgger's labels).
-pub struct StateRecorder<'c> {
-    pub inner: &'c mut dyn Controller,
-    pub rows: Vec<Features>,
-    pub states: Vec<VisitedState>,
-}
-
-impl<'c> StateRecorder<'c> {
-    pub fn new(inner: &'c mut dyn Controller) -> Self {
-        Self {
-            inner,
-            rows: Vec::new(),
-            states: Vec::new(),
-        }
-    }
-}
-
-impl Controller for StateRecorder<'_> {
-    fn method(&self) -> Method {
-        self.inner.method()
-    }
-
-    fn begin_week(&mut self, week: &Week, params: &BuildingParams) -> Result<(), ControlError> {
-        self.rows.clear();
-        self.states.clear();
-        self.inner.begin_week(week, params)
-    }
-
-    fn decide(&mut self, obs: &Observation<'_>) -> f64 {
-        self.rows.push(features(obs));
-        self.states.push(VisitedState {
-            slot: obs.slot,
-            t_prev_c: obs.t_prev_c,
-            starts_so_far: obs.starts_so_far,
-            running_prev: obs.running_prev,
-        });
-        self.inner.decide(obs)
-    }
-
-    fn diagnostics(&self) -> Diagnostics {
-        self.inner.diagnostics()
-    }
-}
-
 /// The expert's value functions of a week, posed as [`crate::controller::OptimalControl`] poses it
-/// with `settings`: hard comfort first and, under [`ComfortMode::SoftIfInfeasible`], the soft
-/// variant if the week is infeasible (always soft under [`ComfortMode::Soft`]). `None` when the
+/// with `settings`: hard comfort first and, under [`crate::controller::optimal::ComfortMode::SoftIfInfeasible`], the soft
+/// variant if the week is infeasible (always soft under [`crate::controller::optimal::ComfortMode::Soft`]). `None` when the
 /// expert has no schedule for the week. Built with the full recursion over the starts left, so it
 /// is slower than the expert's own solve (which usually takes a shortcut).
 pub fn expert_value_functions(
@@ -158,16 +124,10 @@ pub fn expert_value_functions(
     settings: &OptimalSettings,
 ) -> Option<ValueFunctions> {
     let coef = WeekCoefficients::new(week, params);
-    let options = |soft: bool| WeekOptions {
-        soft_comfort_eur_per_kh: soft.then_some(settings.soft_comfort_eur_per_kh),
-        ..WeekOptions::default()
-    };
-    let first_soft = settings.comfort == ComfortMode::Soft;
-    value_functions(&coef, &options(first_soft)).or_else(|| {
-        (settings.comfort == ComfortMode::SoftIfInfeasible)
-            .then(|| value_functions(&coef, &options(true)))
-            .flatten()
-    })
+    settings
+        .posings()
+        .iter()
+        .find_map(|&soft| value_functions(&coef, &settings.week_options(soft)))
 }
 
 /// The expert's label of a visited state: its optimal modulation from that state. From a state
@@ -186,15 +146,15 @@ pub fn expert_label(
     match vf.decide(state.slot, state.t_prev_c, starts_left, state.running_prev) {
         Some(x) => (x, false),
         None => {
-            let (t_out, q) = (week.t_out_c[state.slot], week.q_heat_w[state.slot]);
-            let x = if params.next_temperature(state.t_prev_c, 0.0, t_out, q) >= params.t_min_c {
-                0.0
-            } else {
-                params
-                    .modulation_to_reach(state.t_prev_c, params.t_min_c, t_out, q)
-                    .clamp(params.min_modulation, 1.0)
+            let obs = Observation {
+                slot: state.slot,
+                t_prev_c: state.t_prev_c,
+                running_prev: state.running_prev,
+                starts_so_far: state.starts_so_far,
+                week,
+                params,
             };
-            (x, true)
+            (overrule_explained(0.0, &obs).0, true)
         }
     }
 }
@@ -208,7 +168,7 @@ pub fn dagger_week(
     controller: &mut dyn Controller,
     expert: &ValueFunctions,
 ) -> Result<(Dataset, Trajectory, usize), ImitationError> {
-    let mut recorder = StateRecorder::new(controller);
+    let mut recorder = FeatureRecorder::new(controller);
     let trajectory = simulate(week, params, &mut recorder)?;
     let mut fallbacks = 0;
     let labels = recorder

@@ -8,48 +8,18 @@ use psc_core::controller::psc_ml::PscMl;
 use psc_core::controller::{Controller, Psc};
 use psc_core::experiment::{Experiment, ExperimentConfig, ExperimentError, WeekSource, preset};
 use psc_core::imitation::{
-    StateRecorder, VisitedState, dagger_week, expert_label, expert_value_functions,
+    FeatureRecorder, VisitedState, dagger_week, expert_label, expert_value_functions,
 };
 use psc_core::learning::{Dataset, MlpConfig, ModelConfig, train};
 use psc_core::milp::week::{WeekCoefficients, WeekOptions};
 use psc_core::milp::week_dp::{self, ValueFunctions, value_functions};
 use psc_core::simulation::simulate;
-use psc_core::week::{SLOTS_PER_WEEK, Week};
+use psc_core::week::SLOTS_PER_WEEK;
 use psc_core::{Method, ModelKind};
 use std::ops::ControlFlow;
 
-/// Synthetic weeks (as in tests/learning.rs): a daily price cycle, a daily cold spell that
-/// depends on the week, and a building factor; `scale` scales the demand.
-struct Synthetic {
-    scale: f64,
-}
-
-impl WeekSource for Synthetic {
-    fn week(
-        &self,
-        _cluster: Cluster,
-        building: usize,
-        week: u32,
-    ) -> Result<Week, psc_core::scenario::ScenarioError> {
-        let n = SLOTS_PER_WEEK;
-        let phase = f64::from(week) * 0.7 + building as f64 * 0.3;
-        let t_out: Vec<f64> = (0..n)
-            .map(|t| 1.0 + 5.0 * (t as f64 * std::f64::consts::TAU / 48.0 + phase).sin())
-            .collect();
-        let factor = self.scale * (1.0 + 0.03 * building as f64);
-        let q = t_out.iter().map(|t| factor * 550.0 * (20.0 - t)).collect();
-        let price = (0..n + 47)
-            .map(|t| 30.0 + 9.0 * (t as f64 * std::f64::consts::TAU / 48.0 + 2.0 * phase).cos())
-            .collect();
-        Ok(Week {
-            price_ct_kwh: price,
-            t_out_c: t_out,
-            q_heat_w: q,
-            p_el_w: vec![1_800.0; n],
-        }
-        .checked()?)
-    }
-}
+mod support;
+use support::Synthetic;
 
 static SOURCE: Synthetic = Synthetic { scale: 1.0 };
 
@@ -113,7 +83,7 @@ fn expert_labels_along_optimal_control_give_its_cost() {
     let params = BuildingParams::for_cluster(Cluster::C50);
     let week = SOURCE.week(Cluster::C50, 1, 40).unwrap();
     let mut expert = OptimalControl::default();
-    let mut recorder = StateRecorder::new(&mut expert);
+    let mut recorder = FeatureRecorder::new(&mut expert);
     let traj = simulate(&week, &params, &mut recorder).unwrap();
     let states = recorder.states.clone();
     assert_eq!(states.len(), week.slots());
@@ -150,7 +120,7 @@ fn states_off_the_expert_trajectory_get_labels_or_a_documented_fallback() {
     let vf = expert_value_functions(&week, &params, &OptimalSettings::default()).unwrap();
     // PSC visits other states; each gets a label off or in [min, 1].
     let mut psc = Psc;
-    let mut recorder = StateRecorder::new(&mut psc);
+    let mut recorder = FeatureRecorder::new(&mut psc);
     simulate(&week, &params, &mut recorder).unwrap();
     for s in &recorder.states {
         let (x, _) = expert_label(&vf, &week, &params, s);

@@ -13,45 +13,20 @@ use psc_core::learning::{
     BoostingConfig, Dataset, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainedModel, train,
 };
 use psc_core::simulation::simulate;
-use psc_core::week::{SLOTS_PER_WEEK, Week};
+use psc_core::week::SLOTS_PER_WEEK;
 use psc_core::{Method, ModelKind};
 use std::ops::ControlFlow;
 
-/// Synthetic weeks: a daily price cycle, a cold spell that depends on the week, and a building factor.
-struct Synthetic;
+mod support;
 
-impl WeekSource for Synthetic {
-    fn week(
-        &self,
-        _cluster: Cluster,
-        building: usize,
-        week: u32,
-    ) -> Result<Week, psc_core::scenario::ScenarioError> {
-        let n = SLOTS_PER_WEEK;
-        let phase = f64::from(week) * 0.7 + building as f64 * 0.3;
-        let t_out: Vec<f64> = (0..n)
-            .map(|t| 1.0 + 5.0 * (t as f64 * std::f64::consts::TAU / 48.0 + phase).sin())
-            .collect();
-        let factor = 1.0 + 0.03 * building as f64;
-        let q = t_out.iter().map(|t| factor * 550.0 * (20.0 - t)).collect();
-        let price = (0..n + 47)
-            .map(|t| 30.0 + 9.0 * (t as f64 * std::f64::consts::TAU / 48.0 + 2.0 * phase).cos())
-            .collect();
-        Ok(Week {
-            price_ct_kwh: price,
-            t_out_c: t_out,
-            q_heat_w: q,
-            p_el_w: vec![1_800.0; n],
-        }
-        .checked()?)
-    }
-}
+/// The shared synthetic weeks at their plain demand.
+const SYNTHETIC: support::Synthetic = support::Synthetic { scale: 1.0 };
 
 fn psc_training_data(weeks: &[u32]) -> Dataset {
     let p = BuildingParams::for_cluster(Cluster::C50);
     let mut data = Dataset::default();
     for &w in weeks {
-        let week = Synthetic.week(Cluster::C50, 0, w).unwrap();
+        let week = SYNTHETIC.week(Cluster::C50, 0, w).unwrap();
         let (traj, rows) = features_along(&week, &p, &mut Psc).unwrap();
         data.extend(Dataset::new(rows, traj.modulation).unwrap());
     }
@@ -75,7 +50,7 @@ fn training_and_control_features_agree_on_the_same_trajectory() {
     })
     .unwrap();
     let p = BuildingParams::for_cluster(Cluster::C50);
-    let week = Synthetic.week(Cluster::C50, 1, 9).unwrap();
+    let week = SYNTHETIC.week(Cluster::C50, 1, 9).unwrap();
     // What the controller saw live, slot by slot, in the closed loop …
     let mut controller = PscMl::new(&outcome.model);
     let mut live = FeatureRecorder::new(&mut controller);
@@ -178,7 +153,7 @@ fn small_config() -> ExperimentConfig {
 
 #[test]
 fn a_small_experiment_runs_end_to_end_reproducibly() {
-    let source = Synthetic;
+    let source = SYNTHETIC;
     let run = || {
         let mut exp = Experiment::new(small_config(), &source).unwrap();
         let mut reports = 0;
@@ -229,7 +204,7 @@ fn each_expert_week_is_solved_once_per_experiment() {
         methods: vec![Method::PscMl(ModelKind::Boosting)],
         ..small_config()
     };
-    let mut exp = Experiment::new(config, &Synthetic).unwrap();
+    let mut exp = Experiment::new(config, &SYNTHETIC).unwrap();
     exp.run(&mut |_| ControlFlow::Continue(())).unwrap();
     assert_eq!(exp.cache().solved, 25);
     assert_eq!(exp.cache().hits, 25);
@@ -238,7 +213,7 @@ fn each_expert_week_is_solved_once_per_experiment() {
 
 #[test]
 fn the_experiment_can_be_cancelled_between_and_within_tasks() {
-    let source = Synthetic;
+    let source = SYNTHETIC;
     let mut exp = Experiment::new(small_config(), &source).unwrap();
     let mut calls = 0;
     let result = exp.run(&mut |_| {
@@ -255,7 +230,7 @@ fn the_experiment_can_be_cancelled_between_and_within_tasks() {
 
 #[test]
 fn bad_configs_are_rejected_with_the_field_named() {
-    let source = Synthetic;
+    let source = SYNTHETIC;
     let cases: Vec<(&str, ExperimentConfig)> = vec![
         (
             "test_weeks",

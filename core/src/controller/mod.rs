@@ -148,14 +148,20 @@ pub trait Controller {
     }
 }
 
-/// A fresh controller for a method that needs no model; `None` for PSC-ML, which is built around
-/// a trained model ([`PscMl::new`]).
+/// A fresh controller for a method that needs no model, with the default settings; `None` for
+/// PSC-ML, which is built around a trained model ([`PscMl::new`]).
 pub fn reference_controller(method: Method) -> Option<Box<dyn Controller>> {
+    model_free_controller(method, &MpcSettings::default())
+}
+
+/// [`reference_controller`] with model-predictive control's settings (an experiment's or the
+/// command line's): the one place that maps a method to its controller.
+pub fn model_free_controller(method: Method, mpc: &MpcSettings) -> Option<Box<dyn Controller>> {
     match method {
         Method::Conventional => Some(Box::new(ConventionalControl::default())),
         Method::Psc => Some(Box::new(Psc)),
         Method::Optimal => Some(Box::new(OptimalControl::default())),
-        Method::Mpc => Some(Box::new(Mpc::default())),
+        Method::Mpc => Some(Box::new(Mpc::new(mpc.clone()))),
         Method::PscMl(_) | Method::Dagger(_) => None,
     }
 }

@@ -12,7 +12,7 @@
 //! the week. Forecasts can be wrong, so every decision passes PSC-ML's safety rules
 //! ([`super::psc_ml::overrule`]): comfort first, then the start budget.
 
-use super::psc_ml::{OverruleCounts, overrule};
+use super::psc_ml::{OverruleCounts, overrule, overrule_explained};
 use super::{Controller, Diagnostics, Explanation, Observation, Rule};
 use crate::building::{BuildingParams, EndOfWeek};
 use crate::method::Method;
@@ -269,11 +269,10 @@ impl Controller for Mpc {
             .copied();
         let rule = planned.map(|x| {
             if plan_stands(obs, x) {
-                return Rule::Proposal;
+                Rule::Proposal
+            } else {
+                overrule_explained(x, obs).1
             }
-            let mut counts = OverruleCounts::default();
-            overrule(x, obs, &mut counts);
-            Rule::from_counts(&OverruleCounts::default(), &counts)
         });
         Explanation {
             proposal: planned,

@@ -47,6 +47,25 @@ pub struct OptimalSettings {
     pub milp: Settings,
 }
 
+impl OptimalSettings {
+    /// The week as posed with hard (`soft = false`) or soft comfort.
+    pub fn week_options(&self, soft: bool) -> WeekOptions {
+        WeekOptions {
+            soft_comfort_eur_per_kh: soft.then_some(self.soft_comfort_eur_per_kh),
+            ..WeekOptions::default()
+        }
+    }
+
+    /// The posings tried in order (soft comfort or not): what [`ComfortMode`] means.
+    pub fn posings(&self) -> &'static [bool] {
+        match self.comfort {
+            ComfortMode::Hard => &[false],
+            ComfortMode::SoftIfInfeasible => &[false, true],
+            ComfortMode::Soft => &[true],
+        }
+    }
+}
+
 impl Default for OptimalSettings {
     fn default() -> Self {
         Self {
@@ -98,16 +117,9 @@ impl OptimalControl {
         &self.schedule
     }
 
-    fn options(&self, soft: bool) -> WeekOptions {
-        WeekOptions {
-            soft_comfort_eur_per_kh: soft.then_some(self.settings.soft_comfort_eur_per_kh),
-            ..WeekOptions::default()
-        }
-    }
-
     /// Solves one posing of the week; `None` when it is infeasible.
     fn solve(&mut self, coef: &WeekCoefficients, soft: bool) -> Result<bool, ControlError> {
-        let options = self.options(soft);
+        let options = self.settings.week_options(soft);
         let dp = week_dp::solve(coef, &options);
         self.report.max_pieces = dp.max_pieces;
         if dp.status == Status::Infeasible {

@@ -53,6 +53,13 @@ pub fn features(obs: &Observation<'_>) -> Features {
     ]
 }
 
+/// [`overrule`] on fresh counts, with the rule that decided (for explanations; the rules are pure).
+pub fn overrule_explained(raw: f64, obs: &Observation<'_>) -> (f64, Rule) {
+    let mut counts = OverruleCounts::default();
+    let x = overrule(raw, obs, &mut counts);
+    (x, Rule::from_counts(&OverruleCounts::default(), &counts))
+}
+
 /// The rules applied to a proposal `raw` in the situation `obs`; returns the modulation and counts
 /// the rules that changed it. A pure function so that each rule can be tested on its own.
 pub fn overrule(raw: f64, obs: &Observation<'_>, counts: &mut OverruleCounts) -> f64 {
@@ -157,13 +164,11 @@ impl Controller for PscMl<'_> {
     fn explain(&self, obs: &Observation<'_>, _decided: f64) -> Explanation {
         let x = features(obs);
         let raw = self.model.predict(&x);
-        let mut counts = OverruleCounts::default();
-        overrule(raw, obs, &mut counts);
         Explanation {
             price_factor: Some(x[3]),
             storage_factor: Some(x[4]),
             proposal: Some(raw),
-            rule: Some(Rule::from_counts(&OverruleCounts::default(), &counts)),
+            rule: Some(overrule_explained(raw, obs).1),
         }
     }
 

@@ -7,7 +7,7 @@ use super::ExperimentError;
 use super::config::ExperimentConfig;
 use crate::building::{BuildingParams, Cluster};
 use crate::controller::optimal::OptimalSettings;
-use crate::controller::{self, Controller, Mpc, OverruleCounts, PscMl, Schedule};
+use crate::controller::{self, Controller, OverruleCounts, PscMl, Schedule};
 use crate::imitation::{dagger_week, expert_value_functions, expert_week};
 use crate::learning::{Dataset, EpochReport, ModelConfig, Regressor, TrainOutcome, train};
 use crate::method::Method;
@@ -228,10 +228,7 @@ fn reference_controller(
     method: Method,
     config: &ExperimentConfig,
 ) -> Result<Box<dyn Controller>, ExperimentError> {
-    if method == Method::Mpc {
-        return Ok(Box::new(Mpc::new(config.mpc.clone())));
-    }
-    controller::reference_controller(method)
+    controller::model_free_controller(method, &config.mpc)
         .ok_or_else(|| ExperimentError::Unavailable(method.to_string()))
 }
 

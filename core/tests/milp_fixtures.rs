@@ -26,30 +26,13 @@ struct Instance {
     starts: u32,
 }
 
+/// A fixture week through the project's own week-CSV import (the `slot` variant).
 fn read_week(path: &std::path::Path) -> Week {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    assert_eq!(
-        header,
-        ["slot", "price_ct_kwh", "t_out_c", "q_heat_w", "p_el_w"]
-    );
-    let (mut p, mut t, mut q, mut e) = (vec![], vec![], vec![], vec![]);
-    for line in lines.filter(|l| !l.trim().is_empty()) {
-        let f: Vec<f64> = line.split(',').map(|v| v.trim().parse().unwrap()).collect();
-        p.push(f[1]);
-        t.push(f[2]);
-        q.push(f[3]);
-        e.push(f[4]);
-    }
-    Week {
-        price_ct_kwh: p,
-        t_out_c: t,
-        q_heat_w: q,
-        p_el_w: e,
-    }
-    .checked()
-    .unwrap()
+    let name = path.display().to_string();
+    psc_core::import::parse_week_csv(&text, &name, &Default::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .week
 }
 
 fn instances() -> Vec<Instance> {

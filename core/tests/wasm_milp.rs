@@ -24,23 +24,11 @@ const WEEKS: &[(&str, &str)] = fixtures!(
     "c50_w42", "c50_w48", "c80_w02", "c80_w06", "c80_w10", "c80_w42", "c80_w48"
 );
 
+/// A fixture week through the project's own week-CSV import (the `slot` variant).
 fn week(csv: &str) -> Week {
-    let mut cols: [Vec<f64>; 4] = Default::default();
-    for line in csv.lines().skip(1).filter(|l| !l.trim().is_empty()) {
-        let f: Vec<f64> = line.split(',').map(|v| v.trim().parse().unwrap()).collect();
-        for (k, col) in cols.iter_mut().enumerate() {
-            col.push(f[k + 1]);
-        }
-    }
-    let [p, t, q, e] = cols;
-    Week {
-        price_ct_kwh: p,
-        t_out_c: t,
-        q_heat_w: q,
-        p_el_w: e,
-    }
-    .checked()
-    .unwrap()
+    psc_core::import::parse_week_csv(csv, "fixture", &Default::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .week
 }
 
 fn reference(name: &str) -> (f64, f64) {

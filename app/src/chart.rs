@@ -482,15 +482,30 @@ pub fn PanelCanvas(panel: Signal<Option<Panel>>, id: &'static str, label: String
             <figcaption id=desc_id class="sr-only">
                 {move || panel.get().map(|p| describe(&p)).unwrap_or_else(|| "No data yet.".to_string())}
             </figcaption>
-            <button type="button" class="png" id=format!("{id}-png")
-                aria-label=format!("Download {label} as PNG")
-                on:click=move |_| set_error.set(crate::files::download_canvas(id, &format!("{id}.png")).err())>
-                "PNG"
-            </button>
-            <Show when=move || error.get().is_some()>
-                <p class="error" role="alert">{move || error.get()}</p>
-            </Show>
+            <ChartFooter canvas_id=id.to_string() file=format!("{id}.png")
+                label=format!("Download {label} as PNG") error set_error/>
         </figure>
+    }
+}
+
+/// A chart's PNG download button and its error line (from drawing or from the download).
+#[component]
+pub fn ChartFooter(
+    canvas_id: String,
+    file: String,
+    label: String,
+    error: ReadSignal<Option<String>>,
+    set_error: WriteSignal<Option<String>>,
+) -> impl IntoView {
+    let button_id = format!("{canvas_id}-png");
+    view! {
+        <button type="button" class="png" id=button_id aria-label=label
+            on:click=move |_| set_error.set(crate::files::download_canvas(&canvas_id, &file).err())>
+            "PNG"
+        </button>
+        <Show when=move || error.get().is_some()>
+            <p class="error" role="alert">{move || error.get()}</p>
+        </Show>
     }
 }
 

@@ -13,8 +13,7 @@ use plotters::prelude::*;
 use psc_core::Method;
 use serde::Deserialize;
 
-use crate::chart::{BarAxes, grouped_bars, method_color, shade};
-use crate::files;
+use crate::chart::{BarAxes, ChartFooter, grouped_bars, method_color, shade};
 
 /// The embedded results (`psc_core::experiment::MethodSummary` does not fit: the rows carry only
 /// the costs and savings, without variant, weeks, comfort …).
@@ -250,14 +249,8 @@ pub fn PriceYearsSection() -> impl IntoView {
                         "PSC-ANN's saving over PSC per price year and cluster (described below)"
                     </canvas>
                     <figcaption id="price-years-chart-desc" class="sr-only">{describe(study)}</figcaption>
-                    <button type="button" class="png" id="price-years-chart-png"
-                        aria-label="Download the bar chart of the price years as PNG"
-                        on:click=move |_| set_error.set(files::download_canvas("price-years-chart", "price-years.png").err())>
-                        "PNG"
-                    </button>
-                    <Show when=move || error.get().is_some()>
-                        <p class="error" role="alert">{move || error.get()}</p>
-                    </Show>
+                    <ChartFooter canvas_id="price-years-chart".to_string() file="price-years.png".to_string()
+                        label="Download the bar chart of the price years as PNG".to_string() error set_error/>
                 </figure>
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="price-years-caption">
                 <table class="results" id="price-years-table" aria-describedby="price-years-table-note">

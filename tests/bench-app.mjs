@@ -1,7 +1,10 @@
 // `cargo xtask bench app`: load timings of the release build and, optionally, the Figure 1 preset at
-// full scale (or another preset) on the worker pool, in Debian's headless Chromium.
+// full scale (or another preset) on the worker pool, in Debian's headless Chromium, with the
+// workers' time split into optimal weeks, trainings and evaluations (from the page's status line,
+// which the app writes from what its workers measured). The machine's load is printed with it.
 // Usage: node tests/bench-app.mjs URL [--preset=NAME]
 import { chromium } from 'playwright-core';
+import { loadavg } from 'node:os';
 
 const [url, ...flags] = process.argv.slice(2);
 const preset = flags.find((f) => f.startsWith('--preset='))?.slice('--preset='.length);
@@ -38,6 +41,7 @@ try {
     await page.selectOption('#exp-preset', preset);
     out.preset = preset;
     out.workers = await page.evaluate(() => Math.min(8, Math.max(1, navigator.hardwareConcurrency || 1)));
+    out.load_average_before = loadavg().map((l) => Number(l.toFixed(2)));
     const started = Date.now();
     await page.click('#exp-start');
     await page.waitForSelector('#exp-results tbody tr', { timeout: 3_600_000 });
@@ -49,9 +53,54 @@ try {
     out.evaluated_weeks = records;
     out.ms_per_week = (1000 * out.wall_s) / records;
     out.status = await page.$eval('#exp-status', (e) => e.textContent);
+    out.split = workerSplit(out.status);
+    out.load_average = loadavg().map((l) => Number(l.toFixed(2)));
     await context.close();
   }
 } finally {
   await browser.close();
 }
 console.log(JSON.stringify(out, null, 2));
+if (out.split) console.log(`\n${splitTable(out)}`);
+
+/** "1 min 05 s" or "12 s" or "4.2 s" (the app's `format_seconds`) in seconds. */
+function seconds(text) {
+  const m = /^(?:(\d+) min )?([\d.]+) s$/.exec(text.trim());
+  return m ? 60 * Number(m[1] ?? 0) + Number(m[2]) : NaN;
+}
+
+/** The status line's "Worker time 3 min 35 s: optimal weeks 60.1 s (1278), trainings …" as numbers. */
+function workerSplit(status) {
+  const m = /Worker time ([^:]+): optimal weeks ([\d.]+) s \((\d+)\), trainings ([\d.]+) s \((\d+)\), evaluations ([\d.]+) s \((\d+)\)/.exec(status);
+  if (!m) return null;
+  const kind = (s, n) => ({ seconds: Number(s), count: Number(n) });
+  return {
+    busy_s: seconds(m[1]),
+    optimal_weeks: kind(m[2], m[3]),
+    trainings: kind(m[4], m[5]),
+    evaluations: kind(m[6], m[7]),
+  };
+}
+
+/** The split as a Markdown table: each kind's time summed over the workers, per item and share. */
+function splitTable(o) {
+  const s = o.split;
+  const rows = [
+    ['optimal weeks (expert solves)', s.optimal_weeks],
+    ['trainings', s.trainings],
+    ['evaluations (test weeks controlled)', s.evaluations],
+  ];
+  const counted = rows.reduce((a, [, k]) => a + k.seconds, 0);
+  const share = (x) => `${((100 * x) / s.busy_s).toFixed(0)} %`;
+  const lines = [
+    `${o.preset} on ${o.workers} worker(s): wall ${o.wall_s.toFixed(1)} s (click to table); load average (1, 5, 15 min) ${o.load_average_before.join(' ')} before, ${o.load_average.join(' ')} after`,
+    '',
+    '| what | summed over workers | count | per item | share of busy time |',
+    '|---|---|---|---|---|',
+    ...rows.map(([name, k]) => `| ${name} | ${k.seconds.toFixed(1)} s | ${k.count} | ${((1000 * k.seconds) / Math.max(k.count, 1)).toFixed(1)} ms | ${share(k.seconds)} |`),
+    `| other (setup, training data, messages) | ${(s.busy_s - counted).toFixed(1)} s | | | ${share(s.busy_s - counted)} |`,
+    `| workers busy (task posted to result) | ${s.busy_s.toFixed(1)} s | | | 100 % |`,
+    `| workers idle (workers × wall − busy) | ${(o.workers * o.wall_s - s.busy_s).toFixed(1)} s | | | |`,
+  ];
+  return lines.join('\n');
+}

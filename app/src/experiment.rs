@@ -4,7 +4,7 @@
 //! time-left estimate, and the finished experiment ([`Outcome`], kept in local storage).
 
 use psc_core::experiment::{
-    Experiment, ExperimentConfig, Record, Summary, Task, TaskOutput, preset,
+    Experiment, ExperimentConfig, Record, Summary, Task, TaskOutput, TaskTimes, preset,
 };
 use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
@@ -208,13 +208,34 @@ pub struct Outcome {
     pub records: Vec<Record>,
     pub seconds: f64,
     pub workers: usize,
+    /// Where the workers' time went (absent in outcomes stored before it was measured).
+    #[serde(default)]
+    pub times: WorkerTimes,
+}
+
+/// Where the time of an experiment on the pool went, summed over the workers.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct WorkerTimes {
+    /// From posting each task to its result arriving, s: the workers' busy time, messages included.
+    pub busy_seconds: f64,
+    /// The core's split of the tasks' time, measured in the workers.
+    pub work: TaskTimes,
 }
 
 impl Outcome {
-    /// The status line once it is done.
+    /// The status line once it is done, with where the workers' time went.
     pub fn status(&self) -> String {
+        let split = if self.times.busy_seconds > 0.0 {
+            format!(
+                " Worker time {}: {}.",
+                format_seconds(self.times.busy_seconds),
+                self.times.work
+            )
+        } else {
+            String::new()
+        };
         format!(
-            "Done: {} records in {} with {} worker(s).",
+            "Done: {} records in {} with {} worker(s).{split}",
             self.records.len(),
             format_seconds(self.seconds),
             self.workers
@@ -252,6 +273,9 @@ pub struct WorkerPool {
     outputs: Vec<(usize, TaskOutput)>,
     /// Per worker: its task and the share of it done.
     current: Vec<Option<(usize, f64)>>,
+    /// Per worker: when its task was posted, ms.
+    posted_ms: Vec<f64>,
+    times: WorkerTimes,
     started_ms: f64,
 }
 
@@ -262,6 +286,7 @@ pub struct Finished {
     pub outputs: Vec<(usize, TaskOutput)>,
     pub seconds: f64,
     pub workers: usize,
+    pub times: WorkerTimes,
 }
 
 impl WorkerPool {
@@ -275,6 +300,8 @@ impl WorkerPool {
             next: 0,
             outputs: Vec::new(),
             current: vec![None; n],
+            posted_ms: vec![now_ms; n],
+            times: WorkerTimes::default(),
             started_ms: now_ms,
         }
     }
@@ -284,8 +311,9 @@ impl WorkerPool {
         self.current.len()
     }
 
-    /// The next task for worker `i` as its request, or `None` when none is left (it is then idle).
-    pub fn next_request(&mut self, i: usize) -> Option<Request> {
+    /// The next task for worker `i` as its request, posted at `now_ms`, or `None` when none is
+    /// left (it is then idle).
+    pub fn next_request(&mut self, i: usize, now_ms: f64) -> Option<Request> {
         if self.next >= self.tasks.len() {
             self.current[i] = None;
             return None;
@@ -293,6 +321,7 @@ impl WorkerPool {
         let index = self.next;
         self.next += 1;
         self.current[i] = Some((index, 0.0));
+        self.posted_ms[i] = now_ms;
         Some(Request::Task {
             config: Box::new(self.config.clone()),
             index,
@@ -325,8 +354,10 @@ impl WorkerPool {
         )
     }
 
-    /// Worker `i` finished task `index` (it is then idle).
-    pub fn done(&mut self, i: usize, index: usize, output: TaskOutput) {
+    /// Worker `i` finished task `index`, its result arriving at `now_ms` (it is then idle).
+    pub fn done(&mut self, i: usize, index: usize, output: TaskOutput, now_ms: f64) {
+        self.times.busy_seconds += (now_ms - self.posted_ms[i]) / 1000.0;
+        self.times.work += output.times;
         self.outputs.push((index, output));
         self.current[i] = None;
     }
@@ -338,6 +369,7 @@ impl WorkerPool {
             outputs: std::mem::take(&mut self.outputs),
             seconds: self.seconds(now_ms),
             workers: self.size(),
+            times: self.times,
         })
     }
 
@@ -451,13 +483,13 @@ mod tests {
         assert_eq!(pool.size(), n.min(8));
         let mut pool2 = WorkerPool::new(config.clone(), plan(&config).unwrap(), 0, 0.0);
         assert_eq!(pool2.size(), 1, "at least one worker");
-        assert!(pool2.next_request(0).is_some());
+        assert!(pool2.next_request(0, 0.0).is_some());
         // Each worker gets the next task in order.
-        let Some(Request::Task { index, .. }) = pool.next_request(0) else {
+        let Some(Request::Task { index, .. }) = pool.next_request(0, 1_000.0) else {
             panic!("a task")
         };
         assert_eq!(index, 0);
-        let Some(Request::Task { index, .. }) = pool.next_request(1) else {
+        let Some(Request::Task { index, .. }) = pool.next_request(1, 1_500.0) else {
             panic!("a task")
         };
         assert_eq!(index, 1);
@@ -472,22 +504,24 @@ mod tests {
         );
         assert!(pool.take_finished(3_000.0).is_none());
         // Every task done (in any order, by any worker): the outputs, for `finish`.
-        let output = || TaskOutput {
-            records: vec![],
-            loss_curves: vec![],
-            notes: vec![],
-            solved: vec![],
-        };
-        pool.done(1, 1, output());
-        pool.done(0, 0, output());
+        // Each task took 0.5 s of training in its worker (as the core measured it).
+        let mut output = TaskOutput::default();
+        output.times.trainings.count = 1;
+        output.times.trainings.seconds = 0.5;
+        pool.done(1, 1, output.clone(), 3_500.0);
+        pool.done(0, 0, output.clone(), 4_000.0);
         assert!((pool.overall() - 2.0 / n as f64).abs() < 1e-9);
-        while let Some(Request::Task { index, .. }) = pool.next_request(0) {
-            pool.done(0, index, output());
+        while let Some(Request::Task { index, .. }) = pool.next_request(0, 4_000.0) {
+            pool.done(0, index, output.clone(), 4_000.0);
         }
-        assert!(pool.next_request(1).is_none(), "none left");
+        assert!(pool.next_request(1, 4_000.0).is_none(), "none left");
         assert_eq!(pool.overall(), 1.0);
         let f = pool.take_finished(5_500.0).expect("finished");
         assert_eq!((f.outputs.len(), f.seconds, f.workers), (n, 4.5, n.min(8)));
+        // Busy from posting to the result: 2 s + 3 s (the other tasks took no time).
+        assert_eq!(f.times.busy_seconds, 5.0);
+        assert_eq!(f.times.work.trainings.count, n);
+        assert!((f.times.work.trainings.seconds - 0.5 * n as f64).abs() < 1e-9);
         let mut indices: Vec<usize> = f.outputs.iter().map(|(i, _)| *i).collect();
         indices.sort();
         assert_eq!(indices, (0..n).collect::<Vec<_>>());

@@ -30,10 +30,11 @@ use crate::experiment_results::{
 };
 use crate::files;
 use crate::form::ignored_note;
+use crate::guide::Guide;
 use crate::paper_comparison::PaperComparisonSection;
 use crate::price_years::PriceYearsSection;
 use crate::protocol::Response;
-use crate::route::{location_hash, replace_hash};
+use crate::route::{Page, location_hash, replace_hash};
 use crate::storage;
 use crate::workers;
 
@@ -65,6 +66,19 @@ pub fn ExperimentsPage() -> impl IntoView {
     let running = RwSignal::new(false);
     let fraction = RwSignal::new(0.0f64);
     let status = RwSignal::new(ignored_note(&ignored).unwrap_or_default());
+    // A guide step followed while this page is open ("Reproduce Table 2" with another preset in
+    // the form): its link's preset replaces the form, as opening the page by it would.
+    if let Some(guide) = use_context::<Guide>() {
+        Effect::new(move |seen: Option<u32>| {
+            let (count, href) = guide.followed();
+            if seen.is_some_and(|s| s != count) && Page::from_hash(href) == Page::Experiments {
+                let (linked, ignored) = ExperimentForm::from_query(href);
+                form.set(linked);
+                status.set(ignored_note(&ignored).unwrap_or_default());
+            }
+            count
+        });
+    }
     let outcome = RwSignal::new(storage::load_json::<Outcome>(STORE_KEY));
     let pool: Rc<RefCell<Option<Running>>> = Rc::new(RefCell::new(None));
     let pool = StoredValue::new_local(pool);
@@ -82,7 +96,7 @@ pub fn ExperimentsPage() -> impl IntoView {
         let cell = pool.get_value();
         let mut guard = cell.borrow_mut();
         let Some(r) = guard.as_mut() else { return };
-        if let Some(request) = r.pool.next_request(i)
+        if let Some(request) = r.pool.next_request(i, workers::now_ms())
             && let Some(w) = r.workers.get(i)
         {
             let _ = workers::post(w, &request);
@@ -107,7 +121,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                 let cell = pool.get_value();
                 let mut guard = cell.borrow_mut();
                 let Some(r) = guard.as_mut() else { return };
-                r.pool.done(i, index, *output);
+                r.pool.done(i, index, *output, workers::now_ms());
                 fraction.set(r.pool.overall());
                 let finished = r.pool.take_finished(workers::now_ms());
                 if finished.is_some() {
@@ -129,6 +143,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                         records,
                         seconds: f.seconds,
                         workers: f.workers,
+                        times: f.times,
                     };
                     storage::store_json(STORE_KEY, &o);
                     status.set(o.status());

@@ -147,6 +147,17 @@ fn train_job(job: &TrainJob, send: &mut dyn FnMut(Response)) -> Result<Response,
     })
 }
 
+/// The high-resolution clock of the page or worker this runs in (`Date.now()` has whole
+/// milliseconds, as long as some evaluations take).
+#[cfg(target_arch = "wasm32")]
+fn clock() -> Option<web_sys::Performance> {
+    use wasm_bindgen::JsCast;
+    js_sys::Reflect::get(&js_sys::global(), &"performance".into())
+        .ok()?
+        .dyn_into()
+        .ok()
+}
+
 thread_local! {
     /// The last experiment's expert schedules solved in this worker.
     static EXPERT_CACHE: RefCell<Option<(ExperimentConfig, Vec<SolvedWeek>)>> = const { RefCell::new(None) };
@@ -165,15 +176,19 @@ fn run_task(
         _ => Vec::new(),
     });
     let experiment = Experiment::new(config.clone(), &*set).map_err(|e| e.to_string())?;
-    // Training times in the records: the browser's clock (the core reads none).
+    // Training times in the records and the split of the task's time: the browser's clock (the
+    // core reads none).
     #[cfg(target_arch = "wasm32")]
-    let experiment = experiment.with_clock(|| js_sys::Date::now() / 1000.0);
+    let experiment = match clock() {
+        Some(performance) => experiment.with_clock(move || performance.now() / 1000.0),
+        None => experiment.with_clock(|| js_sys::Date::now() / 1000.0),
+    };
     let mut experiment = experiment;
     experiment.absorb(TaskOutput {
         solved: known,
         ..TaskOutput::default()
     });
-    let output = experiment
+    let mut output = experiment
         .run_task(index, task, &mut |p| {
             send(Response::Progress {
                 fraction: p.fraction,
@@ -182,12 +197,15 @@ fn run_task(
             ControlFlow::Continue(())
         })
         .map_err(|e| e.to_string())?;
+    // The weeks stay in this worker: the page needs only the records, and sending the schedules
+    // (336 numbers a week) would double the size of the message.
+    let solved = std::mem::take(&mut output.solved);
     EXPERT_CACHE.with_borrow_mut(|c| {
         if !matches!(c, Some((cached_for, _)) if *cached_for == config) {
             *c = Some((config.clone(), Vec::new()));
         }
-        if let Some((_, solved)) = c {
-            solved.extend(output.solved.iter().cloned());
+        if let Some((_, known)) = c {
+            known.extend(solved);
         }
     });
     Ok(Response::TaskDone {
@@ -289,7 +307,8 @@ mod tests {
             match got.pop() {
                 Some(Response::TaskDone { output, .. }) => {
                     assert!(!output.records.is_empty());
-                    solved.push(output.solved.len());
+                    assert!(output.solved.is_empty(), "the worker keeps its weeks");
+                    solved.push(output.times.expert_weeks.count);
                 }
                 other => panic!("expected a task result, got {other:?}"),
             }

@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use psc_core::EndOfWeek;
 use psc_core::experiment::{
-    Experiment, ExperimentConfig, PRESETS, TaskOutput, WeekSource, preset_or_error,
+    Experiment, ExperimentConfig, PRESETS, TaskOutput, TaskTimes, WeekSource, preset_or_error,
 };
 use psc_core::scenario::{PriceYear, ScenarioSet};
 use std::collections::BTreeMap;
@@ -246,6 +246,10 @@ fn write_results(
     let mut experiment = Experiment::new(config.clone(), scenarios)?;
     let tasks = experiment.tasks().len();
     let solved: usize = outputs.values().map(|o| o.solved.len()).sum();
+    let mut times = TaskTimes::default();
+    for o in outputs.values() {
+        times += o.times;
+    }
     for output in outputs.into_values() {
         experiment.absorb(output);
     }
@@ -267,6 +271,7 @@ fn write_results(
         started.elapsed().as_secs_f64(),
         out.display()
     )?;
+    writeln!(stdout, "time summed over threads: {times}")?;
     writeln!(
         stdout,
         "prices {}, end of week {}; savings are 1 − cost / reference cost (positive: cheaper), \

@@ -2,7 +2,8 @@
 //! [`ExperimentConfig`], named presets ([`preset`]), a runner made of small [`Task`]s with progress
 //! reports and cancellation (so the app can run tasks in workers), one [`Record`] per evaluated
 //! (cluster, building, week, run, method) and the [`Summary`] behind Table 2 and Figures 1–4.
-//! The core reads no clock: a caller that wants training times passes one in.
+//! The core reads no clock: a caller that wants training times and where a task's time went
+//! ([`TaskTimes`]) passes one in.
 
 pub(crate) mod config;
 pub(crate) mod presets;
@@ -15,7 +16,7 @@ pub use config::{ExperimentConfig, MlpVariant, TABLE2_WEEKS};
 pub use presets::{PRESETS, preset, preset_names};
 pub use runner::{
     Experiment, ExpertCache, ExpertSchedule, LossCurve, NoSchedule, Progress, Record, SolvedWeek,
-    Task, TaskOutput, WeekSource,
+    Task, TaskOutput, TaskTimes, WeekSource, WorkTime,
 };
 pub use summary::{MethodSummary, Summary, WeekRow, saving, summarise};
 

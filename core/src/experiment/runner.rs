@@ -229,6 +229,71 @@ pub struct TaskOutput {
     pub notes: Vec<String>,
     /// Expert schedules solved during the task, to merge into the main cache.
     pub solved: Vec<SolvedWeek>,
+    /// Where the task's time went (seconds only when the experiment has a clock).
+    #[serde(default)]
+    pub times: TaskTimes,
+}
+
+/// How often a kind of work ran in a task and how long it took in total, in seconds of the
+/// experiment's clock (0 without one).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct WorkTime {
+    /// How many times it ran.
+    pub count: usize,
+    /// Their time in total, s.
+    pub seconds: f64,
+}
+
+impl WorkTime {
+    /// Counts one more run that took `seconds` (if there is a clock).
+    fn add(&mut self, seconds: Option<f64>) {
+        self.count += 1;
+        self.seconds += seconds.unwrap_or(0.0);
+    }
+}
+
+/// Where a task's time went, to see what an experiment costs: the expert's optimal weeks (solved,
+/// not served from the cache; DAgger's value functions included), the trainings (DAgger's rounds
+/// included) and the evaluations (every method controlling a test week, the expert's replay
+/// included). What is left of a task's time is setup, training data and DAgger's roll-outs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TaskTimes {
+    /// Optimal weeks solved by the expert.
+    pub expert_weeks: WorkTime,
+    /// Models trained.
+    pub trainings: WorkTime,
+    /// Weeks controlled by a method for a record.
+    pub evaluations: WorkTime,
+}
+
+impl std::fmt::Display for TaskTimes {
+    /// `optimal weeks 41.2 s (1278), trainings 80.1 s (180), evaluations 20.5 s (6000)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kinds = [
+            ("optimal weeks", self.expert_weeks),
+            ("trainings", self.trainings),
+            ("evaluations", self.evaluations),
+        ];
+        for (i, (name, w)) in kinds.into_iter().enumerate() {
+            let sep = if i == 0 { "" } else { ", " };
+            write!(f, "{sep}{name} {:.1} s ({})", w.seconds, w.count)?;
+        }
+        Ok(())
+    }
+}
+
+impl std::ops::AddAssign for TaskTimes {
+    /// Sums the times of several tasks (of one worker or of all).
+    fn add_assign(&mut self, other: Self) {
+        for (mine, theirs) in [
+            (&mut self.expert_weeks, other.expert_weeks),
+            (&mut self.trainings, other.trainings),
+            (&mut self.evaluations, other.evaluations),
+        ] {
+            mine.count += theirs.count;
+            mine.seconds += theirs.seconds;
+        }
+    }
 }
 
 /// The expert's schedules per (cluster, building, week); failures are cached too, so an infeasible
@@ -454,6 +519,11 @@ impl<'s> Experiment<'s> {
         self.clock.as_ref().map(|c| c())
     }
 
+    /// Seconds since the clock read `start`.
+    fn since(&self, start: Option<f64>) -> Option<f64> {
+        Some(self.now()? - start?)
+    }
+
     fn report(
         &self,
         index: usize,
@@ -478,13 +548,14 @@ impl<'s> Experiment<'s> {
         Ok(self.source.week(cluster, building, week)?)
     }
 
-    /// The expert's schedule of a week, from the cache or solved now (and recorded in `solved`).
+    /// The expert's schedule of a week, from the cache or solved now (and recorded in the task's
+    /// `solved` weeks and times).
     fn expert_schedule(
         &mut self,
         cluster: Cluster,
         building: usize,
         week: u32,
-        solved: &mut Vec<SolvedWeek>,
+        out: &mut TaskOutput,
     ) -> Result<ExpertSchedule, ExperimentError> {
         let key = (cluster, building, week);
         if let Some(found) = self.cache.schedules.get(&key) {
@@ -494,14 +565,16 @@ impl<'s> Experiment<'s> {
         let data = self.week(cluster, building, week)?;
         let params = self.params(cluster, building);
         let mut expert = reference_controller(self.config.expert, &self.config)?;
+        let start = self.now();
         let result = simulate(&data, &params, expert.as_mut())
             .map(|t| t.modulation)
             .map_err(|e| NoSchedule {
                 reason: e.to_string(),
             });
+        out.times.expert_weeks.add(self.since(start));
         self.cache.solved += 1;
         self.cache.insert(key, result.clone());
-        solved.push((key, result.clone()));
+        out.solved.push((key, result.clone()));
         Ok(result)
     }
 
@@ -517,7 +590,7 @@ impl<'s> Experiment<'s> {
         let params = self.params(cluster, building);
         let mut data = Dataset::default();
         for &w in weeks {
-            match self.expert_schedule(cluster, building, w, &mut out.solved)? {
+            match self.expert_schedule(cluster, building, w, out)? {
                 Ok(schedule) => {
                     let week = self.week(cluster, building, w)?;
                     let mut replay = Schedule::new(self.config.expert, schedule);
@@ -593,8 +666,14 @@ impl<'s> Experiment<'s> {
             let params = self.params(cluster, building);
             for &method in &methods {
                 // The expert's schedule is cached: replaying it is the same closed loop.
-                let traj = if method == self.config.expert {
-                    match self.expert_schedule(cluster, building, week, &mut out.solved)? {
+                let expert_schedule = if method == self.config.expert {
+                    Some(self.expert_schedule(cluster, building, week, out)?)
+                } else {
+                    None
+                };
+                let start = self.now();
+                let traj = if let Some(schedule) = expert_schedule {
+                    match schedule {
                         Ok(s) => simulate(&data, &params, &mut Schedule::new(method, s)),
                         Err(e) => {
                             out.notes.push(format!(
@@ -610,6 +689,7 @@ impl<'s> Experiment<'s> {
                         reference_controller(method, &self.config)?.as_mut(),
                     )
                 };
+                out.times.evaluations.add(self.since(start));
                 let traj = match traj {
                     Ok(t) => t,
                     Err(e) => {
@@ -663,11 +743,7 @@ impl<'s> Experiment<'s> {
         if cancelled {
             return Err(ExperimentError::Cancelled);
         }
-        let seconds = match (start, self.now()) {
-            (Some(a), Some(b)) => Some(b - a),
-            _ => None,
-        };
-        Ok((outcome, seconds))
+        Ok((outcome, self.since(start)))
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -713,7 +789,10 @@ impl<'s> Experiment<'s> {
         let mut experts = Vec::with_capacity(weeks.len());
         for &w in weeks {
             let week = self.week(cluster, building, w)?;
-            match expert_value_functions(&week, &params, &settings) {
+            let start = self.now();
+            let value_functions = expert_value_functions(&week, &params, &settings);
+            out.times.expert_weeks.add(self.since(start));
+            match value_functions {
                 Some(vf) => experts.push((w, week, vf)),
                 None => out.notes.push(format!(
                     "cluster {cluster}, building {building}, week {w}: no optimal value functions for DAgger"
@@ -759,6 +838,7 @@ impl<'s> Experiment<'s> {
             data.extend(added);
             let label = format!("{}, DAgger round {}/{rounds}", run.label, round + 1);
             trained = self.train_model(index, run.config, &data, run.seed, &label, progress)?;
+            out.times.trainings.add(trained.1);
         }
         if fallbacks > 0 {
             out.notes.push(format!(
@@ -843,6 +923,7 @@ impl<'s> Experiment<'s> {
                 ]);
                 let trained =
                     self.train_model(index, model_config, &data, seed, &label, progress)?;
+                out.times.trainings.add(trained.1);
                 let (trained, rows) = if method.is_dagger() {
                     let experts = match &mut experts {
                         Some(e) => e,
@@ -883,6 +964,7 @@ impl<'s> Experiment<'s> {
                     None => buildings.clone(),
                 };
                 for &building in &targets {
+                    let start = self.now();
                     out.records.push(self.evaluate(
                         *method,
                         cluster,
@@ -894,6 +976,7 @@ impl<'s> Experiment<'s> {
                         train_building,
                         rows,
                     )?);
+                    out.times.evaluations.add(self.since(start));
                 }
             }
         }

@@ -1,7 +1,9 @@
 // Browser test of the paper on the first page: node tests/e2e-models.mjs URL [ARTIFACT_DIR]
 // On a first visit (fresh profile, nothing stored), the week explorer shows five methods, PSC-ANN
 // among them with the app's shipped model of the week's cluster (and says what that model was trained
-// on), also after switching to another cluster; the Experiments page shows the precomputed Table 2
+// on), also after switching to another cluster; the models are files beside the page, each fetched
+// when its cluster is first shown; a model that cannot be fetched leaves the other four methods, a
+// message that says so and no panic; the Experiments page shows the precomputed Table 2
 // and Figure 1 beside the paper's numbers before anything is run, and "Run Table 2 live" starts that
 // preset in the workers (then cancelled). Exits non-zero on any failure or page error.
 import { join } from 'node:path';
@@ -15,6 +17,12 @@ const browser = await launch();
 const context = await browser.newContext({ viewport: { width: 1280, height: 1400 } });
 const page = await context.newPage();
 const pageErrors = pageErrorsOf(page);
+/** The model files the page itself asked for (not the service worker's precache), in order. */
+const modelRequests = [];
+page.on('request', (r) => {
+  const file = /\/models\/([^/?#]+)$/.exec(r.url())?.[1];
+  if (file && !r.serviceWorker()) modelRequests.push(file);
+});
 
 /** The week explorer's rows as {method, cost, comfort}. */
 const readTable = () =>
@@ -51,6 +59,10 @@ try {
   const stored = await page.evaluate(() => Object.keys(localStorage).filter((k) => /model/i.test(k)));
   check(stored.length === 0, `first visit: no model in local storage (${stored.join(', ') || 'none'})`);
   await checkFive('first week');
+  check(
+    modelRequests.join(' ') === 'psc-ann-c50.json',
+    `first week: the page fetched its cluster's model only (${modelRequests.join(', ') || 'none'})`,
+  );
   const note = (await page.textContent('#shipped-model-note').catch(() => '')) ?? '';
   check(
     /cluster/.test(note) && /building 0/.test(note) && /week 2 is not among them/.test(note),
@@ -67,6 +79,35 @@ try {
   await checkFive('cluster 80');
   const note80 = (await page.textContent('#shipped-model-note').catch(() => '')) ?? '';
   check(/80 kWh/.test(note80), `cluster 80: the note names the 80 kWh cluster's model (${note80.trim().slice(0, 80)}…)`);
+  check(
+    modelRequests.join(' ') === 'psc-ann-c50.json psc-ann-c80.json',
+    `cluster 80: its model was fetched when it was first shown (${modelRequests.join(', ')})`,
+  );
+
+  // A model that cannot be fetched (no service worker to answer from its cache): the other
+  // methods, a message saying which file failed, and no panic.
+  const blocked = await browser.newContext({ viewport: { width: 1280, height: 1400 }, serviceWorkers: 'block' });
+  await blocked.route('**/models/psc-ann-c25.json', (r) => r.abort());
+  const broken = await blocked.newPage();
+  const panics = [];
+  broken.on('pageerror', (e) => panics.push(e.message));
+  await broken.goto(url.replace(/#.*$/, '') + '#page=week&cluster=25', { waitUntil: 'load' });
+  await broken.waitForSelector('.failures li', { timeout: 60_000 });
+  const failure = (await broken.textContent('.failures li')) ?? '';
+  check(
+    /PSC-ANN could not run: its model could not be fetched from models\/psc-ann-c25\.json/.test(failure),
+    `blocked model: the page says which file failed (${failure.trim()})`,
+  );
+  const shown = await broken.$$eval('#results tbody tr', (rows) => rows.map((tr) => tr.dataset.method));
+  check(
+    shown.join(' ') === 'conventional psc optimal mpc',
+    `blocked model: the other four methods are shown (${shown.join(', ')})`,
+  );
+  const brokenNote = (await broken.textContent('#shipped-model-note').catch(() => '')) ?? '';
+  check(/could not be loaded/.test(brokenNote), `blocked model: the note says so (${brokenNote.trim().slice(0, 100)}…)`);
+  check(panics.length === 0, `blocked model: no page errors (${panics.join(' | ') || 'none'})`);
+  await broken.screenshot({ path: join(artifacts, 'models-blocked.png'), fullPage: true });
+  await blocked.close();
 
   // The Experiments page before anything is run.
   await page.goto(url.replace(/#.*$/, '') + '#page=experiments', { waitUntil: 'load' });

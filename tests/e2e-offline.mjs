@@ -1,6 +1,7 @@
 // Offline right after the first visit: node tests/e2e-offline.mjs URL [ARTIFACT_DIR]
 // One visit online, until the service worker is active (its install stored the whole build), then
-// the network goes off and the page is reloaded: the week explorer runs its week, Train trains a
+// the network goes off and the page is reloaded: the week explorer runs its week (PSC-ANN with the
+// shipped model from the cache, also for a cluster not shown online), Train trains a
 // small network in the Web Worker and the Experiments page runs the `smoke` preset on the worker
 // pool, all without a network. Also fails when the worker logs wasm-bindgen's "deprecated
 // parameters for the initialization function" (the init must get the options object).
@@ -44,6 +45,13 @@ const checkWeek = async (label) => {
   }
 };
 
+/** PSC-ANN's row, which comes after the first run once its model has been fetched. */
+const checkAnn = async (label) => {
+  await page.waitForSelector('#results tbody tr[data-method="psc-ann"]', { timeout: 30_000 }).catch(() => {});
+  const row = (await readTable()).find((r) => r.method === 'psc-ann');
+  check(row && row.cost > 0 && Number.isFinite(row.cost), `${label}: psc-ann weekly cost ${row?.cost} € (its shipped model)`);
+};
+
 try {
   // The first visit: the week explorer runs its week, the service worker installs.
   await page.goto(url, { waitUntil: 'load' });
@@ -63,6 +71,8 @@ try {
   check(cached(/\/psc-app-[0-9a-f]+_bg\.wasm$/) && cached(/\/psc-app-[0-9a-f]+\.js$/), "the app's hashed wasm and JS are precached");
   check(cached(/\/psc-worker_loader\.js$/) && cached(/\/psc-worker\.js$/) && cached(/\/psc-worker_bg\.wasm$/), "the Web Worker's loader, JS and wasm are precached");
   check(cached(/\.css$/), 'the style sheet is precached');
+  const models = ['25', '50', '80'].filter((c) => cached(new RegExp(`/models/psc-ann-c${c}\\.json$`)));
+  check(models.length === 3, `the shipped models of all three clusters are precached (${models.join(', ') || 'none'})`);
 
   // Offline right away: reload, the week explorer runs its week from the cache.
   await context.setOffline(true);
@@ -70,6 +80,11 @@ try {
   check(await page.evaluate(() => !navigator.onLine), 'the browser is offline');
   await page.reload({ waitUntil: 'load' });
   await checkWeek('offline reload');
+  await checkAnn('offline reload');
+  // A cluster the page never showed online: its model comes from the precache.
+  await page.selectOption('#cluster', '25');
+  await page.waitForFunction(() => /cluster 25/.test(document.querySelector('#results caption')?.textContent ?? ''), null, { timeout: 60_000 });
+  await checkAnn('offline, cluster 25');
   await page.screenshot({ path: join(artifacts, 'offline-week.png'), fullPage: true });
 
   // Train, offline: a small network in the Web Worker.

@@ -3,11 +3,18 @@
 //! byte): the paper's MLP trained on optimal control's schedules of 20 heating weeks of the
 //! cluster's training building 0, drawn as the `figure1` preset draws them for the explorer's first
 //! week, which is therefore not among them. `models/manifest.json` says what each was trained on.
-//! Embedded rather than fetched: the three files add about 0.1 MB (gzip) to the page, and the
-//! first week then shows all five methods at once; each is parsed when its cluster is first shown.
+//!
+//! Fetched, not compiled in: the three files (0.38 MB, 0.15 MB gzip'd) were a seventh of the
+//! page's wasm, delayed its first paint for everyone and a visit needs one of them. trunk copies
+//! `app/models/` to `dist/models/` (index.html), the service worker precaches them with the rest
+//! of the build, and the week explorer fetches a cluster's model when it first runs a week of that
+//! cluster ([`run_shipped_model`]): the other methods are shown meanwhile, and the week runs again
+//! when it arrives ([`track_arrivals`]). The manifest (2 kB) stays embedded: the note under the
+//! table and its Train links need it at once.
 
 use std::sync::OnceLock;
 
+use leptos::prelude::{ArcTrigger, Track};
 use psc_core::controller::PscMl;
 use psc_core::learning::{Regressor, TrainedModel};
 use psc_core::{BuildingParams, Cluster, Method, Trajectory, Week, simulate_explained};
@@ -15,14 +22,8 @@ use serde::Deserialize;
 
 const MANIFEST: &str = include_str!("../models/manifest.json");
 
-/// The model file of a cluster (the JSON `psclab train` writes and the Train page loads).
-fn model_json(cluster: Cluster) -> &'static str {
-    match cluster {
-        Cluster::C25 => include_str!("../models/psc-ann-c25.json"),
-        Cluster::C50 => include_str!("../models/psc-ann-c50.json"),
-        Cluster::C80 => include_str!("../models/psc-ann-c80.json"),
-    }
-}
+/// Where the model files are, relative to the page (so the build works under any base path).
+pub const MODELS_DIR: &str = "models";
 
 /// What one shipped model was trained on (an entry of `manifest.json`).
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -65,30 +66,201 @@ pub fn shipped(cluster: Cluster) -> Option<&'static ShippedModel> {
         .find(|m| m.cluster == cluster)
 }
 
-/// A cluster's shipped model, parsed (and its shapes checked) on first use.
-pub fn shipped_model(cluster: Cluster) -> Result<&'static TrainedModel, String> {
-    static MODELS: [OnceLock<Result<TrainedModel, String>>; 3] =
-        [OnceLock::new(), OnceLock::new(), OnceLock::new()];
-    let slot = match cluster {
+/// A cluster's model file, fetched and parsed (its shapes checked), or why it is not there.
+type Loaded = Result<TrainedModel, String>;
+
+/// The models that have arrived, set once per cluster and page.
+static MODELS: [OnceLock<Loaded>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+
+fn slot(cluster: Cluster) -> &'static OnceLock<Loaded> {
+    match cluster {
         Cluster::C25 => &MODELS[0],
         Cluster::C50 => &MODELS[1],
         Cluster::C80 => &MODELS[2],
-    };
-    slot.get_or_init(|| {
-        TrainedModel::from_json(model_json(cluster))
-            .map_err(|e| format!("the shipped model of cluster {cluster}: {e}"))
-    })
-    .as_ref()
-    .map_err(Clone::clone)
+    }
 }
 
-/// Runs the shipped model of `cluster` (PSC-ML) on a week, or says why it could not run.
+thread_local! {
+    /// Notified when a model has arrived (or failed to): the week explorer tracks it to run again.
+    static ARRIVALS: ArcTrigger = ArcTrigger::new();
+}
+
+/// Makes the reactive effect that calls this run again when a shipped model arrives.
+pub fn track_arrivals() {
+    ARRIVALS.with(|a| a.track());
+}
+
+/// Where a cluster's model file is, relative to the page (from the manifest's `file`).
+pub fn model_url(cluster: Cluster) -> Result<String, String> {
+    let entry = shipped(cluster).ok_or_else(|| {
+        let why = manifest().err().unwrap_or("no entry for it");
+        format!("the app's manifest has no model of cluster {cluster}: {why}")
+    })?;
+    Ok(format!("{MODELS_DIR}/{}", entry.file))
+}
+
+/// Stores what the fetch of a cluster's model gave (the first result stays) and returns it.
+fn arrive(cluster: Cluster, text: Result<String, String>) -> &'static Loaded {
+    slot(cluster).get_or_init(|| {
+        text.and_then(|text| {
+            TrainedModel::from_json(&text)
+                .map_err(|e| format!("the shipped model of cluster {cluster}: {e}"))
+        })
+    })
+}
+
+/// Why a model file could not be fetched, as the results table shows it under "PSC-ANN could not
+/// run: …".
+fn fetch_failure(url: &str, why: &str) -> String {
+    format!(
+        "its model could not be fetched from {url} ({why}); the other methods do not need it. \
+         Reload the page to try again."
+    )
+}
+
+/// A cluster's shipped model if it has arrived (`Some(Err(..))` if it could not be fetched or
+/// read); `None` while it is being fetched, which the first call starts.
+pub fn shipped_model(cluster: Cluster) -> Option<Result<&'static TrainedModel, String>> {
+    if slot(cluster).get().is_none() {
+        // In the browser the fetch starts (its promise is kept); natively the file is read.
+        let _request = source::request(cluster);
+    }
+    let loaded = slot(cluster).get()?;
+    Some(loaded.as_ref().map_err(Clone::clone))
+}
+
+/// A cluster's shipped model, fetched first if need be (what [`shipped_model`] gives once it has
+/// arrived).
+pub async fn fetched(cluster: Cluster) -> Result<&'static TrainedModel, String> {
+    source::fetched(cluster)
+        .await
+        .as_ref()
+        .map_err(Clone::clone)
+}
+
+/// In the browser: `fetch` beside the page, once per cluster, whoever asks first.
+#[cfg(target_arch = "wasm32")]
+mod source {
+    use std::cell::RefCell;
+
+    use js_sys::Promise;
+    use leptos::prelude::Notify;
+    use psc_core::Cluster;
+    use wasm_bindgen::{JsCast, JsValue};
+    use wasm_bindgen_futures::{JsFuture, future_to_promise, spawn_local};
+
+    use super::{ARRIVALS, Loaded, arrive, fetch_failure, model_url, slot};
+
+    thread_local! {
+        /// The fetch of each cluster's file, started once; resolves to its text.
+        static REQUESTS: RefCell<[Option<Promise>; 3]> = const { RefCell::new([None, None, None]) };
+    }
+
+    /// Starts the fetch of the cluster's file unless it is under way; when it arrives the model
+    /// is stored and [`super::track_arrivals`]' effects run again.
+    pub fn request(cluster: Cluster) -> Promise {
+        let index = match cluster {
+            Cluster::C25 => 0,
+            Cluster::C50 => 1,
+            Cluster::C80 => 2,
+        };
+        REQUESTS.with_borrow_mut(|requests| {
+            requests[index]
+                .get_or_insert_with(|| {
+                    let promise = future_to_promise(async move {
+                        fetch_text(cluster)
+                            .await
+                            .map(JsValue::from)
+                            .map_err(JsValue::from)
+                    });
+                    let waiting = promise.clone();
+                    spawn_local(async move {
+                        settle(cluster, waiting).await;
+                        ARRIVALS.with(|a| a.notify());
+                    });
+                    promise
+                })
+                .clone()
+        })
+    }
+
+    pub async fn fetched(cluster: Cluster) -> &'static Loaded {
+        match slot(cluster).get() {
+            Some(loaded) => loaded,
+            None => settle(cluster, request(cluster)).await,
+        }
+    }
+
+    async fn settle(cluster: Cluster, request: Promise) -> &'static Loaded {
+        let text = JsFuture::from(request)
+            .await
+            .map(|text| text.as_string().unwrap_or_default())
+            .map_err(|why| why.as_string().unwrap_or_default());
+        arrive(cluster, text)
+    }
+
+    async fn fetch_text(cluster: Cluster) -> Result<String, String> {
+        let url = model_url(cluster)?;
+        let failed = |why: JsValue| fetch_failure(&url, &js_message(&why));
+        let window = web_sys::window().ok_or_else(|| fetch_failure(&url, "no window"))?;
+        let response: web_sys::Response = JsFuture::from(window.fetch_with_str(&url))
+            .await
+            .map_err(failed)?
+            .dyn_into()
+            .map_err(failed)?;
+        if !response.ok() {
+            let status = format!("HTTP {} {}", response.status(), response.status_text());
+            return Err(fetch_failure(&url, status.trim_end()));
+        }
+        let text = JsFuture::from(response.text().map_err(failed)?)
+            .await
+            .map_err(failed)?;
+        text.as_string()
+            .ok_or_else(|| fetch_failure(&url, "the response is not text"))
+    }
+
+    /// A JavaScript exception's message (`TypeError: Failed to fetch` offline), else its text.
+    fn js_message(value: &JsValue) -> String {
+        match value.dyn_ref::<js_sys::Error>() {
+            Some(e) => String::from(e.message()),
+            None => value.as_string().unwrap_or_else(|| format!("{value:?}")),
+        }
+    }
+}
+
+/// Natively (the unit tests): read from `app/models/` at once.
+#[cfg(not(target_arch = "wasm32"))]
+mod source {
+    use psc_core::Cluster;
+
+    use super::{Loaded, arrive, fetch_failure, model_url, slot};
+
+    pub fn request(cluster: Cluster) -> &'static Loaded {
+        let text = model_url(cluster).and_then(|url| {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(&url);
+            std::fs::read_to_string(&path).map_err(|e| fetch_failure(&url, &e.to_string()))
+        });
+        arrive(cluster, text)
+    }
+
+    pub async fn fetched(cluster: Cluster) -> &'static Loaded {
+        match slot(cluster).get() {
+            Some(loaded) => loaded,
+            None => request(cluster),
+        }
+    }
+}
+
+/// Runs the shipped model of `cluster` (PSC-ML) on a week, or says why it could not run; `Ok(None)`
+/// while the model is being fetched (the week runs again when it arrives, [`track_arrivals`]).
 pub fn run_shipped_model(
     week: &Week,
     params: &BuildingParams,
     cluster: Cluster,
-) -> Result<Trajectory, (Method, String)> {
-    run_model(week, params, shipped_model(cluster))
+) -> Result<Option<Trajectory>, (Method, String)> {
+    shipped_model(cluster)
+        .map(|model| run_model(week, params, model))
+        .transpose()
 }
 
 fn run_model(
@@ -165,7 +337,13 @@ mod tests {
             assert_eq!(entry.method, Method::PSC_ANN);
             assert_eq!(entry.file, format!("psc-ann-c{cluster}.json"));
             assert_eq!(entry.training_weeks.len(), 20);
-            let model = shipped_model(cluster).expect("the model parses");
+            assert_eq!(
+                model_url(cluster).unwrap(),
+                format!("models/psc-ann-c{cluster}.json")
+            );
+            let model = shipped_model(cluster)
+                .expect("natively the file is read at once")
+                .expect("the model parses");
             assert_eq!(model_method(model), Method::PSC_ANN);
         }
     }
@@ -227,11 +405,24 @@ mod tests {
     #[test]
     fn a_model_that_does_not_load_is_a_failure_not_a_panic() {
         let run = run_week(&Settings::default(), None).unwrap();
-        let text = model_json(Cluster::C25);
+        let url = model_url(Cluster::C25).unwrap();
+        let text =
+            std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(&url))
+                .unwrap();
         let cut = TrainedModel::from_json(&text[..text.len() / 2]).map_err(|e| e.to_string());
         let (method, why) =
             run_model(&run.week, &run.params, cut.as_ref().map_err(Clone::clone)).unwrap_err();
         assert_eq!(method, Method::PSC_ANN);
         assert!(why.contains("model file"), "{why}");
+        // A fetch that failed (offline before the service worker had stored the build, or a
+        // server without models/) says where from and what to do.
+        let offline = fetch_failure(&url, "TypeError: Failed to fetch");
+        let (method, why) = run_model(&run.week, &run.params, Err(offline)).unwrap_err();
+        assert_eq!(method, Method::PSC_ANN);
+        assert_eq!(
+            why,
+            "its model could not be fetched from models/psc-ann-c25.json (TypeError: Failed to \
+             fetch); the other methods do not need it. Reload the page to try again."
+        );
     }
 }

@@ -123,16 +123,38 @@ impl Fnv1a {
     }
 }
 
-/// Raw and gzip (level 9) sizes of the wasm and JS files in `dir`.
+/// The shipped models in dist/ (index.html copies `app/models/` there): not part of the page's
+/// wasm, the week explorer fetches the one it needs.
+pub const MODELS_DIR: &str = "models";
+
+/// Raw and gzip (level 9) sizes of the wasm and JS files in `dir` (what every visit loads), then
+/// of the model files in `dir/models/`, fetched on demand.
 pub fn print_sizes(dir: &Path) -> Result<()> {
+    let is_code = |p: &Path| matches!(p.extension().and_then(|e| e.to_str()), Some("wasm" | "js"));
+    print_size_list(&files_in(dir, is_code)?, "total wasm+js")?;
+    let models = dir.join(MODELS_DIR);
+    if models.is_dir() {
+        let files = files_in(&models, |p| p.extension().is_some_and(|e| e == "json"))?;
+        print_size_list(&files, "total models/, fetched on demand")?;
+    }
+    Ok(())
+}
+
+/// The files directly in `dir` that `keep` accepts, sorted.
+fn files_in(dir: &Path, keep: impl Fn(&Path) -> bool) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| matches!(p.extension().and_then(|e| e.to_str()), Some("wasm" | "js")))
+        .filter(|p| p.is_file() && keep(p))
         .collect();
     files.sort();
+    Ok(files)
+}
+
+/// One `size:` line per file and one for their sum, named `total`.
+fn print_size_list(files: &[PathBuf], total: &str) -> Result<()> {
     let (mut raw_total, mut gz_total) = (0, 0);
-    for file in &files {
+    for file in files {
         let bytes = std::fs::read(file)?;
         let gz = gzip_len(&bytes)?;
         raw_total += bytes.len();
@@ -144,7 +166,7 @@ pub fn print_sizes(dir: &Path) -> Result<()> {
             file.file_name().unwrap_or_default().to_string_lossy()
         );
     }
-    println!("size: {raw_total:>10} B raw {gz_total:>10} B gzip  total wasm+js");
+    println!("size: {raw_total:>10} B raw {gz_total:>10} B gzip  {total}");
     Ok(())
 }
 

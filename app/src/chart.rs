@@ -91,6 +91,9 @@ pub struct Extras {
     /// Rows of coloured cells drawn under the plot on its x scale (the rule that decided each
     /// slot).
     pub strips: Vec<Strip>,
+    /// The pinned run's lines ([`crate::pin`]), drawn dashed and lighter in their own colours
+    /// under the current run's, slot by slot of the pinned run's own week.
+    pub pinned: Vec<Series>,
 }
 
 /// The extras of the `i`-th panel of [`panels`]: every panel gets the dates, the modulation
@@ -99,7 +102,38 @@ pub fn week_extras(run: &WeekRun, i: usize) -> Extras {
     Extras {
         start: run.start,
         strips: if i == 3 { rule_strips(run) } else { Vec::new() },
+        pinned: Vec::new(),
     }
+}
+
+/// [`week_extras`] with the `i`-th panel's lines of the `pinned` run: every method's, and the
+/// inputs' (price, outside temperature, demand) only where they differ from the current run's
+/// (another week, tariff or price year), so that equal inputs are not drawn twice.
+pub fn week_extras_with(run: &WeekRun, pinned: Option<&WeekRun>, i: usize) -> Extras {
+    let mut extras = week_extras(run, i);
+    if let Some(pinned) = pinned {
+        let current = panels(run).swap_remove(i);
+        let theirs = panels(pinned).swap_remove(i);
+        // Inputs are the lines in the input colour.
+        let input_as_shown = |s: &Series| {
+            s.color == INPUT_COLOR && current.series.iter().any(|c| c.values == s.values)
+        };
+        extras.pinned = theirs
+            .series
+            .into_iter()
+            .filter(|s| !input_as_shown(s))
+            .map(|s| Series {
+                name: format!("{} (pinned)", s.name),
+                ..s
+            })
+            .collect();
+    }
+    extras
+}
+
+/// How the pinned run's lines are drawn: lighter than the current run's (and dashed).
+pub fn pinned_color(color: RGBColor) -> RGBAColor {
+    color.mix(0.6)
 }
 
 /// One row under a plot: a name and a colour (or nothing) per slot.
@@ -158,10 +192,19 @@ pub const SLOT_DAYS: f64 = 1.0 / 48.0;
 impl Panel {
     /// The y range to draw: fixed, or the data (and band) padded by 5 %.
     pub fn y_bounds(&self) -> (f64, f64) {
+        self.y_bounds_with(&[])
+    }
+
+    /// [`Self::y_bounds`] over `more` lines too (the pinned run's).
+    pub fn y_bounds_with(&self, more: &[Series]) -> (f64, f64) {
         if let Some(r) = self.y_range {
             return r;
         }
-        let values = self.series.iter().flat_map(|s| s.values.iter().copied());
+        let values = self
+            .series
+            .iter()
+            .chain(more)
+            .flat_map(|s| s.values.iter().copied());
         let band = self.band.into_iter().flat_map(|(a, b)| [a, b]);
         let values = values.chain(self.start_level);
         let (lo, hi) = values
@@ -329,7 +372,7 @@ pub fn describe(panel: &Panel) -> String {
 
 /// [`describe`] with the week's dates and rule strips.
 pub fn describe_with(panel: &Panel, extras: &Extras) -> String {
-    let (y0, y1) = panel.y_bounds();
+    let (y0, y1) = panel.y_bounds_with(&extras.pinned);
     let d = label_decimals(y1 - y0);
     let unit = panel.unit;
     let points = panel
@@ -343,7 +386,10 @@ pub fn describe_with(panel: &Panel, extras: &Extras) -> String {
         None => format!("the {}", panel.x_label),
     };
     let mut out = format!("{}: {points} points along {along}.", panel.title);
-    for s in &panel.series {
+    if !extras.pinned.is_empty() {
+        out.push_str(" Dashed, lighter lines: the pinned run.");
+    }
+    for s in panel.series.iter().chain(&extras.pinned) {
         let finite: Vec<f64> = s.values.iter().copied().filter(|v| v.is_finite()).collect();
         if finite.is_empty() {
             out.push_str(&format!(" {}: no values.", s.name));
@@ -475,6 +521,7 @@ fn panel_days(panel: &Panel, extras: &Extras) -> f64 {
     panel
         .series
         .iter()
+        .chain(&extras.pinned)
         .map(|s| s.values.len())
         .chain(extras.strips.iter().map(|s| s.cells.len()))
         .max()
@@ -522,12 +569,17 @@ pub fn draw_with(
     let px = |css: f64| layout.px(css);
     let font = |css: f64| ("sans-serif", f64::from(px(css)));
     let margin = 8.0;
-    let labelled = panel.series.len() > 1;
-    let names: Vec<String> = if labelled {
+    let pinned = !extras.pinned.is_empty();
+    let labelled = panel.series.len() > 1 || pinned;
+    let mut names: Vec<String> = if labelled {
         panel.series.iter().map(|s| s.name.clone()).collect()
     } else {
         Vec::new()
     };
+    // One legend entry for all of the pinned run's lines: they keep their methods' colours.
+    if pinned {
+        names.push(PINNED_LEGEND.to_string());
+    }
     let legend_font = 12.0;
     let (legend_at, legend_row_count) =
         legend_rows(&names, layout.css_width - 2.0 * margin, legend_font);
@@ -553,13 +605,22 @@ pub fn draw_with(
             .color(&BLACK),
     ))
     .map_err(|e| err(&e))?;
-    for ((name, s), (row, x)) in names.iter().zip(&panel.series).zip(&legend_at) {
+    for (i, (name, (row, x))) in names.iter().zip(&legend_at).enumerate() {
         let y = px(title_h + 18.0 * *row as f64 + 9.0);
         let x0 = px(margin + x);
-        top.draw(&PathElement::new(
-            vec![(x0, y), (x0 + px(20.0), y)],
-            s.color.stroke_width(px(2.5) as u32),
-        ))
+        let sample = vec![(x0, y), (x0 + px(20.0), y)];
+        match panel.series.get(i) {
+            Some(s) => top.draw(&PathElement::new(
+                sample,
+                s.color.stroke_width(px(2.5) as u32),
+            )),
+            None => top.draw(&plotters::element::DashedPathElement::new(
+                sample,
+                px(5.0) as u32,
+                px(3.0) as u32,
+                pinned_color(INPUT_COLOR).stroke_width(px(2.5) as u32),
+            )),
+        }
         .map_err(|e| err(&e))?;
         top.draw(&Text::new(
             name.clone(),
@@ -577,7 +638,7 @@ pub fn draw_with(
         1.0
     };
     let x_max = days.max(1.0) * room;
-    let (y0, y1) = panel.y_bounds();
+    let (y0, y1) = panel.y_bounds_with(&extras.pinned);
     // Enough decimals that neighbouring labels differ (losses span tenths, prices tens).
     let decimals = label_decimals(y1 - y0);
     let mut chart = ChartBuilder::on(&chart_area)
@@ -632,6 +693,27 @@ pub fn draw_with(
                 INPUT_COLOR.stroke_width(px(1.0) as u32),
             ))
             .map_err(|e| err(&e))?;
+    }
+    // The pinned run under the current one: dashed, lighter, its end an open circle.
+    for s in &extras.pinned {
+        let style = pinned_color(s.color).stroke_width(px(2.0) as u32);
+        let line = points(&s.values, s.steps, panel.x_step_days);
+        let end = line.last().copied();
+        chart
+            .draw_series(DashedLineSeries::new(
+                line,
+                px(7.0) as u32,
+                px(4.0) as u32,
+                style,
+            ))
+            .map_err(|e| err(&e))?;
+        if panel.start_level.is_some()
+            && let Some(end) = end
+        {
+            chart
+                .draw_series(std::iter::once(Circle::new(end, px(4.0) as u32, style)))
+                .map_err(|e| err(&e))?;
+        }
     }
     for s in &panel.series {
         let color = s.color;
@@ -696,6 +778,9 @@ pub fn draw_with(
     root.present().map_err(|e| err(&e))?;
     Ok(area)
 }
+
+/// The legend entry of the pinned run's lines.
+pub const PINNED_LEGEND: &str = "dashed, lighter: pinned run";
 
 /// Width of the y-axis labels, CSS px: the same on every panel, so their x axes line up.
 const Y_LABEL_AREA: f64 = 56.0;
@@ -1045,18 +1130,61 @@ pub fn readout_rows(run: &WeekRun, slot: usize) -> Vec<ReadoutRow> {
         .collect()
 }
 
-/// The values at the cursor: the slot's inputs and every method's state, cost so far and reason.
+/// The inputs of a run at `slot`, in one line: price, outside temperature, heat demand and what
+/// heat costs then.
+pub fn slot_inputs(run: &WeekRun, slot: usize) -> String {
+    let w = &run.week;
+    let cop = run.params.cop(w.t_out_c[slot]);
+    format!(
+        "price {:.2} ct/kWh · outside {:.1} °C · heat demand {:.2} kW · heat costs {:.2} ct/kWh (price ÷ COP {:.2})",
+        w.price_ct_kwh[slot],
+        w.t_out_c[slot],
+        w.q_heat_w[slot] / 1000.0,
+        w.price_ct_kwh[slot] / cop,
+        cop
+    )
+}
+
+/// The pinned run at the same slot of its own week, in one line for the readout: when that is
+/// and, if they differ from the current run's, its inputs.
+pub fn pinned_inputs(pinned: &WeekRun, current: &WeekRun, slot: usize) -> Option<String> {
+    (slot < pinned.week.slots()).then(|| {
+        let inputs = slot_inputs(pinned, slot);
+        let same = slot < current.week.slots() && slot_inputs(current, slot) == inputs;
+        format!(
+            "Pinned run (dashed) at {}: {}",
+            slot_time(pinned.start, slot),
+            if same {
+                "the same inputs".to_string()
+            } else {
+                inputs
+            }
+        )
+    })
+}
+
+/// The values at the cursor: the slot's inputs and every method's state, cost so far and reason;
+/// with a pinned run, its values too.
 #[component]
 pub fn Readout(
     run: Signal<Option<std::sync::Arc<WeekRun>>>,
     /// The cursor's slot (not named `slot`: that word marks a slot in `view!`).
     at_slot: RwSignal<Option<usize>>,
+    /// The pinned run, if any ([`crate::pin`]).
+    #[prop(optional)]
+    pinned: Option<Signal<Option<std::sync::Arc<WeekRun>>>>,
 ) -> impl IntoView {
     let slot = at_slot;
+    let pinned = move || pinned.and_then(|p| p.get());
     let at = move || {
         let r = run.get()?;
         let s = slot.get()?;
         (s < r.week.slots()).then_some((r, s))
+    };
+    let pinned_line = move || {
+        let (r, s) = at()?;
+        let p = pinned()?;
+        pinned_inputs(&p, &r, s)
     };
     let heading = move || {
         match at() {
@@ -1064,32 +1192,31 @@ pub fn Readout(
         None => "Point at a chart (or focus one and use the arrow keys) to read every method's values at that half-hour.".to_string(),
     }
     };
-    let inputs = move || {
-        at().map(|(r, s)| {
-            let w = &r.week;
-            let cop = r.params.cop(w.t_out_c[s]);
-            format!(
-                "price {:.2} ct/kWh · outside {:.1} °C · heat demand {:.2} kW · heat costs {:.2} ct/kWh (price ÷ COP {:.2})",
-                w.price_ct_kwh[s],
-                w.t_out_c[s],
-                w.q_heat_w[s] / 1000.0,
-                w.price_ct_kwh[s] / cop,
-                cop
-            )
-        })
-    };
+    let inputs = move || at().map(|(r, s)| slot_inputs(&r, s));
     let rows = move || {
+        let theirs = at()
+            .zip(pinned())
+            .map(|((_, s), p)| readout_rows(&p, s))
+            .unwrap_or_default();
         at().map(|(r, s)| readout_rows(&r, s)).unwrap_or_default().into_iter().map(|row| {
             let color = css_color(method_color(row.method));
+            let pin = theirs.iter().find(|p| p.method == row.method).cloned();
+            let pinned_value = move |text: Option<String>| {
+                text.map(|t| view! { <span class="pinned-value">{format!("pinned {t}")}</span> })
+            };
+            let storage = pinned_value(pin.as_ref().map(|p| format!("{:.2} °C", p.storage_c)));
+            let modulation =
+                pinned_value(pin.as_ref().map(|p| format!("{:.0} %", p.modulation_pct)));
+            let cost = pinned_value(pin.as_ref().map(|p| format!("{:.2} €", p.cost_so_far_eur)));
             view! {
                 <tr data-method=row.method.name()>
                     <th scope="row">
                         <span class="swatch" style:background-color=color aria-hidden="true"></span>
                         {row.method.label()}
                     </th>
-                    <td class="storage">{format!("{:.2} °C", row.storage_c)}</td>
-                    <td class="modulation">{format!("{:.0} %", row.modulation_pct)}</td>
-                    <td class="cost-so-far">{format!("{:.2} €", row.cost_so_far_eur)}</td>
+                    <td class="storage"><span class="current-value">{format!("{:.2} °C", row.storage_c)}</span>{storage}</td>
+                    <td class="modulation"><span class="current-value">{format!("{:.0} %", row.modulation_pct)}</span>{modulation}</td>
+                    <td class="cost-so-far"><span class="current-value">{format!("{:.2} €", row.cost_so_far_eur)}</span>{cost}</td>
                     <td class="why">{row.why}</td>
                 </tr>
             }
@@ -1100,6 +1227,9 @@ pub fn Readout(
             <p id="readout-time" aria-live="polite"><strong>{heading}</strong></p>
             <Show when=move || at().is_some()>
                 <p id="readout-inputs">{inputs}</p>
+                <Show when=move || pinned_line().is_some()>
+                    <p id="readout-pinned" class="pinned-line">{pinned_line}</p>
+                </Show>
                 <div class="table-scroll" role="region" tabindex="0" aria-label="Every method at the cursor">
                     <table id="readout-table" class="results readout-table">
                         <thead><tr>
@@ -1129,7 +1259,13 @@ const LEADS: [&str; 5] = [
 /// The whole figure of a run: the readout, the five panels with a shared cursor, and the legend
 /// of the rule strips.
 #[component]
-pub fn WeekChart(run: Signal<Option<std::sync::Arc<WeekRun>>>) -> impl IntoView {
+pub fn WeekChart(
+    run: Signal<Option<std::sync::Arc<WeekRun>>>,
+    /// A pinned run to draw beside this one, dashed and lighter ([`crate::pin`]).
+    #[prop(optional)]
+    pinned: Option<Signal<Option<std::sync::Arc<WeekRun>>>>,
+) -> impl IntoView {
+    let pinned = pinned.unwrap_or_else(|| Signal::stored(None));
     let all = Memo::new(move |_| run.get().map(|r| panels(&r)));
     let slot = RwSignal::new(None::<usize>);
     let slots = Signal::derive(move || run.get().map(|r| r.week.slots()).unwrap_or(0));
@@ -1162,8 +1298,11 @@ pub fn WeekChart(run: Signal<Option<std::sync::Arc<WeekRun>>>) -> impl IntoView 
         .enumerate()
         .map(|(i, ((id, label), lead))| {
             let panel = Signal::derive(move || all.get().and_then(|p| p.get(i).cloned()));
-            let extras =
-                Signal::derive(move || run.get().map(|r| week_extras(&r, i)).unwrap_or_default());
+            let extras = Signal::derive(move || {
+                run.get()
+                    .map(|r| week_extras_with(&r, pinned.get().as_deref(), i))
+                    .unwrap_or_default()
+            });
             let legend = (id == "chart-modulation").then(|| view! { <RuleLegend run/> });
             view! {
                 <PanelCanvas panel id label=label.to_string() lead=lead.to_string() cursor extras/>
@@ -1172,7 +1311,7 @@ pub fn WeekChart(run: Signal<Option<std::sync::Arc<WeekRun>>>) -> impl IntoView 
         })
         .collect_view();
     view! {
-        <Readout run at_slot=slot/>
+        <Readout run at_slot=slot pinned/>
         {charts}
     }
 }
@@ -1381,5 +1520,77 @@ mod tests {
         );
         assert_eq!(points(&[5.0], false, SLOT_DAYS), vec![(1.0 / 48.0, 5.0)]);
         assert_eq!(points(&[5.0], false, 1.0), vec![(1.0, 5.0)]);
+    }
+
+    #[test]
+    fn the_pinned_run_is_drawn_dashed_where_it_differs() {
+        use psc_core::Cluster;
+        let current = run_week(&Settings::default(), None).unwrap();
+        let pinned_settings = Settings {
+            cluster: Cluster::C25,
+            ..Settings::default()
+        };
+        let pinned = run_week(&pinned_settings, None).unwrap();
+        let (theirs, ours) = (panels(&pinned), panels(&current));
+        // Every method's storage and modulation, named as pinned, in the method's colour.
+        for i in [2, 3] {
+            let extras = week_extras_with(&current, Some(&pinned), i);
+            assert_eq!(extras.pinned.len(), pinned.trajectories.len());
+            for (s, t) in extras.pinned.iter().zip(&theirs[i].series) {
+                assert_eq!(s.values, t.values);
+                assert_eq!(s.color, t.color);
+                assert_eq!(s.name, format!("{} (pinned)", t.name));
+            }
+            assert_eq!(extras.strips, week_extras(&current, i).strips);
+            let d = describe_with(&ours[i], &extras);
+            assert!(d.contains("Dashed, lighter lines: the pinned run."), "{d}");
+            assert!(d.contains(" (pinned): from "), "{d}");
+        }
+        // The same prices and weather are not drawn twice; the other cluster's demand is.
+        assert!(
+            week_extras_with(&current, Some(&pinned), 0)
+                .pinned
+                .is_empty()
+        );
+        assert!(
+            week_extras_with(&current, Some(&pinned), 1)
+                .pinned
+                .is_empty()
+        );
+        assert_eq!(week_extras_with(&current, Some(&pinned), 4).pinned.len(), 1);
+        assert_eq!(
+            week_extras_with(&current, None, 3),
+            week_extras(&current, 3)
+        );
+        // The y range covers the pinned lines too.
+        let extras = week_extras_with(&current, Some(&pinned), 2);
+        let (lo, hi) = ours[2].y_bounds_with(&extras.pinned);
+        assert!(
+            extras
+                .pinned
+                .iter()
+                .flat_map(|s| &s.values)
+                .all(|v| (lo..=hi).contains(v))
+        );
+        // Another week: its prices are drawn, and the readout says when the pinned slot is.
+        let other_week = Settings {
+            week: 40,
+            ..Settings::default()
+        };
+        let pinned = run_week(&other_week, None).unwrap();
+        assert_eq!(week_extras_with(&current, Some(&pinned), 0).pinned.len(), 1);
+        let line = pinned_inputs(&pinned, &current, 10).unwrap();
+        let expected = format!(
+            "Pinned run (dashed) at {}: {}",
+            slot_time(pinned.start, 10),
+            slot_inputs(&pinned, 10)
+        );
+        assert_eq!(line, expected);
+        assert!(
+            pinned_inputs(&current, &current, 10)
+                .unwrap()
+                .ends_with(": the same inputs")
+        );
+        assert_eq!(pinned_inputs(&pinned, &current, 100_000), None);
     }
 }

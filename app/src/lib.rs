@@ -36,6 +36,7 @@ pub mod experiment;
 pub mod experiment_results;
 pub mod form;
 pub mod params_form;
+pub mod pin;
 pub mod protocol;
 pub mod settings;
 pub mod shipped_models;
@@ -54,9 +55,10 @@ use crate::about_page::AboutPage;
 use crate::data_page::DataPage;
 use crate::experiments_page::ExperimentsPage;
 use crate::guide::{Guide, GuidedStart};
+use crate::pin::week_hash;
 use crate::route::{Nav, Page, location_hash};
 use crate::settings::Settings;
-use crate::state::AppState;
+use crate::state::{AppState, PinnedRun};
 use crate::train_page::TrainPage;
 use crate::week_page::WeekPage;
 
@@ -86,12 +88,15 @@ pub fn App() -> impl IntoView {
     let visit = RwSignal::new(0u32);
     let state = AppState::restored(&hash);
     provide_context(state);
+    let pinned = PinnedRun::restored(&hash);
+    provide_context(pinned);
     provide_context(Guide::restored());
     // Links and the back button change the hash: follow them.
     let handle = window_event_listener(leptos::ev::hashchange, move |_| {
         let hash = location_hash();
         let next = Page::from_hash(&hash);
         if next == Page::Week {
+            pinned.follow(&hash);
             let linked = Settings::from_query(&hash);
             if linked != state.settings.get_untracked() && page.get_untracked() == Page::Week {
                 // An edited link on the week explorer itself: show (and run) what it names.
@@ -112,7 +117,7 @@ pub fn App() -> impl IntoView {
         }
     });
     let href = Callback::new(move |p: Page| match p {
-        Page::Week => format!("#page=week&{}", state.settings.get().to_query()),
+        Page::Week => week_hash(state.settings.get(), pinned.pin.get()),
         other => format!("#page={}", other.key()),
     });
     view! {

@@ -146,49 +146,120 @@ impl Settings {
         let mut settings = Self::default();
         let text = text.trim_start_matches(['#', '?']);
         for pair in text.split('&') {
-            let Some((key, value)) = pair.split_once('=') else {
-                continue;
-            };
-            match key {
-                "cluster" => {
-                    if let Ok(c) = value.parse::<Cluster>() {
-                        settings.cluster = c;
-                    }
-                }
-                "building" => {
-                    if let Some(b) = value.parse().ok().filter(|b| *b <= evaluation_buildings()) {
-                        settings.building = b;
-                    }
-                }
-                "week" => {
-                    if let Some(w) = value.parse().ok().filter(|w| heating_weeks().contains(w)) {
-                        settings.week = w;
-                    }
-                }
-                "tariff" => {
-                    if let Some(t) = TARIFFS.into_iter().find(|t| tariff_key(*t) == value) {
-                        settings.tariff = t;
-                    }
-                }
-                "prices" => {
-                    if let Ok(y) = value.parse::<PriceYear>() {
-                        settings.price_year = y;
-                    }
-                }
-                "weather" => {
-                    if let Some(w) = WEATHERS.into_iter().find(|w| weather_key(*w) == value) {
-                        settings.weather = w;
-                    }
-                }
-                "end" => {
-                    if let Ok(e) = value.parse::<EndOfWeek>() {
-                        settings.end_of_week = e;
-                    }
-                }
-                _ => {}
+            if let Some((key, value)) = pair.split_once('=') {
+                // Not a setting (`page=`, `pin=`) or not a valid one: the default stays.
+                let _ = settings.set(key, value);
             }
         }
         settings
+    }
+
+    /// Sets the setting named by its URL key (those of [`Self::pairs`]) from its URL value; an
+    /// unknown key or an invalid value is refused in words (the setting keeps its value).
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+        let join = |items: Vec<String>| items.join(", ");
+        let (ok, choices) = match key {
+            "cluster" => (
+                value.parse::<Cluster>().map(|c| self.cluster = c).is_ok(),
+                join(Cluster::ALL.map(|c| c.to_string()).to_vec()),
+            ),
+            "building" => (
+                value
+                    .parse()
+                    .ok()
+                    .filter(|b| *b <= evaluation_buildings())
+                    .map(|b| self.building = b)
+                    .is_some(),
+                format!("0–{}", evaluation_buildings()),
+            ),
+            "week" => (
+                value
+                    .parse()
+                    .ok()
+                    .filter(|w| heating_weeks().contains(w))
+                    .map(|w| self.week = w)
+                    .is_some(),
+                format!("the heating weeks {}", week_ranges(heating_weeks())),
+            ),
+            "tariff" => (
+                TARIFFS
+                    .into_iter()
+                    .find(|t| tariff_key(*t) == value)
+                    .map(|t| self.tariff = t)
+                    .is_some(),
+                join(TARIFFS.map(|t| tariff_key(t).to_string()).to_vec()),
+            ),
+            "prices" => (
+                value
+                    .parse::<PriceYear>()
+                    .map(|y| self.price_year = y)
+                    .is_ok(),
+                join(PriceYear::ALL.map(|y| y.to_string()).to_vec()),
+            ),
+            "weather" => (
+                WEATHERS
+                    .into_iter()
+                    .find(|w| weather_key(*w) == value)
+                    .map(|w| self.weather = w)
+                    .is_some(),
+                join(WEATHERS.map(|w| weather_key(w).to_string()).to_vec()),
+            ),
+            "end" => (
+                value
+                    .parse::<EndOfWeek>()
+                    .map(|e| self.end_of_week = e)
+                    .is_ok(),
+                join(EndOfWeek::ALL.map(|e| e.name().to_string()).to_vec()),
+            ),
+            _ => return Err(format!("{key} is not a setting of the week explorer")),
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("{key} {value} is not one of {choices}"))
+        }
+    }
+
+    /// Every setting as its URL key and value, in the order of the form ([`Self::set`] reads
+    /// them back): the one spelling of the settings that the URL and a pinned run share.
+    pub fn pairs(self) -> [(&'static str, String); 7] {
+        [
+            ("cluster", self.cluster.to_string()),
+            ("building", self.building.to_string()),
+            ("week", self.week.to_string()),
+            ("tariff", tariff_key(self.tariff).to_string()),
+            ("prices", self.price_year.year().to_string()),
+            ("weather", weather_key(self.weather).to_string()),
+            ("end", self.end_of_week.name().to_string()),
+        ]
+    }
+
+    /// What of these settings differs from `other`, in words, in the order of the form
+    /// (`["cluster 25 kWh/(m²·a)", "week 40"]`): what a pinned run says about itself.
+    pub fn differences_from(self, other: Settings) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.cluster != other.cluster {
+            out.push(format!("cluster {} kWh/(m²·a)", self.cluster));
+        }
+        if self.building != other.building {
+            out.push(building_label(self.building));
+        }
+        if self.week != other.week {
+            out.push(format!("week {}", self.week));
+        }
+        if self.tariff != other.tariff {
+            out.push(format!("tariff {}", tariff_label(self.tariff)));
+        }
+        if self.price_year != other.price_year {
+            out.push(format!("{} prices", self.price_year.year()));
+        }
+        if self.weather != other.weather {
+            out.push(weather_label(self.weather).to_string());
+        }
+        if self.end_of_week != other.end_of_week {
+            out.push(format!("end of week {}", self.end_of_week.name()));
+        }
+        out
     }
 
     /// The scenario configuration these settings select (the core's defaults otherwise).
@@ -203,16 +274,9 @@ impl Settings {
 
     /// The inverse of [`Self::from_query`], without the leading `#`.
     pub fn to_query(self) -> String {
-        format!(
-            "cluster={}&building={}&week={}&tariff={}&prices={}&weather={}&end={}",
-            self.cluster,
-            self.building,
-            self.week,
-            tariff_key(self.tariff),
-            self.price_year.year(),
-            weather_key(self.weather),
-            self.end_of_week.name()
-        )
+        self.pairs()
+            .map(|(key, value)| format!("{key}={value}"))
+            .join("&")
     }
 
     /// The building parameters of a run: the user's `custom` ones or the cluster's defaults, with

@@ -1,6 +1,6 @@
 //! What the pages share (provided as a leptos context by [`crate::App`]): the week explorer's
-//! settings, and the building parameters and imported prices chosen on the Data page, kept in
-//! local storage so a reload keeps them.
+//! settings and pinned run, and the building parameters and imported prices chosen on the Data
+//! page, kept in local storage so a reload keeps them.
 
 use std::sync::Arc;
 
@@ -8,6 +8,7 @@ use leptos::prelude::*;
 use psc_core::BuildingParams;
 
 use crate::data::{ImportedPrices, params_from_stored};
+use crate::pin::{LinkedPin, pin_in};
 use crate::settings::Settings;
 use crate::storage::{persist, restore};
 
@@ -49,5 +50,45 @@ impl AppState {
         let stored = persist(PRICES_KEY, prices.as_deref());
         self.prices.set(prices);
         stored
+    }
+}
+
+/// The week explorer's pinned run ([`crate::pin`]): the settings that made it, or `None`, and the
+/// note on an invalid pin of the link. Shared like the settings (a context of its own, provided by
+/// [`crate::App`], which follows every link with [`PinnedRun::follow`]), so that the navigation's
+/// link to the week explorer keeps the pin as it keeps the settings.
+#[derive(Clone, Copy)]
+pub struct PinnedRun {
+    pub pin: RwSignal<Option<Settings>>,
+    /// "Not used from the link: pin=… (why)", when the link's pin was invalid and dropped.
+    pub note: RwSignal<Option<String>>,
+}
+
+impl PinnedRun {
+    /// The pin a link names (none when it names none or an invalid one, with the note).
+    pub fn restored(hash: &str) -> Self {
+        let pinned = Self {
+            pin: RwSignal::new(None),
+            note: RwSignal::new(None),
+        };
+        pinned.follow(hash);
+        pinned
+    }
+
+    /// Takes the pin of a link (a URL hash): its pin, none, or none and the note on an invalid
+    /// one (the rest of the link is used as ever).
+    pub fn follow(&self, hash: &str) {
+        let (pin, note) = match pin_in(hash) {
+            LinkedPin::Pinned(p) => (Some(p), None),
+            LinkedPin::None => (None, None),
+            LinkedPin::Invalid(note) => (None, Some(note)),
+        };
+        self.pin.set(pin);
+        self.note.set(note);
+    }
+
+    /// The page's pin: the shared one, or (a page mounted without [`crate::App`]) its own.
+    pub fn in_context() -> Self {
+        use_context::<Self>().unwrap_or_else(|| Self::restored(""))
     }
 }

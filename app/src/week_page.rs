@@ -1,5 +1,6 @@
 //! The week explorer: one week of one building under one tariff, every method on it, the paper's
-//! appendix figure and the weekly table.
+//! appendix figure and the weekly table; and, with a pinned run ([`crate::pin`]), that run beside
+//! it: its numbers in a comparison table, its lines dashed in the charts.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -9,31 +10,40 @@ use leptos::prelude::*;
 use crate::chart::WeekChart;
 use crate::controls::Controls;
 use crate::data::{WeekRun, run_week_with};
-use crate::results::ResultsTable;
+use crate::pin::{pin_differences, pin_summary, week_hash};
+use crate::results::{ComparisonTable, ResultsTable};
 use crate::route::replace_hash;
 use crate::shipped_note::ShippedModelNote;
-use crate::state::AppState;
+use crate::state::{AppState, PinnedRun};
 
 /// How long the controls must rest before the week runs again: a burst of changes (arrow keys
 /// through a select) runs once, and a single change still shows at once (a week takes ~10 ms).
 const DEBOUNCE: Duration = Duration::from_millis(150);
 
-/// Controls, status line, results table and the figure. Runs the week from the URL at mount and
-/// again after every change of the settings, the custom parameters or the imported prices
-/// (debounced), keeping the URL in step so a copied link always shows what the page shows.
+/// Controls, status line, the pin's buttons, results table and the figure. Runs the week from the
+/// URL at mount and again after every change of the settings, the custom parameters or the
+/// imported prices (debounced), keeping the URL in step so a copied link always shows what the
+/// page shows; the pinned run (from the URL too) runs with the same parameters and prices.
 #[component]
 pub fn WeekPage() -> impl IntoView {
     let state = expect_context::<AppState>();
     let settings = state.settings;
+    // The App follows the link's pin (and an edited address) with the settings.
+    let PinnedRun {
+        pin,
+        note: pin_note,
+    } = PinnedRun::in_context();
+    Effect::new(move |_| replace_hash(&week_hash(settings.get(), pin.get())));
     let result = RwSignal::new(None::<Result<Arc<WeekRun>, String>>);
     let busy = RwSignal::new(false);
     // Only the last of a burst of changes runs.
     let generation = StoredValue::new(0u64);
     Effect::new(move |previous: Option<()>| {
-        let s = settings.get();
+        settings.track();
         state.params.track();
         state.prices.track();
-        replace_hash(&format!("#page=week&{}", s.to_query()));
+        // The shipped model, fetched on first use, arriving (shipped_models).
+        crate::shipped_models::track_arrivals();
         busy.set(true);
         generation.update_value(|g| *g += 1);
         let mine = generation.get_value();
@@ -59,6 +69,56 @@ pub fn WeekPage() -> impl IntoView {
             delay,
         );
     });
+    // The pinned run: run again whenever the pin, the parameters or the prices change.
+    let pinned_result = RwSignal::new(None::<Result<Arc<WeekRun>, String>>);
+    Effect::new(move |_| {
+        let Some(p) = pin.get() else {
+            pinned_result.set(None);
+            return;
+        };
+        let custom = state.params.get();
+        let prices = state.prices.get();
+        crate::shipped_models::track_arrivals();
+        // After the current run's first paint (it waits 15 ms).
+        set_timeout(
+            move || {
+                // A pin changed meanwhile runs by its own timeout.
+                if pin.get_untracked() == Some(p) {
+                    pinned_result.set(Some(
+                        run_week_with(&p, custom.as_ref(), prices.as_deref()).map(Arc::new),
+                    ));
+                }
+            },
+            Duration::from_millis(20),
+        );
+    });
+    let pinned_run = Signal::derive(move || pinned_result.get().and_then(|r| r.ok()));
+    let pin_this = move |_| {
+        pin.set(Some(settings.get_untracked()));
+        pin_note.set(None);
+    };
+    let unpin = move |_| {
+        pin.set(None);
+        crate::focus_by_id("pin");
+    };
+    let swap = move |_| {
+        if let Some(p) = pin.get_untracked() {
+            pin.set(Some(settings.get_untracked()));
+            settings.set(p);
+        }
+    };
+    let summary = move || match pin.get() {
+        Some(p) => pin_summary(p, settings.get()),
+        None => {
+            "Pin this run, then change a setting: the pinned run stays beside the new one, and \
+                 the link keeps both."
+                .to_string()
+        }
+    };
+    let pinned_error = move || match pinned_result.get() {
+        Some(Err(e)) => Some(format!("The pinned run could not be loaded: {e}")),
+        _ => None,
+    };
     let embedded_prices = move |_| {
         state.set_prices(None);
     };
@@ -100,10 +160,37 @@ pub fn WeekPage() -> impl IntoView {
             </p>
         </Show>
         <p id="status" role="status" aria-live="polite">{status}</p>
+        <div class="pin-bar" role="group" aria-label="Compare runs">
+            <button id="pin" class="btn secondary" type="button" on:click=pin_this>
+                {move || if pin.get().is_some() { "Pin this run instead" } else { "Pin this run" }}
+            </button>
+            <Show when=move || pin.get().is_some()>
+                <button id="unpin" class="btn secondary" type="button" on:click=unpin>"Unpin"</button>
+                <button id="swap-pin" class="btn secondary" type="button" on:click=swap
+                    title="Show the pinned run and pin the current one">
+                    "Swap"
+                </button>
+            </Show>
+            <span id="pin-summary" class="pin-summary" aria-live="polite">{summary}</span>
+        </div>
+        <Show when=move || pin_note.get().is_some()>
+            <p class="note" id="pin-link-note" role="status">{move || pin_note.get()}</p>
+        </Show>
+        <Show when=move || pinned_error().is_some()>
+            <p class="error" id="pin-error" role="alert">{pinned_error}</p>
+        </Show>
         <ResultsTable run=week_run/>
+        <ComparisonTable run=week_run pinned=pinned_run/>
         <ShippedModelNote run=week_run settings=settings.into()/>
         <section class="figure" aria-label="Week figure">
-            <WeekChart run=week_run/>
+            <Show when=move || pin.get().is_some()>
+                <p class="hint" id="pin-chart-note">
+                    "Dashed, lighter lines: the pinned run ("
+                    {move || pin.get().map(|p| pin_differences(p, settings.get()))}
+                    "), half-hour by half-hour of its own week."
+                </p>
+            </Show>
+            <WeekChart run=week_run pinned=pinned_run/>
         </section>
     }
 }

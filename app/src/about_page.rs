@@ -5,7 +5,10 @@
 
 use leptos::prelude::*;
 
+use psc_core::BuildingParams;
+
 use crate::guide::Guide;
+use crate::params_form::capacity_kwh_per_k;
 
 /// Static text; nothing runs here but the button that shows the guided start again.
 #[component]
@@ -62,7 +65,8 @@ pub fn AboutPage() -> impl IntoView {
                 " the modulation (0, or 0.2 ≤ x"<sub>"t"</sub>" ≤ 1), P"<sub>"max"</sub>
                 " the electrical power of the heat pump (9, 12 or 18 kW for the clusters 25, 50 and 80 "
                 "kWh/(m²·a)), Q"<sub>"t"</sub>" the space-heating demand, L = 45 W the storage losses, "
-                "Δt = 30 min, C = 0.07 m · 900 m² · 2400 kg/m³ · 1000 J/(kg·K) = 1.512·10⁸ J/K (42 kWh/K). "
+                "Δt = 30 min, C = 0.07 m · 900 m² · 2400 kg/m³ · 1000 J/(kg·K) = 1.512·10⁸ J/K "
+                <span id="about-capacity">{format!("({})", capacity_kwh_per_k(BuildingParams::default().storage_capacity_j_per_k))}</span>". "
                 "Comfort band 20.5 °C ≤ T"<sub>"t"</sub>" ≤ 23.5 °C, T"<sub>"−1"</sub>
                 " = 22 °C at the start of every week, at most 28 starts per week."
             </p>

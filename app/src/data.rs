@@ -137,6 +137,12 @@ pub fn run_title(settings: &Settings, prices: Option<&ImportedPrices>) -> String
     }
 }
 
+/// The day the settings' week starts on (its slot 0 at 00:00), for the time axes: the scenarios
+/// number the weeks of the price year from 1 January ([`CalendarDate::scenario_week_start`]).
+pub fn week_start(settings: &Settings) -> CalendarDate {
+    CalendarDate::scenario_week_start(settings.price_year.year(), settings.week)
+}
+
 /// One week simulated by every method the core knows.
 #[derive(Clone, Debug)]
 pub struct WeekRun {
@@ -195,12 +201,10 @@ pub fn run_week_with(
     let week = load_week_with(settings, prices)?;
     let params = settings.building_params(custom);
     let mut run = run_methods(run_title(settings, prices), week, params);
-    run.start = Some(CalendarDate::scenario_week_start(
-        settings.price_year.year(),
-        settings.week,
-    ));
+    run.start = Some(week_start(settings));
     match run_shipped_model(&run.week, &run.params, settings.cluster) {
-        Ok(t) => run.trajectories.push(t),
+        // None while the model is being fetched: the week runs again when it arrives.
+        Ok(t) => run.trajectories.extend(t),
         Err(failure) => run.failures.push(failure),
     }
     run.shipped = Some(ShippedUse {

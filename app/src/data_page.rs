@@ -13,7 +13,7 @@ use crate::chart::{Figure, WeekChart};
 use crate::data::{ImportedPrices, WeekRun, run_methods, scenarios_for};
 use crate::data_view::{
     ImportKind, Imported, describe_prices, error_context, import_text, imported_price_panel,
-    other_input_hint, stats, week_note, year_panels,
+    imported_week_start, other_input_hint, stats, week_note, year_panels,
 };
 use crate::files::read_chosen_file;
 use crate::params_form::{FieldError, PARAM_FIELDS, ParamsForm, STARTS_NOTE, params_in_use_note};
@@ -154,11 +154,18 @@ fn ImportData() -> impl IntoView {
                 ..state.settings.get_untracked()
             };
             let params = settings.building_params(state.params.get_untracked().as_ref());
-            run.set(Some(Arc::new(run_methods(
-                format!("imported week {file}, end of week {}", settings.end_of_week),
+            let start = imported_week_start(&file, &week).ok();
+            let mut r = run_methods(
+                format!(
+                    "imported week {file}{}, end of week {}",
+                    start.map(|d| format!(" from {d}")).unwrap_or_default(),
+                    settings.end_of_week
+                ),
                 week.week.clone(),
                 params,
-            ))));
+            );
+            r.start = start;
+            run.set(Some(Arc::new(r)));
         }
     };
     let result = move || {
@@ -184,6 +191,12 @@ fn ImportData() -> impl IntoView {
                     {format!("Loaded {file}: {} slots{}{}.", week.slots,
                         week.start.as_ref().map(|s| format!(" from {s}")).unwrap_or_default(),
                         if week.lookahead > 0 { format!(", {} look-ahead prices", week.lookahead) } else { String::new() })}
+                </p>
+                <p id="import-axis-note" class="note">
+                    {match imported_week_start(&file, &week) {
+                        Ok(date) => format!("The time axes show the file's dates, from {date}."),
+                        Err(why) => why,
+                    }}
                 </p>
                 <div class="controls">
                     <label for="import-cluster">"Heat pump of cluster"</label>
@@ -288,6 +301,11 @@ fn ParamsEditor() -> impl IntoView {
         .iter()
         .map(|f| {
             let id = f.id;
+            // A second unit (the capacity's kWh/K) under the field, following what is typed; in
+            // the label, so it is part of the field's name.
+            let also = f.also.is_some().then(|| view! {
+                <span class="hint" id=format!("{id}-also")>{move || form.with(|p| p.also_text(id))}</span>
+            });
             view! {
                 <label for=id>{f.label}
                     <input id=id type="text" inputmode="decimal" autocomplete="off"
@@ -300,6 +318,7 @@ fn ParamsEditor() -> impl IntoView {
                             // An edited field is checked again on "Apply".
                             errors.update(|e| e.retain(|e| !e.fields.contains(&id)));
                         }/>
+                    {also}
                 </label>
             }
         })

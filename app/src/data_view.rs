@@ -9,7 +9,7 @@ use psc_core::import::{
     DataFormat, ErrorKind, ImportError, ImportedWeek, PriceOptions, PriceSeries, WeekCsvOptions,
     parse_prices, parse_week_csv,
 };
-use psc_core::scenario::YearSeries;
+use psc_core::scenario::{CalendarDate, YearSeries};
 
 use crate::chart::{Panel, SLOT_DAYS, Series};
 use crate::data::ImportedPrices;
@@ -123,6 +123,26 @@ pub enum Imported {
         error: ImportError,
         text: Arc<String>,
     },
+}
+
+/// The day an imported week's time axes start on, or why they count days instead (a sentence for
+/// the page). The axes put slot 0 at 00:00 of a day, so the file needs a `time` column (the week
+/// CSV's timestamps) whose first row is at midnight; its date is then day 0.
+pub fn imported_week_start(file: &str, week: &ImportedWeek) -> Result<CalendarDate, String> {
+    let Some(start) = week.start.as_deref() else {
+        return Err(format!(
+            "{file} numbers its rows with a slot column and gives no time, so the time axes count \
+             days from its first row (day 0). With a time column instead (2018-01-08T00:00, \
+             2018-01-08T00:30, …) they show its dates."
+        ));
+    };
+    match CalendarDate::from_iso(start) {
+        Some(date) if start.get(11..16) == Some("00:00") => Ok(date),
+        _ => Err(format!(
+            "{file} starts at {start}, not at midnight, so the time axes and the readout count \
+             days and hours from its first row (day 0, 00:00) instead of showing dates."
+        )),
+    }
 }
 
 /// Which importer a file input uses.
@@ -337,6 +357,38 @@ mod tests {
             ),
             other => panic!("expected an error, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn an_imported_week_is_dated_by_its_time_column_or_says_why_not() {
+        let week = crate::data::load_week(&Settings::default()).unwrap();
+        let load = |start: Option<&str>| match import_text(
+            ImportKind::WeekCsv,
+            "w.csv",
+            Some(week_to_csv(&week, start)),
+        ) {
+            Imported::Week { file, week } => imported_week_start(&file, &week),
+            other => panic!("expected a week, got {other:?}"),
+        };
+        assert_eq!(
+            load(Some("2018-01-08T00:00")).map(|d| d.to_string()),
+            Ok("Mon 8 Jan 2018".to_string())
+        );
+        // With offsets the date is the local one of the first row.
+        assert_eq!(
+            load(Some("2021-03-28T00:00+01:00")).map(|d| d.to_string()),
+            Ok("Sun 28 Mar 2021".to_string())
+        );
+        let slots = load(None).unwrap_err();
+        assert!(
+            slots.starts_with("w.csv numbers its rows with a slot column"),
+            "{slots}"
+        );
+        let noon = load(Some("2018-01-08T12:00")).unwrap_err();
+        assert!(
+            noon.starts_with("w.csv starts at 2018-01-08T12:00, not at midnight"),
+            "{noon}"
+        );
     }
 
     #[test]

@@ -78,12 +78,13 @@ pub fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(),
     })
 }
 
-/// The name of a method (variant) in the tables and the chart: `psc`, `psc-ann (h3)`.
+/// The name of a method (variant) in the tables and the chart, as people read it (the codes stay
+/// in the files): `PSC`, `PSC-ANN (h3)`.
 pub fn method_name(method: Method, variant: &str) -> String {
     if variant.is_empty() {
-        method.name().to_string()
+        method.label().to_string()
     } else {
-        format!("{method} ({variant})")
+        format!("{} ({variant})", method.label())
     }
 }
 
@@ -357,7 +358,7 @@ mod tests {
             vec![],
         );
         let (cols, rows) = table2(&summary);
-        assert_eq!(cols, [Method::Conventional.name(), Method::Psc.name()]);
+        assert_eq!(cols, [Method::Conventional.label(), Method::Psc.label()]);
         // A variant of two methods (`self`) is two columns.
         let own = |method| WeekRow {
             variant: "self".into(),
@@ -371,8 +372,8 @@ mod tests {
         assert_eq!(
             cols,
             [
-                format!("{} (self)", Method::PSC_ANN.name()),
-                format!("{rf} (self)")
+                format!("{} (self)", Method::PSC_ANN.label()),
+                format!("{} (self)", rf.label())
             ]
         );
         let costs = |cells: &[Option<WeekRow>]| -> Vec<Option<f64>> {
@@ -441,7 +442,7 @@ mod tests {
         );
         let b = bars(&summary);
         assert_eq!(b.len(), 2, "no bar for the reference itself");
-        assert_eq!(b[0].name, "25 psc");
+        assert_eq!(b[0].name, "25 PSC");
         // Each bar in its method's colour, whatever else is in the summary.
         assert_eq!(b[0].color, method_color(Method::Psc));
         assert_eq!(b[1].color, method_color(Method::PSC_ANN));
@@ -451,7 +452,7 @@ mod tests {
         assert_eq!(
             describe_bars(&b),
             "Cost improvement over conventional control (positive: cheaper), on the total cost and \
-             on the heat pump's cost alone (HP): 25 psc +3.1 %; 25 psc-ann +3.1 % (HP +8.2 %)."
+             on the heat pump's cost alone (HP): 25 PSC +3.1 %; 25 PSC-ANN +3.1 % (HP +8.2 %)."
         );
         assert!(describe_bars(&[]).starts_with("No method"));
     }

@@ -58,10 +58,13 @@ pub const STEPS: [Step; 3] = [
     },
 ];
 
-/// Whether the guide is shown; provided by the app to the guide and the About page.
+/// Whether the guide is shown, and which step was followed last; provided by the app to the
+/// guide, the About page and the pages a step sets up.
 #[derive(Clone, Copy)]
 pub struct Guide {
     shown: RwSignal<bool>,
+    /// How many steps were followed so far and the link of the last one.
+    followed: RwSignal<(u32, &'static str)>,
 }
 
 impl Guide {
@@ -69,7 +72,24 @@ impl Guide {
     pub fn restored() -> Self {
         Self {
             shown: RwSignal::new(storage::load(DISMISSED_KEY).is_none()),
+            followed: RwSignal::new((0, "")),
         }
+    }
+
+    /// Notes that the step with link `href` was clicked. Its page may be open already (the hash
+    /// then changes only the settings, or not at all when the link is the page's own), so the
+    /// page applies what the link names itself ([`Guide::followed`]).
+    pub fn follow(self, href: &'static str) {
+        self.followed.update(|(n, last)| {
+            *n += 1;
+            *last = href;
+        });
+    }
+
+    /// The count of steps followed and the last one's link (tracked): a page compares the count
+    /// with the one it saw first, so that only clicks while it is open count.
+    pub fn followed(self) -> (u32, &'static str) {
+        self.followed.get()
     }
 
     /// Hides it, also on later visits.
@@ -103,10 +123,11 @@ pub fn GuidedStart(
         let steps = STEPS
             .iter()
             .map(|step| {
-                let here = step.page;
+                let (here, href) = (step.page, step.href);
                 view! {
                     <li aria-current=move || (page.get() == here).then_some("step")>
-                        <a class="guide-step" id=format!("guide-step-{}", here.key()) href=step.href>
+                        <a class="guide-step" id=format!("guide-step-{}", here.key()) href=href
+                            on:click=move |_| guide.follow(href)>
                             {step.action}
                         </a>
                         <p>{step.found}</p>

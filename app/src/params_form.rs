@@ -16,6 +16,24 @@ pub struct ParamField {
     core_name: &'static str,
     get: fn(&BuildingParams) -> f64,
     set: fn(&mut BuildingParams, f64),
+    /// The value in a second unit, shown beside the field and in its messages (the capacity's
+    /// J/K also in kWh/K).
+    pub also: Option<fn(f64) -> String>,
+}
+
+/// Joules in a kWh.
+const J_PER_KWH: f64 = 3.6e6;
+
+/// A storage capacity given in J/K in kWh/K, the unit of the heat and cost figures: `42.0 kWh/K`
+/// (one decimal, three significant digits below 1 kWh/K). The one conversion every page uses.
+pub fn capacity_kwh_per_k(j_per_k: f64) -> String {
+    let v = j_per_k / J_PER_KWH;
+    let decimals = if v == 0.0 || !v.is_finite() || v.abs() >= 1.0 {
+        1
+    } else {
+        (2.0 - v.abs().log10().floor()).clamp(1.0, 15.0) as usize
+    };
+    format!("{v:.decimals$} kWh/K")
 }
 
 /// The id of the starts field, whose value must be a whole number.
@@ -29,6 +47,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "p_hp_max_w",
         get: |p| p.p_hp_max_w,
         set: |p, v| p.p_hp_max_w = v,
+        also: None,
     },
     ParamField {
         id: "p-minmod",
@@ -36,6 +55,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "min_modulation",
         get: |p| p.min_modulation,
         set: |p, v| p.min_modulation = v,
+        also: None,
     },
     ParamField {
         id: "p-cap",
@@ -43,6 +63,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "storage_capacity_j_per_k",
         get: |p| p.storage_capacity_j_per_k,
         set: |p, v| p.storage_capacity_j_per_k = v,
+        also: Some(capacity_kwh_per_k),
     },
     ParamField {
         id: "p-loss",
@@ -50,6 +71,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "storage_loss_w",
         get: |p| p.storage_loss_w,
         set: |p, v| p.storage_loss_w = v,
+        also: None,
     },
     ParamField {
         id: "p-tmin",
@@ -57,6 +79,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "t_min_c",
         get: |p| p.t_min_c,
         set: |p, v| p.t_min_c = v,
+        also: None,
     },
     ParamField {
         id: "p-tmax",
@@ -64,6 +87,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "t_max_c",
         get: |p| p.t_max_c,
         set: |p, v| p.t_max_c = v,
+        also: None,
     },
     ParamField {
         id: "p-tstart",
@@ -71,6 +95,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "t_start_c",
         get: |p| p.t_start_c,
         set: |p, v| p.t_start_c = v,
+        also: None,
     },
     ParamField {
         id: STARTS,
@@ -79,6 +104,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         get: |p| f64::from(p.max_starts),
         // Whole and at least 1: checked by `ParamsForm::to_params` before.
         set: |p, v| p.max_starts = v as u32,
+        also: None,
     },
     ParamField {
         id: "p-cop-a",
@@ -86,6 +112,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "cop.intercept",
         get: |p| p.cop.intercept,
         set: |p, v| p.cop.intercept = v,
+        also: None,
     },
     ParamField {
         id: "p-cop-b",
@@ -93,6 +120,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "cop.slope_per_k",
         get: |p| p.cop.slope_per_k,
         set: |p, v| p.cop.slope_per_k = v,
+        also: None,
     },
     ParamField {
         id: "p-cop-min",
@@ -100,6 +128,7 @@ pub const PARAM_FIELDS: [ParamField; 11] = [
         core_name: "cop.minimum",
         get: |p| p.cop.minimum,
         set: |p, v| p.cop.minimum = v,
+        also: None,
     },
 ];
 
@@ -185,6 +214,14 @@ impl ParamsForm {
             .position(|f| f.id == id)
             .map(|i| self.texts[i].clone())
             .unwrap_or_default()
+    }
+
+    /// The typed value of field `id` in its second unit (`= 42.0 kWh/K`), if it has one and the
+    /// text is a number.
+    pub fn also_text(&self, id: &str) -> Option<String> {
+        let also = field(id)?.also?;
+        let v: f64 = self.text(id).trim().parse().ok()?;
+        v.is_finite().then(|| format!("= {}", also(v)))
     }
 
     /// Keeps what was typed into field `id`.
@@ -289,9 +326,13 @@ fn explain(error: &ParamError, p: &BuildingParams) -> FieldError {
             Some(id) => (
                 vec![id],
                 format!(
-                    "{} ({}) must be {}.",
+                    "{} ({}{}) must be {}.",
                     label(id),
                     n(*value),
+                    field(id)
+                        .and_then(|f| f.also)
+                        .map(|also| format!(" = {}", also(*value)))
+                        .unwrap_or_default(),
                     in_words(expected)
                 ),
             ),
@@ -414,6 +455,31 @@ mod tests {
                 assert!(!e.message.contains('_'), "{}", e.message);
             }
         }
+    }
+
+    #[test]
+    fn the_capacity_is_shown_in_kwh_per_k_too() {
+        assert_eq!(capacity_kwh_per_k(3.6e7), "10.0 kWh/K");
+        assert_eq!(
+            capacity_kwh_per_k(BuildingParams::default().storage_capacity_j_per_k),
+            "42.0 kWh/K"
+        );
+        assert_eq!(capacity_kwh_per_k(1000.0), "0.000278 kWh/K");
+        assert_eq!(capacity_kwh_per_k(0.0), "0.0 kWh/K");
+        let form = ParamsForm::from_params(&BuildingParams::default());
+        assert_eq!(form.also_text("p-cap").as_deref(), Some("= 42.0 kWh/K"));
+        assert_eq!(form.also_text("p-hp"), None, "watts need no second unit");
+        assert_eq!(
+            form_with(&[("p-cap", "3.6e7")])
+                .also_text("p-cap")
+                .as_deref(),
+            Some("= 10.0 kWh/K")
+        );
+        assert_eq!(form_with(&[("p-cap", "lots")]).also_text("p-cap"), None);
+        assert_eq!(
+            errors(&[("p-cap", "-3600000")])[0].message,
+            "Storage capacity (J/K) (-3600000 = -1.0 kWh/K) must be above 0."
+        );
     }
 
     #[test]

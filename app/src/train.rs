@@ -12,7 +12,7 @@ use psc_core::{BuildingParams, Cluster, EndOfWeek, Method, ModelKind, simulate_e
 use serde::{Deserialize, Serialize};
 
 use crate::chart::{Panel, Series, method_color, shade};
-use crate::data::{WeekRun, load_week, run_methods, run_title};
+use crate::data::{WeekRun, load_week, run_methods, run_title, week_start};
 use crate::form::{FieldProblem, Link, parse_at_least, parse_positive, parse_weeks};
 use crate::protocol::TrainJob;
 use crate::route::{compact_list, scenario_query};
@@ -399,6 +399,8 @@ pub fn apply_model(
     let week = load_week(settings)?;
     let params = settings.building_params(custom);
     let mut run = run_methods(run_title(settings, None), week, params);
+    // A scenario week: its calendar is known, so the axes show dates as in the week explorer.
+    run.start = Some(week_start(settings));
     let mut controller = PscMl::new(&model);
     match simulate_explained(&run.week, &run.params, &mut controller) {
         Ok(t) => run.trajectories.push(t),
@@ -565,6 +567,25 @@ mod tests {
             err.starts_with("junk.json is no model of this app: "),
             "{err}"
         );
+    }
+
+    #[test]
+    fn an_applied_model_runs_on_a_dated_week() {
+        let (trained, kind) = Trained::loaded(
+            "psc-ann-c50.json".into(),
+            include_str!("../models/psc-ann-c50.json").into(),
+        )
+        .unwrap();
+        let (form, _) = TrainForm::from_query("#prices=2018", &start());
+        let settings = form.applied_settings(&start(), 1, 40);
+        let run = apply_model(&trained, &settings, None).unwrap();
+        assert_eq!(
+            run.trajectories.last().map(|t| t.method),
+            Some(Method::PscMl(kind))
+        );
+        // Week 40 of 2018 starts on 1 January + 273 days: Monday 1 October.
+        let start = run.start.expect("a scenario week has a date");
+        assert_eq!(start.to_string(), "Mon 1 Oct 2018");
     }
 
     #[test]

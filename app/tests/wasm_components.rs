@@ -138,8 +138,12 @@ thread_local! {
     static RUN: OnceCell<Arc<WeekRun>> = const { OnceCell::new() };
 }
 
-/// The default week with every method, run once for all tests of this file.
-fn week_run() -> Arc<WeekRun> {
+/// The default week with every method, run once for all tests of this file. PSC-ANN's model is
+/// fetched from `models/` beside the page first (the test runner serves app/).
+async fn week_run() -> Arc<WeekRun> {
+    psc_app::shipped_models::fetched(Settings::default().cluster)
+        .await
+        .expect("the shipped model is fetched");
     RUN.with(|r| {
         r.get_or_init(|| Arc::new(run_week(&Settings::default(), None).expect("the week runs")))
             .clone()
@@ -312,7 +316,7 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
         .map(|tr| tr.get_attribute("data-method").unwrap_or_default())
         .collect();
     assert_eq!(methods, first_methods);
-    assert_eq!(rows, expected_rows(&week_run()));
+    assert_eq!(rows, expected_rows(&week_run().await));
     assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
     let status = text(&find(&root, "#status"));
     assert!(
@@ -321,7 +325,7 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
         "{status}"
     );
     let note = text(&find(&root, "#shipped-model-note"));
-    let used = week_run().shipped.expect("the shipped model ran");
+    let used = week_run().await.shipped.expect("the shipped model ran");
     assert!(note.starts_with(&used.describe()), "{note}");
     // The week explorer's link now carries the settings of the run.
     let href = links[0].get_attribute("href").unwrap_or_default();
@@ -340,7 +344,7 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
 
 #[wasm_bindgen_test]
 async fn the_results_table_lists_every_method_of_a_run() {
-    let run = week_run();
+    let run = week_run().await;
     let shown = RwSignal::new(None::<Arc<WeekRun>>);
     let root = container();
     let handle = mount_to(root.clone(), move || {
@@ -445,7 +449,7 @@ async fn the_results_table_lists_every_method_of_a_run() {
 
 #[wasm_bindgen_test]
 async fn the_week_chart_draws_each_panel_with_its_description() {
-    let run = week_run();
+    let run = week_run().await;
     let shown = RwSignal::new(None::<Arc<WeekRun>>);
     let root = container();
     let handle = mount_to(root.clone(), move || {
@@ -645,6 +649,8 @@ async fn a_bad_week_csv_shows_where_the_problem_is() {
 
 #[wasm_bindgen_test]
 async fn a_link_sets_the_end_of_the_week_and_the_run_keeps_it_in_the_url() {
+    // The runs below are compared with the page's: both with PSC-ANN.
+    week_run().await;
     forget_stored_choices();
     set_hash("#page=week&week=40&prices=2015&end=as-started");
     let root = container();
@@ -896,6 +902,7 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
         records: Vec::new(),
         seconds: 2.0,
         workers: 1,
+        times: Default::default(),
     };
     assert!(storage::store(
         EXPERIMENT_STORE_KEY,
@@ -972,7 +979,7 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     })
     .await;
     let desc = text(&find(&root, "#exp-chart-desc"));
-    assert!(desc.contains("25 psc +3.3 % (HP +10.0 %)"), "{desc}");
+    assert!(desc.contains("25 PSC +3.3 % (HP +10.0 %)"), "{desc}");
 
     // A preset brings its own scenario (the price-year study's presets their year), the link's
     // choice gives way to it.

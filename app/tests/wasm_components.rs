@@ -316,7 +316,7 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
         .map(|tr| tr.get_attribute("data-method").unwrap_or_default())
         .collect();
     assert_eq!(methods, first_methods);
-    assert_eq!(rows, expected_rows(&week_run().await));
+    assert_eq!(rows, expected_rows(&*week_run().await));
     assert_eq!(header_texts(&root, "#results"), RESULT_HEADERS);
     let status = text(&find(&root, "#status"));
     assert!(

@@ -162,6 +162,17 @@ pub struct WeekRun {
     pub start: Option<CalendarDate>,
 }
 
+impl WeekRun {
+    /// Whether PSC-ANN's shipped model was still being fetched: the run has a shipped model but
+    /// neither its trajectory nor its failure (the week runs again when the model arrives).
+    pub fn fetching_model(&self) -> bool {
+        let is_ann = |m: &Method| *m == Method::PSC_ANN;
+        self.shipped.is_some()
+            && !self.trajectories.iter().any(|t| is_ann(&t.method))
+            && !self.failures.iter().any(|(m, _)| is_ann(m))
+    }
+}
+
 /// The week the settings name, priced by the imported series when there is one (weather, demand
 /// and household electricity stay those of the chosen week).
 pub fn load_week_with(

@@ -35,22 +35,21 @@ pub fn train_link(used: &ShippedUse, settings: &Settings, kind: ModelKind) -> St
 /// be (the message is under the table). `None` when the run used no shipped model.
 pub fn model_note(run: &WeekRun) -> Option<String> {
     let used = run.shipped?;
-    let is_ann = |m: &Method| *m == Method::PSC_ANN;
-    Some(if run.trajectories.iter().any(|t| is_ann(&t.method)) {
-        used.describe()
-    } else if run.failures.iter().any(|(m, _)| is_ann(m)) {
-        format!(
-            "PSC-ANN's row is missing: the app's model of the {} kWh/(m²·a) cluster could not be \
-             loaded (see the message under the table).",
-            used.cluster
-        )
-    } else {
+    Some(if run.fetching_model() {
         let from = model_url(used.cluster)
             .map(|url| format!(" ({url})"))
             .unwrap_or_default();
         format!(
             "Fetching PSC-ANN's model of the {} kWh/(m²·a) cluster{from}; the other methods are \
              shown meanwhile, and the week runs again when it arrives.",
+            used.cluster
+        )
+    } else if run.trajectories.iter().any(|t| t.method == Method::PSC_ANN) {
+        used.describe()
+    } else {
+        format!(
+            "PSC-ANN's row is missing: the app's model of the {} kWh/(m²·a) cluster could not be \
+             loaded (see the message under the table).",
             used.cluster
         )
     })

@@ -20,6 +20,10 @@ use crate::state::{AppState, PinnedRun};
 /// through a select) runs once, and a single change still shows at once (a week takes ~10 ms).
 const DEBOUNCE: Duration = Duration::from_millis(150);
 
+/// How long a week waits for PSC-ANN's shipped model before it shows the other methods without
+/// it (its arrival runs the week again).
+const MODEL_WAIT: Duration = Duration::from_millis(1500);
+
 /// Controls, status line, the pin's buttons, results table and the figure. Runs the week from the
 /// URL at mount and again after every change of the settings, the custom parameters or the
 /// imported prices (debounced), keeping the URL in step so a copied link always shows what the
@@ -55,16 +59,35 @@ pub fn WeekPage() -> impl IntoView {
         };
         set_timeout(
             move || {
-                if generation.get_value() != mine {
+                // A later change runs instead; a page left meanwhile (its signals disposed) runs
+                // nothing.
+                if generation.try_get_value() != Some(mine) {
                     return;
                 }
-                let s = settings.get_untracked();
-                let custom = state.params.get_untracked();
-                let prices = state.prices.get_untracked();
-                result.set(Some(
-                    run_week_with(&s, custom.as_ref(), prices.as_deref()).map(Arc::new),
-                ));
-                busy.set(false);
+                let (Some(s), Some(custom), Some(prices)) = (
+                    settings.try_get_untracked(),
+                    state.params.try_get_untracked(),
+                    state.prices.try_get_untracked(),
+                ) else {
+                    return;
+                };
+                let run = run_week_with(&s, custom.as_ref(), prices.as_deref()).map(Arc::new);
+                let fetching = run.as_ref().is_ok_and(|r| r.fetching_model());
+                let show = move || {
+                    // A later change (the model's arrival among them) shows instead.
+                    if generation.try_get_value() == Some(mine)
+                        && result.try_set(Some(run)).is_none()
+                    {
+                        busy.try_set(false);
+                    }
+                };
+                if fetching {
+                    // The model is a small file beside the page: wait for it, so the first week
+                    // shows its five methods at once, unless it takes long.
+                    set_timeout(show, MODEL_WAIT);
+                } else {
+                    show();
+                }
             },
             delay,
         );
@@ -83,10 +106,10 @@ pub fn WeekPage() -> impl IntoView {
         set_timeout(
             move || {
                 // A pin changed meanwhile runs by its own timeout.
-                if pin.get_untracked() == Some(p) {
-                    pinned_result.set(Some(
-                        run_week_with(&p, custom.as_ref(), prices.as_deref()).map(Arc::new),
-                    ));
+                // (A page left meanwhile has no pin any more.)
+                if pin.try_get_untracked() == Some(Some(p)) {
+                    let run = run_week_with(&p, custom.as_ref(), prices.as_deref()).map(Arc::new);
+                    pinned_result.try_set(Some(run));
                 }
             },
             Duration::from_millis(20),

@@ -42,7 +42,8 @@ pub fn WeekPage() -> impl IntoView {
     let busy = RwSignal::new(false);
     // Only the last of a burst of changes runs.
     let generation = StoredValue::new(0u64);
-    Effect::new(move |previous: Option<()>| {
+    // The effect returns whether the week waited for PSC-ANN's model.
+    Effect::new(move |previous: Option<bool>| {
         settings.track();
         state.params.track();
         state.prices.track();
@@ -51,46 +52,44 @@ pub fn WeekPage() -> impl IntoView {
         busy.set(true);
         generation.update_value(|g| *g += 1);
         let mine = generation.get_value();
-        // The first run yields to the browser just long enough for the status line to show.
-        let delay = if previous.is_none() {
+        // PSC-ANN's model is a small file beside the page, fetched when a cluster is first shown
+        // (this starts it): the week waits for it, so that it shows its five methods at once, and
+        // runs when it arrives (this effect tracks the arrivals) or, if it takes long, without it.
+        let cluster = settings.get_untracked().cluster;
+        let model_pending = crate::shipped_models::shipped_model(cluster).is_none();
+        // The first run, and the one the model's arrival starts, yield to the browser just long
+        // enough for the status line to show; changes are debounced.
+        let delay = if previous.is_none_or(|waited| waited) {
             Duration::from_millis(15)
         } else {
             DEBOUNCE
         };
-        set_timeout(
-            move || {
-                // A later change runs instead; a page left meanwhile (its signals disposed) runs
-                // nothing.
-                if generation.try_get_value() != Some(mine) {
-                    return;
-                }
-                let (Some(s), Some(custom), Some(prices)) = (
-                    settings.try_get_untracked(),
-                    state.params.try_get_untracked(),
-                    state.prices.try_get_untracked(),
-                ) else {
-                    return;
-                };
-                let run = run_week_with(&s, custom.as_ref(), prices.as_deref()).map(Arc::new);
-                let fetching = run.as_ref().is_ok_and(|r| r.fetching_model());
-                let show = move || {
-                    // A later change (the model's arrival among them) shows instead.
-                    if generation.try_get_value() == Some(mine)
-                        && result.try_set(Some(run)).is_none()
-                    {
-                        busy.try_set(false);
-                    }
-                };
-                if fetching {
-                    // The model is a small file beside the page: wait for it, so the first week
-                    // shows its five methods at once, unless it takes long.
-                    set_timeout(show, MODEL_WAIT);
-                } else {
-                    show();
-                }
-            },
-            delay,
-        );
+        let attempt = move |may_wait: bool| {
+            // A later change runs instead; a page left meanwhile (its signals disposed) runs
+            // nothing.
+            if generation.try_get_value() != Some(mine) {
+                return;
+            }
+            let (Some(s), Some(custom), Some(prices)) = (
+                settings.try_get_untracked(),
+                state.params.try_get_untracked(),
+                state.prices.try_get_untracked(),
+            ) else {
+                return;
+            };
+            if may_wait && crate::shipped_models::shipped_model(s.cluster).is_none() {
+                return;
+            }
+            let run = run_week_with(&s, custom.as_ref(), prices.as_deref()).map(Arc::new);
+            if result.try_set(Some(run)).is_none() {
+                busy.try_set(false);
+            }
+        };
+        set_timeout(move || attempt(true), delay);
+        if model_pending {
+            set_timeout(move || attempt(false), MODEL_WAIT);
+        }
+        model_pending
     });
     // The pinned run: run again whenever the pin, the parameters or the prices change.
     let pinned_result = RwSignal::new(None::<Result<Arc<WeekRun>, String>>);

@@ -10,7 +10,7 @@
 // - Train: epochs -1 is refused with a message, no empty loss chart before training, and the focus
 //   stays on the form's buttons after Train and Cancel.
 import { join } from 'node:path';
-import { checker, cliArgs, failedWith, finish, launch } from './harness.mjs';
+import { checker, cliArgs, failedWith, finish, launch, runSmallSmoke } from './harness.mjs';
 
 const { url, artifacts } = cliArgs('e2e-data.mjs');
 
@@ -155,15 +155,7 @@ try {
 
   // Custom parameters reach the Experiments page: the same small smoke run, before and after.
   const smoke = async () => {
-    await goTo('#page=experiments', '#exp-form');
-    await page.selectOption('#exp-preset', 'smoke');
-    for (const [id, v] of [['#exp-weeks', '2'], ['#exp-buildings', '1'], ['#exp-training-weeks', '2'], ['#exp-runs', '1'], ['#exp-epochs', '2']]) {
-      await page.fill(id, v);
-      await page.dispatchEvent(id, 'change');
-    }
-    await page.click('#exp-clear');
-    await page.click('#exp-start');
-    await page.waitForSelector('#exp-results tbody tr', { timeout: 240_000 });
+    await runSmallSmoke(page);
     return page.$$eval('#exp-results tbody tr', (rows) => rows.map((r) => r.textContent).join('\n'));
   };
   const withDefaults = await smoke();

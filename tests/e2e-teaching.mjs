@@ -9,7 +9,7 @@
 //   and a small experiment.
 // Exits non-zero on any failure or page error.
 import { join } from 'node:path';
-import { checker, cliArgs, failedWith, finish, launch, pageErrorsOf } from './harness.mjs';
+import { checker, cliArgs, failedWith, finish, launch, pageErrorsOf, runSmallSmoke } from './harness.mjs';
 
 const { url, artifacts } = cliArgs('e2e-teaching.mjs');
 
@@ -121,15 +121,7 @@ try {
   await page.screenshot({ path: join(artifacts, 'teaching-train-applied.png'), fullPage: true });
 
   // A small experiment: its tables and chart description name the methods as people read them.
-  await goTo('#page=experiments', '#exp-form');
-  await page.selectOption('#exp-preset', 'smoke');
-  for (const [id, v] of [['#exp-weeks', '2'], ['#exp-buildings', '1'], ['#exp-training-weeks', '2'], ['#exp-runs', '1'], ['#exp-epochs', '2']]) {
-    await page.fill(id, v);
-    await page.dispatchEvent(id, 'change');
-  }
-  await page.click('#exp-clear');
-  await page.click('#exp-start');
-  await page.waitForSelector('#exp-results tbody tr', { timeout: 240_000 });
+  await runSmallSmoke(page);
   const rowNames = await page.$$eval('#exp-results tbody th', (ths) => ths.map((th) => th.textContent));
   check(rowNames.includes('PSC-ANN') && rowNames.includes('PSC') && rowNames.includes('Optimal control'), `the method table names PSC-ANN, PSC and optimal control (${[...new Set(rowNames)].join(', ')})`);
   const expCodes = await codesInText();

@@ -56,3 +56,20 @@ export async function failedWith(check, e, page, path) {
   check(false, `exception: ${e.stack ?? e}`);
   await page.screenshot({ path, fullPage: true }).catch(() => {});
 }
+
+/**
+ * Runs the smallest `smoke` experiment (week 2, building 1, two training weeks, one run, two epochs)
+ * on the Experiments page, after clearing the stored results, and waits for its table.
+ */
+export async function runSmallSmoke(page) {
+  await page.evaluate(() => { location.hash = '#page=experiments'; });
+  await page.waitForSelector('#exp-form', { timeout: 60_000 });
+  await page.selectOption('#exp-preset', 'smoke');
+  for (const [id, v] of [['#exp-weeks', '2'], ['#exp-buildings', '1'], ['#exp-training-weeks', '2'], ['#exp-runs', '1'], ['#exp-epochs', '2']]) {
+    await page.fill(id, v);
+    await page.dispatchEvent(id, 'change');
+  }
+  await page.click('#exp-clear');
+  await page.click('#exp-start');
+  await page.waitForSelector('#exp-results tbody tr', { timeout: 240_000 });
+}

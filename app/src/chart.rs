@@ -106,25 +106,29 @@ pub fn week_extras(run: &WeekRun, i: usize) -> Extras {
     }
 }
 
-/// [`week_extras`] with the `i`-th panel's lines of the `pinned` run: every method's, and the
+/// [`week_extras`] with the pinned run's lines of the same panel (`current` and `pinned` are the
+/// `i`-th of each run's [`panels`], built once per run by the caller): every method's, and the
 /// inputs' (price, outside temperature, demand) only where they differ from the current run's
 /// (another week, tariff or price year), so that equal inputs are not drawn twice.
-pub fn week_extras_with(run: &WeekRun, pinned: Option<&WeekRun>, i: usize) -> Extras {
+pub fn week_extras_with(
+    run: &WeekRun,
+    i: usize,
+    current: &Panel,
+    pinned: Option<&Panel>,
+) -> Extras {
     let mut extras = week_extras(run, i);
-    if let Some(pinned) = pinned {
-        let current = panels(run).swap_remove(i);
-        let theirs = panels(pinned).swap_remove(i);
+    if let Some(theirs) = pinned {
         // Inputs are the lines in the input colour.
         let input_as_shown = |s: &Series| {
             s.color == INPUT_COLOR && current.series.iter().any(|c| c.values == s.values)
         };
         extras.pinned = theirs
             .series
-            .into_iter()
+            .iter()
             .filter(|s| !input_as_shown(s))
             .map(|s| Series {
                 name: format!("{} (pinned)", s.name),
-                ..s
+                ..s.clone()
             })
             .collect();
     }
@@ -1267,6 +1271,7 @@ pub fn WeekChart(
 ) -> impl IntoView {
     let pinned = pinned.unwrap_or_else(|| Signal::stored(None));
     let all = Memo::new(move |_| run.get().map(|r| panels(&r)));
+    let pinned_all = Memo::new(move |_| pinned.get().map(|r| panels(&r)));
     let slot = RwSignal::new(None::<usize>);
     let slots = Signal::derive(move || run.get().map(|r| r.week.slots()).unwrap_or(0));
     // A new run keeps the cursor where it is (if the week is as long).
@@ -1298,10 +1303,18 @@ pub fn WeekChart(
         .enumerate()
         .map(|(i, ((id, label), lead))| {
             let panel = Signal::derive(move || all.get().and_then(|p| p.get(i).cloned()));
+            // Each run's panels are built once (the memos); a panel takes its pinned lines.
             let extras = Signal::derive(move || {
-                run.get()
-                    .map(|r| week_extras_with(&r, pinned.get().as_deref(), i))
-                    .unwrap_or_default()
+                let r = run.get();
+                all.with(|ours| {
+                    pinned_all.with(|theirs| {
+                        let ours = ours.as_ref().and_then(|p| p.get(i));
+                        let theirs = theirs.as_ref().and_then(|p| p.get(i));
+                        r.zip(ours)
+                            .map(|(r, ours)| week_extras_with(&r, i, ours, theirs))
+                            .unwrap_or_default()
+                    })
+                })
             });
             let legend = (id == "chart-modulation").then(|| view! { <RuleLegend run/> });
             view! {
@@ -1522,6 +1535,11 @@ mod tests {
         assert_eq!(points(&[5.0], false, 1.0), vec![(1.0, 5.0)]);
     }
 
+    /// The extras of panel `i` of `current` with `pinned` pinned.
+    fn with_pin(current: &WeekRun, pinned: &WeekRun, i: usize) -> Extras {
+        week_extras_with(current, i, &panels(current)[i], Some(&panels(pinned)[i]))
+    }
+
     #[test]
     fn the_pinned_run_is_drawn_dashed_where_it_differs() {
         use psc_core::Cluster;
@@ -1534,7 +1552,7 @@ mod tests {
         let (theirs, ours) = (panels(&pinned), panels(&current));
         // Every method's storage and modulation, named as pinned, in the method's colour.
         for i in [2, 3] {
-            let extras = week_extras_with(&current, Some(&pinned), i);
+            let extras = with_pin(&current, &pinned, i);
             assert_eq!(extras.pinned.len(), pinned.trajectories.len());
             for (s, t) in extras.pinned.iter().zip(&theirs[i].series) {
                 assert_eq!(s.values, t.values);
@@ -1547,23 +1565,15 @@ mod tests {
             assert!(d.contains(" (pinned): from "), "{d}");
         }
         // The same prices and weather are not drawn twice; the other cluster's demand is.
-        assert!(
-            week_extras_with(&current, Some(&pinned), 0)
-                .pinned
-                .is_empty()
-        );
-        assert!(
-            week_extras_with(&current, Some(&pinned), 1)
-                .pinned
-                .is_empty()
-        );
-        assert_eq!(week_extras_with(&current, Some(&pinned), 4).pinned.len(), 1);
+        assert!(with_pin(&current, &pinned, 0).pinned.is_empty());
+        assert!(with_pin(&current, &pinned, 1).pinned.is_empty());
+        assert_eq!(with_pin(&current, &pinned, 4).pinned.len(), 1);
         assert_eq!(
-            week_extras_with(&current, None, 3),
+            week_extras_with(&current, 3, &ours[3], None),
             week_extras(&current, 3)
         );
         // The y range covers the pinned lines too.
-        let extras = week_extras_with(&current, Some(&pinned), 2);
+        let extras = with_pin(&current, &pinned, 2);
         let (lo, hi) = ours[2].y_bounds_with(&extras.pinned);
         assert!(
             extras
@@ -1578,7 +1588,7 @@ mod tests {
             ..Settings::default()
         };
         let pinned = run_week(&other_week, None).unwrap();
-        assert_eq!(week_extras_with(&current, Some(&pinned), 0).pinned.len(), 1);
+        assert_eq!(with_pin(&current, &pinned, 0).pinned.len(), 1);
         let line = pinned_inputs(&pinned, &current, 10).unwrap();
         let expected = format!(
             "Pinned run (dashed) at {}: {}",

@@ -32,16 +32,10 @@ pub fn encode_pin(pin: Settings) -> String {
         .join(",")
 }
 
-/// A pin back from its URL value ([`encode_pin`]). Every part must name a setting once, with a
-/// valid value, or the pin is refused in words; settings it does not name keep their default (so
-/// a pin written before a setting existed still reads). A browser may have escaped the `:` and
-/// `,` (`%3A`, `%2C`).
+/// A pin back from its URL value ([`encode_pin`], unescaped by [`hash_value`]). Every part must
+/// name a setting once, with a valid value, or the pin is refused in words; settings it does not
+/// name keep their default (so a pin written before a setting existed still reads).
 pub fn decode_pin(text: &str) -> Result<Settings, String> {
-    let text = text
-        .replace("%3A", ":")
-        .replace("%3a", ":")
-        .replace("%2C", ",")
-        .replace("%2c", ",");
     let mut pin = Settings::default();
     let mut seen: Vec<&str> = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
@@ -146,8 +140,8 @@ mod tests {
         }
         // Escaped by a browser, in another order, or naming only some settings: still read.
         assert_eq!(
-            decode_pin("cluster%3A25%2Cweek%3A40"),
-            Ok(Settings {
+            pin_in("#page=week&pin=cluster%3A25%2Cweek%3a40"),
+            LinkedPin::Pinned(Settings {
                 cluster: Cluster::C25,
                 week: 40,
                 ..Settings::default()

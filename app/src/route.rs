@@ -63,7 +63,27 @@ pub fn hash_value(hash: &str, key: &str) -> Option<String> {
         .split('&')
         .filter_map(|pair| pair.split_once('='))
         .find(|(k, _)| *k == key)
-        .map(|(_, v)| v.replace("%20", " "))
+        .map(|(_, v)| unescape(v))
+}
+
+/// A URL value with its `%XX` escapes decoded: a browser, or a reader editing a link, may escape
+/// any character (`%20` for a space, `%3A` for `:`). An escape that is not one stays as it is.
+fn unescape(value: &str) -> String {
+    let bytes = value.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = |j: usize| bytes.get(j).is_some_and(u8::is_ascii_hexdigit);
+        if bytes[i] == b'%' && hex(i + 1) && hex(i + 2) {
+            let digits = &value[i + 1..i + 3];
+            out.push(u8::from_str_radix(digits, 16).unwrap_or(b'%'));
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).unwrap_or_else(|_| value.to_string())
 }
 
 /// The price year a hash names (`prices=2021`), if it is one of [`PriceYear::ALL`].
@@ -143,6 +163,21 @@ mod tests {
             Some("4")
         );
         assert_eq!(hash_value("#page=train", "epochs"), None);
+        // Escapes are decoded; what only looks like one stays.
+        assert_eq!(
+            hash_value("#pin=cluster%3A25%2Cweek%3a40&w=1%202", "pin").as_deref(),
+            Some("cluster:25,week:40")
+        );
+        assert_eq!(hash_value("#w=1%202", "w").as_deref(), Some("1 2"));
+        assert_eq!(hash_value("#w=5%25", "w").as_deref(), Some("5%"));
+        assert_eq!(hash_value("#w=100%", "w").as_deref(), Some("100%"));
+        assert_eq!(hash_value("#w=%zz%4", "w").as_deref(), Some("%zz%4"));
+        assert_eq!(hash_value("#w=%C3%A9", "w").as_deref(), Some("é"));
+        assert_eq!(
+            hash_value("#w=%FF", "w").as_deref(),
+            Some("%FF"),
+            "not UTF-8"
+        );
         assert_eq!(compact_list("1, 2 ;40"), "1,2,40");
     }
 

@@ -282,17 +282,19 @@ impl std::fmt::Display for TaskTimes {
     }
 }
 
+impl std::ops::AddAssign for WorkTime {
+    fn add_assign(&mut self, other: Self) {
+        self.count += other.count;
+        self.seconds += other.seconds;
+    }
+}
+
 impl std::ops::AddAssign for TaskTimes {
     /// Sums the times of several tasks (of one worker or of all).
     fn add_assign(&mut self, other: Self) {
-        for (mine, theirs) in [
-            (&mut self.expert_weeks, other.expert_weeks),
-            (&mut self.trainings, other.trainings),
-            (&mut self.evaluations, other.evaluations),
-        ] {
-            mine.count += theirs.count;
-            mine.seconds += theirs.seconds;
-        }
+        self.expert_weeks += other.expert_weeks;
+        self.trainings += other.trainings;
+        self.evaluations += other.evaluations;
     }
 }
 

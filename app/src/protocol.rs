@@ -2,7 +2,8 @@
 //! request. Both sides use these types (serde), so a message that one side writes the other reads;
 //! the handler is plain Rust, tested natively, and the worker bin only moves strings.
 //!
-//! Flow: the worker posts [`Response::Ready`] once its wasm runs; the page then posts one
+//! Flow: the worker posts [`Response::Ready`] once its wasm runs; the page then posts
+//! [`Request::Assets`] (the worker's wasm is built without the scenario data) and one job
 //! [`Request`]; the worker answers with any number of [`Response::Progress`] / [`Response::Epoch`]
 //! and one final [`Response::Trained`], [`Response::TaskDone`] or [`Response::Failed`]. Cancel is
 //! `Worker.terminate()`: a worker busy in a synchronous training loop cannot read messages.
@@ -14,7 +15,7 @@ use psc_core::experiment::SolvedWeek;
 use psc_core::experiment::{Experiment, ExperimentConfig, Task, TaskOutput};
 use psc_core::imitation::expert_week;
 use psc_core::learning::{Dataset, EpochReport, ModelConfig, train};
-use psc_core::scenario::ScenarioConfig;
+use psc_core::scenario::{AssetTexts, ScenarioConfig};
 use psc_core::{BuildingParams, Cluster};
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
@@ -38,6 +39,12 @@ pub struct TrainJob {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case")]
 pub enum Request {
+    /// The scenario data, once, before any job: the worker's wasm is built without it (crate
+    /// feature `embedded-assets` off, index.html) rather than download the page's 190 KB again.
+    /// Answered only if it fails.
+    Assets {
+        files: AssetTexts,
+    },
     Train(Box<TrainJob>),
     /// One task of an experiment (the worker plans the same experiment and runs task `index`).
     Task {
@@ -96,6 +103,10 @@ impl Response {
 pub fn handle(text: &str, send: &mut dyn FnMut(Response)) {
     let outcome = match serde_json::from_str::<Request>(text) {
         Err(e) => Err(format!("bad request: {e}")),
+        Ok(Request::Assets { files }) => match files.provide() {
+            Ok(()) => return,
+            Err(e) => Err(format!("the page's scenario data: {e}")),
+        },
         Ok(Request::Train(job)) => train_job(&job, send),
         Ok(Request::Task {
             config,
@@ -314,6 +325,31 @@ mod tests {
             }
         }
         assert_eq!(solved, vec![2, 0]);
+    }
+
+    /// The page's assets are taken silently (the same texts as this build's own change nothing);
+    /// an incomplete set fails and is not taken.
+    #[test]
+    fn the_assets_message_is_taken_once_and_checked() {
+        let files = AssetTexts::of_this_build().unwrap();
+        let mut got = Vec::new();
+        handle(
+            &Request::Assets {
+                files: files.clone(),
+            }
+            .to_json(),
+            &mut |r| got.push(r),
+        );
+        assert!(got.is_empty(), "{got:?}");
+        let mut incomplete = files;
+        incomplete.0.pop_first();
+        handle(&Request::Assets { files: incomplete }.to_json(), &mut |r| {
+            got.push(r)
+        });
+        assert!(
+            matches!(&got[..], [Response::Failed { message }] if message.contains("smard_da_2015.txt")),
+            "{got:?}"
+        );
     }
 
     #[test]

@@ -8,6 +8,8 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{MessageEvent, Worker};
 
+use psc_core::scenario::AssetTexts;
+
 use crate::protocol::{Request, Response};
 
 /// The worker's entry script, public/psc-worker_loader.js (copied next to index.html): it loads the
@@ -31,14 +33,29 @@ pub fn now_ms() -> f64 {
 }
 
 /// Starts a worker; `on_message` gets every response, a script error arrives as
-/// [`Response::Failed`]. The closures live as long as the page (workers are few and short-lived).
+/// [`Response::Failed`]. When the worker is ready it is first given the scenario data
+/// ([`Request::Assets`]), so a job posted on [`Response::Ready`] arrives after it. The closures
+/// live as long as the page (workers are few and short-lived).
 pub fn spawn(on_message: impl Fn(Response) + 'static) -> Result<Worker, String> {
+    let assets = AssetTexts::of_this_build().map_err(|e| e.to_string())?;
+    let assets = JsValue::from_str(&Request::Assets { files: assets }.to_json());
     let worker = Worker::new(WORKER_URL).map_err(|e| format!("cannot start a worker: {e:?}"))?;
     let on_message = Rc::new(on_message);
     let f = on_message.clone();
+    let to_worker = worker.clone();
     let cb = Closure::<dyn Fn(MessageEvent)>::new(move |e: MessageEvent| {
         let text = e.data().as_string().unwrap_or_default();
-        f(Response::from_json(&text).unwrap_or_else(|message| Response::Failed { message }));
+        let response =
+            Response::from_json(&text).unwrap_or_else(|message| Response::Failed { message });
+        if response == Response::Ready
+            && let Err(e) = to_worker.post_message(&assets)
+        {
+            f(Response::Failed {
+                message: format!("cannot reach the worker: {e:?}"),
+            });
+            return;
+        }
+        f(response);
     });
     worker.set_onmessage(Some(cb.as_ref().unchecked_ref()));
     cb.forget();

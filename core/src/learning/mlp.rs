@@ -10,7 +10,9 @@
 use super::dataset::{Dataset, Standardizer, shuffled_indices};
 use super::features::{Features, N_FEATURES};
 use super::{LearnError, Regressor, TrainOutcome, TrainedModel};
-use burn::tensor::{Device, Tensor, TensorData};
+use burn::backend::TensorData;
+use burn::backend::ops::{ActivationOps, FloatTensorOps};
+use burn::backend::tensor::FloatTensor;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -94,23 +96,64 @@ pub struct EpochReport {
 
 /// The tensor backend of all training, the one place it is chosen: ndarray as the design card
 /// says, or flex with the crate feature `flex` (burn recommends flex; the benchmark compares them).
+/// Training calls the backend's own operations rather than burn's `Tensor`, whose dispatch layer
+/// links every operation for every element type and quantisation scheme into the worker's wasm
+/// (1.4 MB of its 3 MB) for the dozen float operations a training step needs.
 #[cfg(not(feature = "flex"))]
 #[allow(deprecated)] // burn-ndarray is deprecated in favour of flex
-pub fn train_device() -> Device {
-    Device::ndarray()
-}
+type TrainBackend = burn::backend::NdArray;
 
-/// Name of the backend training runs on (chosen in one place, `train_device`), for reports.
+/// The tensor backend of all training (crate feature `flex`).
+#[cfg(feature = "flex")]
+type TrainBackend = burn::backend::Flex;
+
+/// Name of the backend training runs on (chosen in one place, `TrainBackend`), for reports.
 pub const BACKEND: &str = if cfg!(feature = "flex") {
     "flex"
 } else {
     "ndarray"
 };
 
-/// The tensor backend of all training (crate feature `flex`).
-#[cfg(feature = "flex")]
-pub fn train_device() -> Device {
-    Device::flex()
+/// A float matrix of the training backend.
+type Matrix = FloatTensor<TrainBackend>;
+
+fn matrix(values: Vec<f32>, rows: usize, columns: usize) -> Matrix {
+    TrainBackend::float_from_data(
+        TensorData::new(values, [rows, columns]),
+        &Default::default(),
+    )
+}
+
+fn matmul(a: &Matrix, b: &Matrix) -> Matrix {
+    TrainBackend::float_matmul(a.clone(), b.clone())
+}
+
+fn transposed(a: &Matrix) -> Matrix {
+    TrainBackend::float_transpose(a.clone())
+}
+
+/// The backend's values as a vector; the CPU backends answer at once, so one poll reads them.
+fn to_vec(t: Matrix) -> Result<Vec<f32>, LearnError> {
+    let mut read = std::pin::pin!(TrainBackend::float_into_data(t));
+    let mut context = std::task::Context::from_waker(std::task::Waker::noop());
+    match read.as_mut().poll(&mut context) {
+        std::task::Poll::Ready(Ok(data)) => data
+            .try_into_vec::<f32>()
+            .map_err(|e| LearnError::Training(format!("{e:?}"))),
+        std::task::Poll::Ready(Err(e)) => Err(LearnError::Training(format!("{e:?}"))),
+        std::task::Poll::Pending => Err(LearnError::Training(
+            "the tensor backend did not return its values at once".into(),
+        )),
+    }
+}
+
+/// Mean of `(out − y)²` over all entries.
+fn mean_square(diff: &Matrix) -> Result<f64, LearnError> {
+    let square = TrainBackend::float_mul(diff.clone(), diff.clone());
+    let mean = to_vec(TrainBackend::float_mean(square))?;
+    mean.first()
+        .map(|&m| f64::from(m))
+        .ok_or_else(|| LearnError::Training("the mean of an empty batch".into()))
 }
 
 /// A dense layer in plain Rust: `out = in · W + b`, `weight` row-major `[inputs][outputs]`.
@@ -229,7 +272,7 @@ impl Regressor for MlpModel {
 /// layers, ReLU, MSE). An autodiff graph per mini-batch of 30 rows cost more than its arithmetic.
 struct Step {
     /// Each layer's weight `[inputs, outputs]` and bias `[1, outputs]`.
-    params: Vec<(Tensor<2>, Tensor<2>)>,
+    params: Vec<(Matrix, Matrix)>,
 }
 
 /// What the backward pass hands to the optimizer: the mean loss of the batch and, per layer, the
@@ -240,16 +283,13 @@ struct Gradients {
 }
 
 impl Step {
-    fn new(layers: &[DenseLayer], device: &Device) -> Self {
+    fn new(layers: &[DenseLayer]) -> Self {
         let params = layers
             .iter()
             .map(|l| {
                 (
-                    Tensor::from_data(
-                        TensorData::new(l.weight.clone(), [l.inputs, l.outputs]),
-                        device,
-                    ),
-                    Tensor::from_data(TensorData::new(l.bias.clone(), [1, l.outputs]), device),
+                    matrix(l.weight.clone(), l.inputs, l.outputs),
+                    matrix(l.bias.clone(), 1, l.outputs),
                 )
             })
             .collect();
@@ -257,16 +297,14 @@ impl Step {
     }
 
     /// The network's output and the input of every layer (the ReLU outputs after the first).
-    fn forward(&self, x: Tensor<2>) -> (Tensor<2>, Vec<Tensor<2>>) {
+    fn forward(&self, x: Matrix) -> (Matrix, Vec<Matrix>) {
         let last = self.params.len() - 1;
         let mut inputs = Vec::with_capacity(self.params.len());
         let mut h = x;
         for (k, (w, b)) in self.params.iter().enumerate() {
-            inputs.push(h.clone());
-            h = h.matmul(w.clone()) + b.clone();
-            if k < last {
-                h = burn::tensor::activation::relu(h);
-            }
+            let z = TrainBackend::float_add(matmul(&h, w), b.clone());
+            inputs.push(h);
+            h = if k < last { TrainBackend::relu(z) } else { z };
         }
         (h, inputs)
     }
@@ -275,19 +313,21 @@ impl Step {
     /// gradients are column sums, taken as a product with a row of ones (burn's `sum_dim` costs
     /// several times as much at these sizes), and the ReLU's gate is a product with the sign of
     /// its output (0 or 1), cheaper than a comparison and a masked fill.
-    fn gradients(&self, x: Tensor<2>, y: Tensor<2>) -> Result<Gradients, LearnError> {
-        let rows = y.dims()[0];
-        let ones = Tensor::<2>::ones([1, rows], &y.device());
+    fn gradients(&self, x: Matrix, y: Matrix, rows: usize) -> Result<Gradients, LearnError> {
+        let ones = matrix(vec![1.0; rows], 1, rows);
         let (out, inputs) = self.forward(x);
-        let diff = out - y;
-        let loss = f64::from(diff.clone().square().mean().into_scalar::<f32>());
-        let mut grad = diff.mul_scalar(2.0 / rows as f32);
+        let diff = TrainBackend::float_sub(out, y);
+        let loss = mean_square(&diff)?;
+        let mut grad = TrainBackend::float_mul_scalar(diff, (2.0 / rows as f32).into());
         let mut layers = Vec::with_capacity(self.params.len());
         for (k, ((w, _), input)) in self.params.iter().zip(inputs).enumerate().rev() {
-            let grad_w = input.clone().transpose().matmul(grad.clone());
-            let grad_b = ones.clone().matmul(grad.clone());
+            let grad_w = matmul(&transposed(&input), &grad);
+            let grad_b = matmul(&ones, &grad);
             if k > 0 {
-                grad = grad.matmul(w.clone().transpose()) * input.sign();
+                grad = TrainBackend::float_mul(
+                    matmul(&grad, &transposed(w)),
+                    TrainBackend::float_sign(input),
+                );
             }
             layers.push((to_vec(grad_w)?, to_vec(grad_b)?));
         }
@@ -296,16 +336,9 @@ impl Step {
     }
 
     /// Mean squared error of the network on `(x, y)`, one batched pass.
-    fn loss(&self, x: Tensor<2>, y: Tensor<2>) -> f64 {
-        let diff = self.forward(x).0 - y;
-        f64::from(diff.square().mean().into_scalar::<f32>())
+    fn loss(&self, x: Matrix, y: &Matrix) -> Result<f64, LearnError> {
+        mean_square(&TrainBackend::float_sub(self.forward(x).0, y.clone()))
     }
-}
-
-fn to_vec<const D: usize>(t: Tensor<D>) -> Result<Vec<f32>, LearnError> {
-    t.into_data()
-        .try_into_vec::<f32>()
-        .map_err(|e| LearnError::Training(format!("{e:?}")))
 }
 
 /// Adam as burn's `AdamConfig` computes it (β₁ 0.9, β₂ 0.999, bias correction folded into the step),
@@ -382,11 +415,10 @@ fn initial_layers(config: &MlpConfig, rng: &mut ChaCha8Rng) -> Vec<DenseLayer> {
         .collect()
 }
 
-/// Standardised rows (inputs, label) as the tensors `x` `[rows, N_FEATURES]` and `y` `[rows, 1]`.
-fn tensors<'a>(
+/// Standardised rows (inputs, label) as the matrices `x` `[rows, N_FEATURES]` and `y` `[rows, 1]`.
+fn matrices<'a>(
     rows: impl ExactSizeIterator<Item = &'a ([f32; N_FEATURES], f32)>,
-    device: &Device,
-) -> (Tensor<2>, Tensor<2>) {
+) -> (Matrix, Matrix) {
     let n = rows.len();
     let mut xs = Vec::with_capacity(n * N_FEATURES);
     let mut ys = Vec::with_capacity(n);
@@ -394,10 +426,7 @@ fn tensors<'a>(
         xs.extend_from_slice(x);
         ys.push(*y);
     }
-    (
-        Tensor::from_data(TensorData::new(xs, [n, N_FEATURES]), device),
-        Tensor::from_data(TensorData::new(ys, [n, 1]), device),
-    )
+    (matrix(xs, n, N_FEATURES), matrix(ys, n, 1))
 }
 
 /// Trains from scratch: seeded split, standardisation on the training split, seeded initialisation
@@ -427,8 +456,7 @@ pub fn train_mlp(
     let (train_z, val_z) = (prepare(&train), prepare(&val));
 
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d6c_705f_696e_6974);
-    let device = train_device();
-    let (val_x, val_y) = tensors(val_z.iter(), &device);
+    let (val_x, val_y) = matrices(val_z.iter());
     let mut current = MlpModel {
         config: config.clone(),
         scaler: scaler.clone(),
@@ -443,8 +471,8 @@ pub fn train_mlp(
         let mut loss_sum = 0.0;
         let mut batches = 0usize;
         for chunk in order.chunks(config.batch_size) {
-            let (x, y) = tensors(chunk.iter().map(|&i| &train_z[i]), &device);
-            let grads = Step::new(&current.layers, &device).gradients(x, y)?;
+            let (x, y) = matrices(chunk.iter().map(|&i| &train_z[i]));
+            let grads = Step::new(&current.layers).gradients(x, y, chunk.len())?;
             if !grads.loss.is_finite() {
                 return Err(LearnError::Training(format!(
                     "the loss became {} in epoch {epoch}: lower the learning rate",
@@ -455,8 +483,7 @@ pub fn train_mlp(
             batches += 1;
             adam.step(&mut current.layers, &grads);
         }
-        let validation_loss =
-            Step::new(&current.layers, &device).loss(val_x.clone(), val_y.clone());
+        let validation_loss = Step::new(&current.layers).loss(val_x.clone(), &val_y)?;
         let report = EpochReport {
             epoch,
             epochs: config.epochs,
@@ -593,27 +620,21 @@ mod tests {
         let TrainedModel::Mlp(m) = out.model else {
             panic!("an MLP")
         };
-        let device = train_device();
-        let net = Step::new(&m.layers, &device);
         let zs: Vec<[f32; N_FEATURES]> = data.x.iter().map(|x| m.standardised_inputs(x)).collect();
         let flat: Vec<f32> = zs.iter().flatten().copied().collect();
-        let burn_out = net
-            .forward(Tensor::<2>::from_data(
-                TensorData::new(flat, [zs.len(), N_FEATURES]),
-                &device,
-            ))
-            .0
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap();
+        let x = matrix(flat, zs.len(), N_FEATURES);
+        let burn_out = to_vec(Step::new(&m.layers).forward(x).0).unwrap();
+        assert_eq!(burn_out.len(), zs.len());
         for (z, b) in zs.iter().zip(burn_out) {
             assert!((m.forward_standardised(z) - b).abs() < 1e-4);
         }
     }
 
-    /// The hand-written backward pass gives burn autodiff's gradients (same network, same batch).
+    /// The hand-written backward pass gives burn autodiff's gradients (same network, same batch):
+    /// the same forward pass written with burn's `Tensor` on an autodiff device.
     #[test]
     fn backward_pass_matches_autodiff() {
+        use burn::tensor::{Device, Tensor};
         let cfg = MlpConfig {
             hidden_layers: 3,
             neurons: 7,
@@ -629,25 +650,45 @@ mod tests {
                 )
             })
             .collect();
-        let plain = train_device();
-        let (x, y) = tensors(rows.iter(), &plain);
-        let ours = Step::new(&layers, &plain).gradients(x, y).unwrap();
+        let (x, y) = matrices(rows.iter());
+        let ours = Step::new(&layers).gradients(x, y, rows.len()).unwrap();
 
-        let tape = plain.clone().autodiff();
-        let mut step = Step::new(&layers, &tape);
-        step.params = step
-            .params
-            .into_iter()
-            .map(|(w, b)| (w.require_grad(), b.require_grad()))
+        #[allow(deprecated)] // burn-ndarray is deprecated in favour of flex
+        let tape = Device::ndarray().autodiff();
+        let tensor = |values: Vec<f32>, shape: [usize; 2]| {
+            Tensor::<2>::from_data(TensorData::new(values, shape), &tape)
+        };
+        let params: Vec<(Tensor<2>, Tensor<2>)> = layers
+            .iter()
+            .map(|l| {
+                (
+                    tensor(l.weight.clone(), [l.inputs, l.outputs]).require_grad(),
+                    tensor(l.bias.clone(), [1, l.outputs]).require_grad(),
+                )
+            })
             .collect();
-        let (x, y) = tensors(rows.iter(), &tape);
-        let diff = step.forward(x).0 - y;
-        let loss = diff.square().mean();
+        let mut h = tensor(
+            rows.iter().flat_map(|(x, _)| *x).collect(),
+            [rows.len(), N_FEATURES],
+        );
+        for (k, (w, b)) in params.iter().enumerate() {
+            h = h.matmul(w.clone()) + b.clone();
+            if k + 1 < params.len() {
+                h = burn::tensor::activation::relu(h);
+            }
+        }
+        let y = tensor(rows.iter().map(|(_, y)| *y).collect(), [rows.len(), 1]);
+        let loss = (h - y).square().mean();
         assert!((f64::from(loss.clone().into_scalar::<f32>()) - ours.loss).abs() < 1e-6);
         let grads = loss.backward();
-        for (k, ((w, b), (gw, gb))) in step.params.iter().zip(&ours.layers).enumerate() {
+        for (k, ((w, b), (gw, gb))) in params.iter().zip(&ours.layers).enumerate() {
             for (param, ours) in [(w.clone(), gw), (b.clone(), gb)] {
-                let theirs = to_vec(param.grad(&grads).unwrap()).unwrap();
+                let theirs = param
+                    .grad(&grads)
+                    .unwrap()
+                    .into_data()
+                    .try_into_vec::<f32>()
+                    .unwrap();
                 assert_eq!(theirs.len(), ours.len());
                 for (t, o) in theirs.iter().zip(ours) {
                     assert!(

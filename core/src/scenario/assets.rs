@@ -1,50 +1,158 @@
 //! The compact source data embedded in the build (`core/assets/`, written by `cargo xtask data`) and
 //! their parsers. Parsing never panics: a malformed asset is a typed error naming file and line.
 
+use std::collections::BTreeMap;
+use std::sync::OnceLock;
+
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-pub(crate) const SMARD_2015: Asset = Asset {
-    name: "smard_da_2015.txt",
-    text: include_str!("../../assets/smard_da_2015.txt"),
-};
-pub(crate) const SMARD_2018: Asset = Asset {
-    name: "smard_da_2018.txt",
-    text: include_str!("../../assets/smard_da_2018.txt"),
-};
-pub(crate) const SMARD_2021: Asset = Asset {
-    name: "smard_da_2021.txt",
-    text: include_str!("../../assets/smard_da_2021.txt"),
-};
-pub(crate) const SMARD_2022: Asset = Asset {
-    name: "smard_da_2022.txt",
-    text: include_str!("../../assets/smard_da_2022.txt"),
-};
-pub(crate) const SMARD_2023: Asset = Asset {
-    name: "smard_da_2023.txt",
-    text: include_str!("../../assets/smard_da_2023.txt"),
-};
-/// A leap year: 8,784 hours in the file, of which the scenario year uses the first 8,760
-/// ([`super::PriceYear::day_ahead_eur_mwh`]).
-pub(crate) const SMARD_2024: Asset = Asset {
-    name: "smard_da_2024.txt",
-    text: include_str!("../../assets/smard_da_2024.txt"),
-};
-pub(crate) const TRY_AVERAGE: Asset = Asset {
-    name: "try2015_hamburg_jahr.txt",
-    text: include_str!("../../assets/try2015_hamburg_jahr.txt"),
-};
-pub(crate) const TRY_EXTREME_WINTER: Asset = Asset {
-    name: "try2015_hamburg_wint.txt",
-    text: include_str!("../../assets/try2015_hamburg_wint.txt"),
-};
-pub(crate) const H25: Asset = Asset {
-    name: "bdew_h25.txt",
-    text: include_str!("../../assets/bdew_h25.txt"),
-};
-pub(crate) const TABULA_MFH: Asset = Asset {
-    name: "tabula_de_mfh.csv",
-    text: include_str!("../../assets/tabula_de_mfh.csv"),
-};
+/// The source files of the scenarios, one value each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AssetFile {
+    /// SMARD day-ahead prices 2015 (`-` for the 96 hours without a German price).
+    Smard2015,
+    /// SMARD day-ahead prices 2018.
+    Smard2018,
+    /// SMARD day-ahead prices 2021, the paper's year.
+    Smard2021,
+    /// SMARD day-ahead prices 2022.
+    Smard2022,
+    /// SMARD day-ahead prices 2023.
+    Smard2023,
+    /// A leap year: 8,784 hours in the file, of which the scenario year uses the first 8,760
+    /// ([`super::PriceYear::day_ahead_eur_mwh`]).
+    Smard2024,
+    /// DWD test reference year 2015, Hamburg, average year.
+    TryAverage,
+    /// DWD test reference year 2015, Hamburg, extreme winter.
+    TryExtremeWinter,
+    /// BDEW household load profile H25.
+    H25,
+    /// TABULA's German multi-family variants.
+    TabulaMfh,
+}
+
+impl AssetFile {
+    /// Every asset file.
+    pub const ALL: [AssetFile; 10] = [
+        AssetFile::Smard2015,
+        AssetFile::Smard2018,
+        AssetFile::Smard2021,
+        AssetFile::Smard2022,
+        AssetFile::Smard2023,
+        AssetFile::Smard2024,
+        AssetFile::TryAverage,
+        AssetFile::TryExtremeWinter,
+        AssetFile::H25,
+        AssetFile::TabulaMfh,
+    ];
+
+    /// The file's name in `core/assets/` (and in error messages).
+    pub fn name(self) -> &'static str {
+        match self {
+            AssetFile::Smard2015 => "smard_da_2015.txt",
+            AssetFile::Smard2018 => "smard_da_2018.txt",
+            AssetFile::Smard2021 => "smard_da_2021.txt",
+            AssetFile::Smard2022 => "smard_da_2022.txt",
+            AssetFile::Smard2023 => "smard_da_2023.txt",
+            AssetFile::Smard2024 => "smard_da_2024.txt",
+            AssetFile::TryAverage => "try2015_hamburg_jahr.txt",
+            AssetFile::TryExtremeWinter => "try2015_hamburg_wint.txt",
+            AssetFile::H25 => "bdew_h25.txt",
+            AssetFile::TabulaMfh => "tabula_de_mfh.csv",
+        }
+    }
+
+    #[cfg(feature = "embedded-assets")]
+    fn embedded(self) -> Option<&'static str> {
+        Some(match self {
+            AssetFile::Smard2015 => include_str!("../../assets/smard_da_2015.txt"),
+            AssetFile::Smard2018 => include_str!("../../assets/smard_da_2018.txt"),
+            AssetFile::Smard2021 => include_str!("../../assets/smard_da_2021.txt"),
+            AssetFile::Smard2022 => include_str!("../../assets/smard_da_2022.txt"),
+            AssetFile::Smard2023 => include_str!("../../assets/smard_da_2023.txt"),
+            AssetFile::Smard2024 => include_str!("../../assets/smard_da_2024.txt"),
+            AssetFile::TryAverage => include_str!("../../assets/try2015_hamburg_jahr.txt"),
+            AssetFile::TryExtremeWinter => include_str!("../../assets/try2015_hamburg_wint.txt"),
+            AssetFile::H25 => include_str!("../../assets/bdew_h25.txt"),
+            AssetFile::TabulaMfh => include_str!("../../assets/tabula_de_mfh.csv"),
+        })
+    }
+
+    #[cfg(not(feature = "embedded-assets"))]
+    fn embedded(self) -> Option<&'static str> {
+        None
+    }
+}
+
+/// The texts of every asset file. A build without the embedded assets (crate feature
+/// `embedded-assets` off: the browser's Web Worker, which would otherwise download the same
+/// 190 KB a second time) is given them once by one that has them ([`AssetTexts::provide`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct AssetTexts(pub BTreeMap<AssetFile, String>);
+
+/// The assets given to this process; they live as long as it does, like embedded ones.
+static PROVIDED: OnceLock<AssetTexts> = OnceLock::new();
+
+impl AssetTexts {
+    /// Every asset this build can read (embedded or provided), to hand to a build without them.
+    pub fn of_this_build() -> Result<Self, AssetError> {
+        AssetFile::ALL
+            .iter()
+            .map(|&f| Ok((f, asset(f)?.text.to_owned())))
+            .collect::<Result<_, _>>()
+            .map(Self)
+    }
+
+    /// Makes these the assets of this process: all files or none, once (the same texts again are
+    /// accepted). Provided texts take precedence over embedded ones.
+    pub fn provide(self) -> Result<(), AssetError> {
+        if let Some(&missing) = AssetFile::ALL.iter().find(|f| !self.0.contains_key(f)) {
+            return Err(missing.error(0, "missing from the provided assets"));
+        }
+        if let Some(current) = PROVIDED.get() {
+            return if *current == self {
+                Ok(())
+            } else {
+                Err(AssetFile::ALL[0].error(0, "other assets were provided already"))
+            };
+        }
+        // Single-threaded callers (the worker) cannot race here; a lost race leaves the first.
+        let _ = PROVIDED.set(self);
+        Ok(())
+    }
+}
+
+impl AssetFile {
+    fn error(self, line: usize, message: impl Into<String>) -> AssetError {
+        AssetError {
+            file: self.name(),
+            line,
+            message: message.into(),
+        }
+    }
+}
+
+/// The text of an asset file: the provided one, else the embedded one.
+pub(crate) fn asset(file: AssetFile) -> Result<Asset, AssetError> {
+    PROVIDED
+        .get()
+        .and_then(|p| p.0.get(&file))
+        .map(String::as_str)
+        .or_else(|| file.embedded())
+        .map(|text| Asset {
+            name: file.name(),
+            text,
+        })
+        .ok_or_else(|| {
+            file.error(
+                0,
+                "not in this build (crate feature `embedded-assets` off) and not provided",
+            )
+        })
+}
 
 /// Hours of the scenario year: 365 days, like the TRY and the non-leap price years. Of the leap
 /// year 2024 (8,784 hours in its asset) the scenario uses the first 8,760, see
@@ -372,9 +480,9 @@ struct TabulaColumns {
     q_h_nd: usize,
 }
 
-/// Every multi-family TABULA variant in the embedded asset.
+/// Every multi-family TABULA variant of the asset.
 pub fn tabula_variants() -> Result<Vec<TabulaVariant>, AssetError> {
-    parse_tabula(TABULA_MFH)
+    parse_tabula(asset(AssetFile::TabulaMfh)?)
 }
 
 #[cfg(test)]
@@ -383,28 +491,40 @@ mod tests {
 
     #[test]
     fn embedded_assets_parse() {
+        let [
+            smard_2015,
+            smard_2018,
+            smard_2021,
+            smard_2022,
+            smard_2023,
+            smard_2024,
+            try_average,
+            _,
+            h25_file,
+            _,
+        ] = AssetFile::ALL.map(|f| asset(f).unwrap());
         assert_eq!(
-            parse_prices(SMARD_2018, HOURS_PER_YEAR).unwrap().len(),
+            parse_prices(smard_2018, HOURS_PER_YEAR).unwrap().len(),
             HOURS_PER_YEAR
         );
-        let p15 = parse_prices(SMARD_2015, HOURS_PER_YEAR).unwrap();
+        let p15 = parse_prices(smard_2015, HOURS_PER_YEAR).unwrap();
         assert_eq!(p15.iter().filter(|v| v.is_none()).count(), 96);
         // 2021–2024 have a DE-LU price in every hour; 2024 keeps its 8,784 in the file.
         for (asset, hours) in [
-            (SMARD_2021, HOURS_PER_YEAR),
-            (SMARD_2022, HOURS_PER_YEAR),
-            (SMARD_2023, HOURS_PER_YEAR),
-            (SMARD_2024, HOURS_PER_LEAP_YEAR),
+            (smard_2021, HOURS_PER_YEAR),
+            (smard_2022, HOURS_PER_YEAR),
+            (smard_2023, HOURS_PER_YEAR),
+            (smard_2024, HOURS_PER_LEAP_YEAR),
         ] {
             let p = parse_prices(asset, hours).unwrap();
             assert_eq!(p.len(), hours, "{}", asset.name);
             assert!(p.iter().all(Option::is_some), "{}", asset.name);
         }
-        assert!(parse_prices(SMARD_2024, HOURS_PER_YEAR).is_err());
-        let w = parse_weather(TRY_AVERAGE).unwrap();
+        assert!(parse_prices(smard_2024, HOURS_PER_YEAR).is_err());
+        let w = parse_weather(try_average).unwrap();
         assert_eq!(w.t_air_c.len(), HOURS_PER_YEAR);
         assert_eq!(w.t_air_c[0], -3.5);
-        let h25 = parse_h25(H25).unwrap();
+        let h25 = parse_h25(h25_file).unwrap();
         assert_eq!(h25.values[0][0][0], 22.152);
         let t = tabula_variants().unwrap();
         assert_eq!(t.len(), 16);

@@ -74,11 +74,11 @@ pub fn internal_gains_w(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::assets::{H25, parse_h25};
+    use crate::scenario::assets::{AssetFile, asset, parse_h25};
 
     #[test]
     fn h25_year_and_fixture_value() {
-        let t = parse_h25(H25).unwrap();
+        let t = parse_h25(asset(AssetFile::H25).unwrap()).unwrap();
         let p = household_power_w(&t, 2018, 30_000.0);
         assert_eq!(p.len(), 17_520);
         let annual_kwh = p.iter().sum::<f64>() * 0.5 / 1000.0;
@@ -98,7 +98,7 @@ mod tests {
 
     #[test]
     fn leap_year_2024_follows_the_real_dates() {
-        let t = parse_h25(H25).unwrap();
+        let t = parse_h25(asset(AssetFile::H25).unwrap()).unwrap();
         let p = household_power_w(&t, 2024, 1.0e6);
         assert_eq!(p.len(), 17_520, "365 days: 1 January – 30 December");
         // Per slot: two quarter hours of kWh (for 1 GWh/a) → W.

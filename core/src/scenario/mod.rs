@@ -24,7 +24,7 @@ pub(crate) mod household;
 pub(crate) mod prices;
 pub(crate) mod weather;
 
-pub use assets::{AssetError, TabulaVariant, tabula_variants};
+pub use assets::{AssetError, AssetFile, AssetTexts, TabulaVariant, tabula_variants};
 pub use calendar::CalendarDate;
 pub use demand::FiveR1C;
 pub use prices::{ImportedPricesError, TariffKind, imported_week_prices};
@@ -98,14 +98,14 @@ impl PriceYear {
         }
     }
 
-    fn asset(self) -> assets::Asset {
+    fn asset_file(self) -> AssetFile {
         match self {
-            PriceYear::Y2015 => assets::SMARD_2015,
-            PriceYear::Y2018 => assets::SMARD_2018,
-            PriceYear::Y2021 => assets::SMARD_2021,
-            PriceYear::Y2022 => assets::SMARD_2022,
-            PriceYear::Y2023 => assets::SMARD_2023,
-            PriceYear::Y2024 => assets::SMARD_2024,
+            PriceYear::Y2015 => AssetFile::Smard2015,
+            PriceYear::Y2018 => AssetFile::Smard2018,
+            PriceYear::Y2021 => AssetFile::Smard2021,
+            PriceYear::Y2022 => AssetFile::Smard2022,
+            PriceYear::Y2023 => AssetFile::Smard2023,
+            PriceYear::Y2024 => AssetFile::Smard2024,
         }
     }
 
@@ -122,7 +122,7 @@ impl PriceYear {
         } else {
             assets::HOURS_PER_YEAR
         };
-        let mut prices = assets::parse_prices(self.asset(), hours)?;
+        let mut prices = assets::parse_prices(assets::asset(self.asset_file())?, hours)?;
         prices.truncate(assets::HOURS_PER_YEAR);
         Ok(prices)
     }
@@ -447,13 +447,13 @@ impl ScenarioSet {
         ))?;
         let price_ct_kwh = weather::repeat_half_hourly(&hourly_price);
 
-        let w = assets::parse_weather(match config.weather {
-            WeatherYear::Average => assets::TRY_AVERAGE,
-            WeatherYear::ExtremeWinter => assets::TRY_EXTREME_WINTER,
-        })?;
+        let w = assets::parse_weather(assets::asset(match config.weather {
+            WeatherYear::Average => AssetFile::TryAverage,
+            WeatherYear::ExtremeWinter => AssetFile::TryExtremeWinter,
+        })?)?;
         let t_out_c = weather::interpolate_half_hourly(&w.t_air_c);
 
-        let table = assets::parse_h25(assets::H25)?;
+        let table = assets::parse_h25(assets::asset(AssetFile::H25)?)?;
         let flats = f64::from(config.flats);
         let p_el_w =
             household::household_power_w(&table, year, flats * config.household_kwh_per_flat);
@@ -720,8 +720,11 @@ mod tests {
             assert!((mean - expected).abs() < 0.005, "{mean}");
         }
         // 2024 without 31 December: the first 8,760 of the file's 8,784 hours.
-        let all_2024 =
-            assets::parse_prices(assets::SMARD_2024, assets::HOURS_PER_LEAP_YEAR).unwrap();
+        let all_2024 = assets::parse_prices(
+            assets::asset(AssetFile::Smard2024).unwrap(),
+            assets::HOURS_PER_LEAP_YEAR,
+        )
+        .unwrap();
         let first: Vec<Option<f64>> = all_2024[..assets::HOURS_PER_YEAR].to_vec();
         assert_eq!(PriceYear::Y2024.day_ahead_eur_mwh().unwrap(), first);
         eprintln!(

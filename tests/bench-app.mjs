@@ -26,12 +26,21 @@ try {
       paint: performance.getEntriesByName('first-contentful-paint')[0]?.startTime ?? NaN,
       interactive: performance.now(),
     }));
+    // A change of week: from the select to the table of the new week (debounce included).
+    const weeks = await page.$$eval('#week option', (os) => os.map((o) => o.value));
+    const current = await page.$eval('#week', (e) => e.value);
+    const week = weeks.filter((w) => w !== current)[(1 + i) * 3 % (weeks.length - 1)];
+    const changed = await page.evaluate(() => performance.now());
+    await page.selectOption('#week', week);
+    await page.waitForFunction((w) => new RegExp(`, week ${w}\\b`).test(document.querySelector('#results caption')?.textContent ?? ''), week, { timeout: 60_000 });
+    t.change = (await page.evaluate(() => performance.now())) - changed;
     loads.push(t);
     await context.close();
   }
   const median = (xs) => xs.sort((a, b) => a - b)[Math.floor(xs.length / 2)];
   out.first_contentful_paint_ms = median(loads.map((l) => l.paint));
   out.interactive_ms = median(loads.map((l) => l.interactive));
+  out.week_change_ms = median(loads.map((l) => l.change));
 
   if (preset) {
     const context = await browser.newContext({ viewport: { width: 1100, height: 1400 } });

@@ -181,6 +181,23 @@ try {
   await page.goto(url, { waitUntil: 'load' });
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   console.log(`page ran its first week ${Date.now() - t0} ms after navigation`);
+
+  // The scenario data ships once: in the page's wasm, not in the worker's (which the page hands its
+  // copy when the worker is ready; Train and Experiments below run in workers).
+  const wasmHas = (file, text) =>
+    page.evaluate(async ({ file, text }) => {
+      const bytes = new Uint8Array(await (await fetch(file)).arrayBuffer());
+      const needle = new TextEncoder().encode(text);
+      outer: for (let i = 0; i + needle.length <= bytes.length; i++) {
+        for (let j = 0; j < needle.length; j++) if (bytes[i + j] !== needle[j]) continue outer;
+        return true;
+      }
+      return false;
+    }, { file, text });
+  const pageWasm = await page.$eval('link[rel="preload"][href$="_bg.wasm"], link[href$="_bg.wasm"]', (l) => l.getAttribute('href'));
+  const dwd = 'Quelle: Deutscher Wetterdienst';
+  check(await wasmHas(pageWasm, dwd), `the page's wasm holds the scenario data (${pageWasm})`);
+  check(!(await wasmHas('./psc-worker_bg.wasm', dwd)), "the worker's wasm does not hold it again");
   const first = await checkWeek('initial week');
   await page.screenshot({ path: join(artifacts, 'week-initial.png'), fullPage: true });
 

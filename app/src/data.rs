@@ -3,6 +3,7 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::Arc;
 
 use psc_core::controller::reference_controller;
 use psc_core::import::{PriceSeries, PriceWeek};
@@ -201,6 +202,51 @@ pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<
     run_week_with(settings, custom, None)
 }
 
+/// What a week explorer run depends on: settings, parameters, prices and whether the cluster's
+/// shipped model was there (`None` while fetched, `Some(false)` when it failed).
+type RunKey = (
+    Settings,
+    Option<BuildingParams>,
+    Option<ImportedPrices>,
+    Option<bool>,
+);
+
+/// Runs the week explorer keeps, newest last: pinning the current run, swapping it with the pin
+/// or going back to a setting shows the week again without running it (mpc alone can take a
+/// second on a winter week).
+const KEPT_RUNS: usize = 4;
+
+thread_local! {
+    static RECENT_RUNS: RefCell<Vec<(RunKey, Arc<WeekRun>)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// [`run_week_with`], or the same run again if it is one of the last [`KEPT_RUNS`] (an error is
+/// not kept: it is cheap to find again).
+pub fn run_week_kept(
+    settings: &Settings,
+    custom: Option<&BuildingParams>,
+    prices: Option<&ImportedPrices>,
+) -> Result<Arc<WeekRun>, String> {
+    let model = crate::shipped_models::shipped_model(settings.cluster).map(|m| m.is_ok());
+    let key: RunKey = (*settings, custom.cloned(), prices.cloned(), model);
+    let kept = RECENT_RUNS.with_borrow(|runs| {
+        runs.iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, run)| run.clone())
+    });
+    if let Some(run) = kept {
+        return Ok(run);
+    }
+    let run = Arc::new(run_week_with(settings, custom, prices)?);
+    RECENT_RUNS.with_borrow_mut(|runs| {
+        if runs.len() == KEPT_RUNS {
+            runs.remove(0);
+        }
+        runs.push((key, run.clone()));
+    });
+    Ok(run)
+}
+
 /// [`run_week`], with the week priced by the imported `prices` when given. After the methods
 /// without a model, PSC-ANN runs with the app's shipped model of the settings' cluster
 /// ([`crate::shipped_models`]), so the week explorer shows the paper's method from the first visit.
@@ -256,6 +302,37 @@ pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun
 mod tests {
     use super::*;
     use psc_core::scenario::TariffKind;
+
+    /// A run asked for again (a pin of the current settings, a swap) is the kept one; other
+    /// settings or parameters run anew, and only the last few are kept.
+    #[test]
+    fn the_last_runs_are_kept_and_only_for_the_same_inputs() {
+        let week_40 = Settings::from_query("#week=40");
+        let first = run_week_kept(&week_40, None, None).unwrap();
+        let again = run_week_kept(&week_40, None, None).unwrap();
+        assert!(Arc::ptr_eq(&first, &again));
+        assert_eq!(
+            first.trajectories,
+            run_week_with(&week_40, None, None).unwrap().trajectories
+        );
+
+        let custom = BuildingParams {
+            max_starts: 5,
+            ..week_40.building_params(None)
+        };
+        let other = run_week_kept(&week_40, Some(&custom), None).unwrap();
+        assert!(!Arc::ptr_eq(&first, &other));
+        assert_eq!(other.params.max_starts, 5);
+        // Four other weeks later the first one is run again.
+        for week in [41, 42, 43, 44] {
+            let s = Settings { week, ..week_40 };
+            run_week_kept(&s, None, None).unwrap();
+        }
+        assert!(!Arc::ptr_eq(
+            &first,
+            &run_week_kept(&week_40, None, None).unwrap()
+        ));
+    }
 
     #[test]
     fn tariff_changes_prices_and_sets_are_cached() {

@@ -9,7 +9,7 @@ use leptos::prelude::*;
 
 use crate::chart::WeekChart;
 use crate::controls::Controls;
-use crate::data::{WeekRun, run_week_with};
+use crate::data::{WeekRun, run_week_kept};
 use crate::pin::{pin_differences, pin_summary, week_hash};
 use crate::results::{ComparisonTable, ResultsTable};
 use crate::route::replace_hash;
@@ -80,7 +80,7 @@ pub fn WeekPage() -> impl IntoView {
             if may_wait && crate::shipped_models::shipped_model(s.cluster).is_none() {
                 return;
             }
-            let run = run_week_with(&s, custom.as_ref(), prices.as_deref()).map(Arc::new);
+            let run = run_week_kept(&s, custom.as_ref(), prices.as_deref());
             if result.try_set(Some(run)).is_none() {
                 busy.try_set(false);
             }
@@ -107,7 +107,7 @@ pub fn WeekPage() -> impl IntoView {
                 // A pin changed meanwhile runs by its own timeout.
                 // (A page left meanwhile has no pin any more.)
                 if pin.try_get_untracked() == Some(Some(p)) {
-                    let run = run_week_with(&p, custom.as_ref(), prices.as_deref()).map(Arc::new);
+                    let run = run_week_kept(&p, custom.as_ref(), prices.as_deref());
                     pinned_result.try_set(Some(run));
                 }
             },

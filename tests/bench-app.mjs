@@ -34,6 +34,11 @@ try {
     await page.selectOption('#week', week);
     await page.waitForFunction((w) => new RegExp(`, week ${w}\\b`).test(document.querySelector('#results caption')?.textContent ?? ''), week, { timeout: 60_000 });
     t.change = (await page.evaluate(() => performance.now())) - changed;
+    // Pinning that week: from the click to the comparison table (the pinned run is the current one).
+    const pinned = await page.evaluate(() => performance.now());
+    await page.click('#pin');
+    await page.waitForSelector('#compare tbody tr', { timeout: 60_000 });
+    t.pin = (await page.evaluate(() => performance.now())) - pinned;
     loads.push(t);
     await context.close();
   }
@@ -41,6 +46,7 @@ try {
   out.first_contentful_paint_ms = median(loads.map((l) => l.paint));
   out.interactive_ms = median(loads.map((l) => l.interactive));
   out.week_change_ms = median(loads.map((l) => l.change));
+  out.pin_ms = median(loads.map((l) => l.pin));
 
   if (preset) {
     const context = await browser.newContext({ viewport: { width: 1100, height: 1400 } });

@@ -34,6 +34,8 @@ fn provided_assets_are_complete_once_and_used() {
 
     // The same texts again are accepted, other ones are not.
     flat.provide().unwrap();
-    assert!(embedded.provide().is_err());
+    let err = embedded.provide().unwrap_err();
+    assert_eq!(err.file, "smard_da_2021.txt");
+    assert!(err.message.contains("provided already"), "{err}");
     assert_eq!(PriceYear::Y2021.day_ahead_eur_mwh().unwrap(), provided);
 }

@@ -65,6 +65,14 @@ impl AssetFile {
         }
     }
 
+    fn error(self, line: usize, message: impl Into<String>) -> AssetError {
+        AssetError {
+            file: self.name(),
+            line,
+            message: message.into(),
+        }
+    }
+
     #[cfg(feature = "embedded-assets")]
     fn embedded(self) -> Option<&'static str> {
         Some(match self {
@@ -113,25 +121,17 @@ impl AssetTexts {
             return Err(missing.error(0, "missing from the provided assets"));
         }
         if let Some(current) = PROVIDED.get() {
-            return if *current == self {
-                Ok(())
-            } else {
-                Err(AssetFile::ALL[0].error(0, "other assets were provided already"))
+            return match AssetFile::ALL
+                .iter()
+                .find(|f| current.0.get(f) != self.0.get(f))
+            {
+                None => Ok(()),
+                Some(&differs) => Err(differs.error(0, "another text was provided already")),
             };
         }
         // Single-threaded callers (the worker) cannot race here; a lost race leaves the first.
         let _ = PROVIDED.set(self);
         Ok(())
-    }
-}
-
-impl AssetFile {
-    fn error(self, line: usize, message: impl Into<String>) -> AssetError {
-        AssetError {
-            file: self.name(),
-            line,
-            message: message.into(),
-        }
     }
 }
 

@@ -1,6 +1,6 @@
-//! The multi-layer perceptron: trained on burn's tensor backend (ReLU, MSE, Adam, mini-batches); control —
-//! 336 predictions per week — runs on the same weights as plain `f32` matrices, without the tensor
-//! runtime. At batch 30 the cost per step was burn's overhead, not arithmetic, so training runs on
+//! The multi-layer perceptron: trained on burn's tensor backend (ReLU, MSE, Adam, mini-batches);
+//! control — 336 predictions per week — runs on the same weights as plain `f32` matrices, without
+//! the tensor runtime. At batch 30 the cost per step was burn's overhead, not arithmetic, so training runs on
 //! burn's plain backend with a backward pass written out for this architecture and one fused Adam
 //! pass per weight vector, without an autodiff graph per mini-batch (the same models as burn's
 //! autodiff and `Adam` bit for bit on the `table2` preset, in less than half the time). Weights are

@@ -207,7 +207,7 @@ pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<
 type RunKey = (
     Settings,
     Option<BuildingParams>,
-    Option<ImportedPrices>,
+    Option<Arc<ImportedPrices>>,
     Option<bool>,
 );
 
@@ -225,9 +225,10 @@ thread_local! {
 pub fn run_week_kept(
     settings: &Settings,
     custom: Option<&BuildingParams>,
-    prices: Option<&ImportedPrices>,
+    prices: Option<&Arc<ImportedPrices>>,
 ) -> Result<Arc<WeekRun>, String> {
     let model = crate::shipped_models::shipped_model(settings.cluster).map(|m| m.is_ok());
+    // The page's prices are shared (a year of hours): the key keeps a handle, not a copy.
     let key: RunKey = (*settings, custom.cloned(), prices.cloned(), model);
     let kept = RECENT_RUNS.with_borrow(|runs| {
         runs.iter()
@@ -237,7 +238,7 @@ pub fn run_week_kept(
     if let Some(run) = kept {
         return Ok(run);
     }
-    let run = Arc::new(run_week_with(settings, custom, prices)?);
+    let run = Arc::new(run_week_with(settings, custom, prices.map(|p| &**p))?);
     RECENT_RUNS.with_borrow_mut(|runs| {
         if runs.len() == KEPT_RUNS {
             runs.remove(0);

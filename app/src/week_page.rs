@@ -80,7 +80,7 @@ pub fn WeekPage() -> impl IntoView {
             if may_wait && crate::shipped_models::shipped_model(s.cluster).is_none() {
                 return;
             }
-            let run = run_week_kept(&s, custom.as_ref(), prices.as_deref());
+            let run = run_week_kept(&s, custom.as_ref(), prices.as_ref());
             if result.try_set(Some(run)).is_none() {
                 busy.try_set(false);
             }
@@ -107,7 +107,7 @@ pub fn WeekPage() -> impl IntoView {
                 // A pin changed meanwhile runs by its own timeout.
                 // (A page left meanwhile has no pin any more.)
                 if pin.try_get_untracked() == Some(Some(p)) {
-                    let run = run_week_kept(&p, custom.as_ref(), prices.as_deref());
+                    let run = run_week_kept(&p, custom.as_ref(), prices.as_ref());
                     pinned_result.try_set(Some(run));
                 }
             },

@@ -2,6 +2,7 @@
 //! [`Request`], size the pool by `navigator.hardwareConcurrency`, and the clock of time-left
 //! estimates.
 
+use std::cell::OnceCell;
 use std::rc::Rc;
 
 use wasm_bindgen::JsCast;
@@ -37,8 +38,7 @@ pub fn now_ms() -> f64 {
 /// ([`Request::Assets`]), so a job posted on [`Response::Ready`] arrives after it. The closures
 /// live as long as the page (workers are few and short-lived).
 pub fn spawn(on_message: impl Fn(Response) + 'static) -> Result<Worker, String> {
-    let assets = AssetTexts::of_this_build().map_err(|e| e.to_string())?;
-    let assets = JsValue::from_str(&Request::Assets { files: assets }.to_json());
+    let assets = assets_message()?;
     let worker = Worker::new(WORKER_URL).map_err(|e| format!("cannot start a worker: {e:?}"))?;
     let on_message = Rc::new(on_message);
     let f = on_message.clone();
@@ -67,6 +67,20 @@ pub fn spawn(on_message: impl Fn(Response) + 'static) -> Result<Worker, String> 
     worker.set_onerror(Some(err.as_ref().unchecked_ref()));
     err.forget();
     Ok(worker)
+}
+
+/// The [`Request::Assets`] message, written once per page: every worker gets the same 0.5 MB.
+fn assets_message() -> Result<JsValue, String> {
+    thread_local! {
+        static MESSAGE: OnceCell<Result<JsValue, String>> = const { OnceCell::new() };
+    }
+    MESSAGE.with(|m| {
+        m.get_or_init(|| {
+            let files = AssetTexts::of_this_build().map_err(|e| e.to_string())?;
+            Ok(JsValue::from_str(&Request::Assets { files }.to_json()))
+        })
+        .clone()
+    })
 }
 
 /// Posts a request to a worker.

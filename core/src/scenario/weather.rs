@@ -174,10 +174,8 @@ mod tests {
     /// of day is at solar noon (12:20 CET at 10° E); the other labelling would put it 1 h off.
     #[test]
     fn try_radiation_is_centred_on_solar_noon() {
-        let w = crate::scenario::assets::parse_weather(
-            crate::scenario::assets::asset(crate::scenario::AssetFile::TryAverage).unwrap(),
-        )
-        .unwrap();
+        use crate::scenario::assets::{AssetFile, asset, parse_weather};
+        let w = parse_weather(asset(AssetFile::TryAverage).unwrap()).unwrap();
         let (mut num, mut den) = (0.0, 0.0);
         for (k, b) in w.direct_w_m2.iter().enumerate() {
             num += b * ((k % 24) as f64 + 0.5);

@@ -38,6 +38,7 @@ pub mod import;
 pub mod learning;
 pub mod method;
 pub mod milp;
+pub mod paper;
 pub mod scenario;
 pub mod simulation;
 pub mod week;

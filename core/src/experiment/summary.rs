@@ -84,6 +84,10 @@ pub struct WeekRow {
 pub struct Summary {
     /// The experiment's name.
     pub name: String,
+    /// The paper the experiment reproduces ([`crate::paper::citation`]), so that a result file
+    /// names its source.
+    #[serde(default)]
+    pub reference: String,
     /// Figures 1–3.
     pub methods: Vec<MethodSummary>,
     /// Table 2.
@@ -214,6 +218,7 @@ pub fn summarise(
         .collect();
     Summary {
         name: name.to_string(),
+        reference: crate::paper::citation(),
         methods,
         table2,
         loss_curves: loss_curves.to_vec(),

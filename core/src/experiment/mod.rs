@@ -6,6 +6,7 @@
 //! ([`TaskTimes`]) passes one in.
 
 pub(crate) mod config;
+pub(crate) mod fidelity;
 pub(crate) mod presets;
 pub(crate) mod runner;
 pub(crate) mod summary;
@@ -13,6 +14,11 @@ pub(crate) mod summary;
 use thiserror::Error;
 
 pub use config::{ExperimentConfig, MlpVariant, TABLE2_WEEKS};
+pub use fidelity::{
+    Fidelity, FidelityError, MethodFidelity, PAPER_TABLE2, PAPER_TABLE2_AVERAGE, PaperWeek,
+    TABLE2_CLUSTER, TABLE2_METHODS, fidelity, is_table2_config, mape, paper_average, paper_cost,
+    pearson_r,
+};
 pub use presets::{PRESETS, preset, preset_names};
 pub use runner::{
     Experiment, ExpertCache, ExpertSchedule, LossCurve, NoSchedule, Progress, Record, SolvedWeek,

@@ -6,7 +6,8 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use psc_core::EndOfWeek;
 use psc_core::experiment::{
-    Experiment, ExperimentConfig, PRESETS, TaskOutput, TaskTimes, WeekSource, preset_or_error,
+    Experiment, ExperimentConfig, PRESETS, TaskOutput, TaskTimes, WeekSource, fidelity,
+    is_table2_config, preset_or_error,
 };
 use psc_core::scenario::{PriceYear, ScenarioSet};
 use std::collections::BTreeMap;
@@ -317,6 +318,12 @@ fn write_results(
     }
     for note in experiment.notes() {
         writeln!(stdout, "note: {note}")?;
+    }
+    if is_table2_config(config) {
+        match fidelity(&summary) {
+            Ok(f) => crate::fidelity::write_table(&mut stdout, &f)?,
+            Err(e) => writeln!(stdout, "fidelity: {e}")?,
+        }
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `psclab`: the PSC-ML Lab core on the command line, for batch work and benchmarks.
 
 mod experiment;
+mod fidelity;
 mod milp;
 mod output;
 mod pool;
@@ -95,6 +96,9 @@ enum Command {
     Train(train::TrainArgs),
     /// Join the output directories of `experiment --shard K/N` into one experiment's outputs.
     Merge(experiment::MergeArgs),
+    /// How closely an experiment's run follows the paper's Table 2 week by week: r and MAPE of
+    /// the weekly costs, r of the weekly savings, both averages (reads DIR/summary.json).
+    Fidelity(fidelity::FidelityArgs),
 }
 
 /// Model-predictive control (`--method mpc`, docs/model.md §9.5).
@@ -264,6 +268,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Experiment(args) => experiment::run(args),
         Command::Merge(args) => experiment::merge(args),
         Command::Train(args) => train::run(args),
+        Command::Fidelity(args) => fidelity::run(args),
     }
 }
 

@@ -637,3 +637,107 @@ fn train_writes_a_model_that_run_applies() {
     assert!(!out.status.success());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The smallest Table 2 preset: `psclab experiment` ends with the fidelity table, `psclab fidelity`
+/// prints it again from summary.json (and as JSON, with r in [−1, 1] and the paper's other weeks
+/// listed as missing), and a missing file or a run without the paper's weeks is a clear error.
+#[test]
+fn fidelity_compares_a_table2_run_with_the_papers_weeks() {
+    let dir = scratch("fidelity");
+    let out_dir = dir.join("table2-small");
+    let run = psclab(&[
+        "experiment",
+        "--preset",
+        "table2-small",
+        "--threads",
+        "2",
+        "--quiet",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    let header = "fidelity to the paper's Table 2";
+    assert!(stdout.contains(header), "{stdout}");
+
+    let text = psclab(&["fidelity", out_dir.to_str().unwrap()]);
+    assert!(
+        text.status.success(),
+        "{}",
+        String::from_utf8_lossy(&text.stderr)
+    );
+    let text = String::from_utf8(text.stdout).unwrap();
+    // The same table as at the end of the experiment.
+    let table = &stdout[stdout.find(header).unwrap()..];
+    assert_eq!(text, table);
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[1].split_whitespace().eq([
+        "method", "weeks", "r", "cost", "MAPE", "r", "saving", "ours", "€", "paper", "€"
+    ]));
+    for (line, method) in lines[2..6]
+        .iter()
+        .zip(["optimal", "conventional", "psc", "psc-ann"])
+    {
+        let cells: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(cells[..2], [method, "3"], "{line}");
+    }
+    assert_eq!(lines.len(), 7, "{text}");
+    assert!(
+        lines[6].starts_with(
+            "optimal, conventional, psc, psc-ann: not in the run: week(s) 1, 3, 4, 5, 7,"
+        ),
+        "{text}"
+    );
+
+    let json = psclab(&["fidelity", out_dir.to_str().unwrap(), "--json"]);
+    assert!(json.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(json["name"], "table2-small");
+    let methods = json["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 4);
+    for m in methods {
+        assert_eq!(m["weeks"], serde_json::json!([2, 6, 42]), "{m}");
+        assert_eq!(m["missing_weeks"].as_array().unwrap().len(), 17);
+        let r = m["cost_r"].as_f64().unwrap();
+        assert!((-1.0..=1.0).contains(&r), "{m}");
+        assert!(m["cost_mape"].as_f64().unwrap() >= 0.0);
+        let ours = m["our_average_eur"].as_f64().unwrap();
+        let paper = m["paper_average_eur"].as_f64().unwrap();
+        assert!(ours > 0.0 && paper > 0.0, "{m}");
+        if m["method"] == "conventional" {
+            assert!(m["saving_r"].is_null());
+        } else {
+            let r = m["saving_r"].as_f64().unwrap();
+            assert!((-1.0..=1.0).contains(&r), "{m}");
+        }
+    }
+    // The paper's weeks 2, 6 and 42, conventional control: (205.12 + 270.14 + 292.63) / 3.
+    let paper = methods[1]["paper_average_eur"].as_f64().unwrap();
+    assert!((paper - 767.89 / 3.0).abs() < 1e-9, "{paper}");
+
+    let missing = psclab(&["fidelity", dir.to_str().unwrap()]);
+    assert!(!missing.status.success());
+    let message = String::from_utf8(missing.stderr).unwrap();
+    assert!(
+        message.contains(&dir.join("summary.json").display().to_string()),
+        "{message}"
+    );
+    // A summary without any of the paper's weeks.
+    let mut summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    summary["table2"] = serde_json::json!([]);
+    std::fs::write(dir.join("summary.json"), summary.to_string()).unwrap();
+    let none = psclab(&["fidelity", dir.to_str().unwrap()]);
+    assert!(!none.status.success());
+    let message = String::from_utf8(none.stderr).unwrap();
+    assert!(
+        message.contains("holds none of the paper's Table 2 weeks"),
+        "{message}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,0 +1,100 @@
+//! `psclab fidelity DIR`: how closely a `psclab experiment` run follows the paper's Table 2 week by
+//! week ([`psc_core::experiment::fidelity`]), from the run's `summary.json`; `psclab experiment`
+//! prints the same table after a Table 2 run.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use psc_core::experiment::{Fidelity, Summary, fidelity};
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(Args, Debug, Clone)]
+pub struct FidelityArgs {
+    /// The output directory of `psclab experiment` (its summary.json is read).
+    pub dir: PathBuf,
+    /// Print the figures as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: FidelityArgs) -> Result<()> {
+    let path = args.dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).with_context(|| {
+        format!(
+            "reading {} (the output directory of `psclab experiment`)",
+            path.display()
+        )
+    })?;
+    let summary: Summary =
+        serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+    let f = fidelity(&summary).with_context(|| format!("{}", path.display()))?;
+    let mut stdout = std::io::stdout().lock();
+    if args.json {
+        writeln!(stdout, "{}", serde_json::to_string_pretty(&f)?)?;
+    } else {
+        write_table(&mut stdout, &f)?;
+    }
+    Ok(())
+}
+
+/// The fidelity as a text table: per method the weeks compared, r and MAPE of the weekly costs,
+/// r of the weekly savings over conventional control and both averages; then the weeks left out.
+pub fn write_table(out: &mut impl Write, f: &Fidelity) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "fidelity to the paper's Table 2 (50 kWh cluster, weekly mean cost): r = Pearson \
+         correlation, MAPE = mean |ours − paper's| ÷ paper's, saving = 1 − cost / conventional cost"
+    )?;
+    writeln!(
+        out,
+        "{:<13} {:>6} {:>7} {:>8} {:>9} {:>9} {:>10}",
+        "method", "weeks", "r cost", "MAPE", "r saving", "ours €", "paper €"
+    )?;
+    let r = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:+.2}"));
+    let eur = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}"));
+    for m in &f.methods {
+        writeln!(
+            out,
+            "{:<13} {:>6} {:>7} {:>8} {:>9} {:>9} {:>10}",
+            m.method.name(),
+            m.weeks.len(),
+            r(m.cost_r),
+            m.cost_mape
+                .map_or("-".to_string(), |v| format!("{:.1} %", 100.0 * v)),
+            r(m.saving_r),
+            eur(m.our_average_eur),
+            eur(m.paper_average_eur),
+        )?;
+    }
+    let list = |weeks: &[u32]| {
+        weeks
+            .iter()
+            .map(u32::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    // Methods that miss the same weeks share a line (usually all of them, in a small run).
+    let mut gaps: Vec<(Vec<&str>, &[u32])> = Vec::new();
+    for m in f.methods.iter().filter(|m| !m.missing_weeks.is_empty()) {
+        match gaps.iter_mut().find(|g| g.1 == m.missing_weeks.as_slice()) {
+            Some(g) => g.0.push(m.method.name()),
+            None => gaps.push((vec![m.method.name()], &m.missing_weeks)),
+        }
+    }
+    for (methods, weeks) in gaps {
+        writeln!(
+            out,
+            "{}: not in the run: week(s) {} of the paper's Table 2",
+            methods.join(", "),
+            list(weeks)
+        )?;
+    }
+    if !f.weeks_not_in_paper.is_empty() {
+        writeln!(
+            out,
+            "not in the paper's Table 2 (not compared): week(s) {}",
+            list(&f.weeks_not_in_paper)
+        )?;
+    }
+    Ok(())
+}

@@ -8,6 +8,7 @@ use psc_core::import::{
     WeekCsvOptions, decode_text, parse_entsoe, parse_prices, parse_smard, parse_week_csv,
     week_to_csv,
 };
+use psc_core::scenario::CalendarDate;
 
 const HEADER: &str = "time,price_ct_kwh,t_out_c,q_heat_w,p_el_w";
 
@@ -1355,6 +1356,58 @@ fn a_price_series_knows_its_calendar_weeks() {
         ..s.clone()
     };
     assert_eq!((odd.week(1), odd.dates()), (None, None));
+}
+
+/// A German SMARD export of hourly prices from 20 March to 9 April 2025 (CET, then CEST from 30
+/// March, whose 02:00 the clock skips); the hour starting on day `d` of March/April at clock hour
+/// `h` costs `100 · d + h` €/MWh, so a value tells its row.
+fn smard_over_spring_2025() -> String {
+    let mut rows = vec![SMARD_DE.to_string()];
+    let first = CalendarDate::new(2025, 3, 20).unwrap();
+    let mut clock = Vec::new();
+    for day in 0..21 {
+        for hour in 0..24 {
+            if (first.plus_days(day).ymd(), hour) != ((2025, 3, 30), 2) {
+                clock.push((first.plus_days(day), hour));
+            }
+        }
+    }
+    clock.push((first.plus_days(21), 0));
+    for pair in clock.windows(2) {
+        let ((date, hour), (_, end)) = (pair[0], pair[1]);
+        let (y, m, d) = date.ymd();
+        rows.push(format!(
+            "{d:02}.{m:02}.{y};{hour:02}:00;{end:02}:00;{},00",
+            100 * d + hour
+        ));
+    }
+    rows.join("\n") + "\n"
+}
+
+#[test]
+fn an_imported_week_is_dated_by_its_own_calendar_across_the_clock_change() {
+    let options = PriceOptions::default();
+    let s = parse_smard(&smard_over_spring_2025(), "spring.csv", &options).unwrap();
+    assert_eq!(s.start, "2025-03-20T00:00+01:00");
+    let slots = s.to_slots_eur_per_mwh();
+    // Week 13 of 2025 is 1 January + 84 days: Wednesday 26 March (2021's week 13 starts on a
+    // Friday), over the clock change of Sunday 30 March.
+    let w13 = s.week(13).unwrap();
+    assert_eq!(w13.first_date().to_string(), "Wed 26 Mar 2025");
+    assert_ne!(
+        w13.first_date().weekday(),
+        CalendarDate::scenario_week_start(2021, 13).weekday()
+    );
+    assert_eq!(w13.dates(), "Wed 26 Mar – Tue 1 Apr 2025");
+    assert_eq!(slots[w13.first_slot], 2600.0, "26 March 00:00 CET");
+    // The week runs in elapsed time: its last half-hour starts at 23:30 CET on 1 April, which is
+    // 00:30 CEST on 2 April on the clock.
+    assert_eq!(slots[w13.first_slot + 335], 200.0);
+    // Week 14 starts on Wednesday 2 April at 00:00 CET, the clock's 01:00 in summer time.
+    let w14 = s.week(14).unwrap();
+    assert_eq!(w14.first_date().to_string(), "Wed 2 Apr 2025");
+    assert_eq!(slots[w14.first_slot], 201.0);
+    assert_eq!(w14.first_slot, w13.first_slot + 336);
 }
 
 #[test]

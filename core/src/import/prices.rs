@@ -4,7 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{ErrorKind, ImportError, Plausible, UnitHint};
 use super::table::Ctx;
-use super::time::{Zone, civil_from_days, days_from_civil, iso_naive, iso_with_offset, parse_iso};
+use super::time::{Zone, civil_from_days, iso_naive, iso_with_offset, parse_iso};
+use crate::scenario::CalendarDate;
 use crate::week::{LOOK_AHEAD_SLOTS, SLOTS_PER_WEEK};
 
 /// A contiguous day-ahead price series.
@@ -70,39 +71,23 @@ pub struct PriceWeek {
 }
 
 impl PriceWeek {
-    /// Days since 1970-01-01 of the week's first day.
-    fn first_day(&self) -> i64 {
-        days_from_civil(self.year, 1, 1) + 7 * (i64::from(self.week) - 1)
+    /// The day the week's prices start on (slot 0 at 00:00 CET): the date every axis, readout and
+    /// caption of a run on these prices is dated by, computed as the scenarios number their weeks
+    /// ([`CalendarDate::scenario_week_start`]). It is the date of the file's own year, so its
+    /// weekday differs from the same week of another year (2025's week 2 starts on a Wednesday,
+    /// 2021's on a Friday). The time base is CET in elapsed time (see [`PriceWeek`]), so a week
+    /// over a clock change keeps its days.
+    pub fn first_date(&self) -> CalendarDate {
+        // Years of a series fit i32 (the importers read four-digit years).
+        let year = i32::try_from(self.year).unwrap_or(i32::MAX);
+        CalendarDate::scenario_week_start(year, self.week)
     }
 
     /// The days whose prices price the week: `Wed 1 Oct – Tue 7 Oct 2025`.
     pub fn dates(&self) -> String {
-        let first = self.first_day();
-        day_span(first, first + 6)
+        let first = self.first_date();
+        first.span_to(first.plus_days(6))
     }
-}
-
-/// `Wed 1 Jan – Tue 30 Sep 2025` (the year once when both days share it).
-fn day_span(first: i64, last: i64) -> String {
-    let (y0, _, _) = civil_from_days(first);
-    let (y1, _, _) = civil_from_days(last);
-    if y0 == y1 {
-        format!("{} – {} {y1}", day_label(first), day_label(last))
-    } else {
-        format!("{} {y0} – {} {y1}", day_label(first), day_label(last))
-    }
-}
-
-/// `Wed 1 Oct` of a day count.
-fn day_label(day: i64) -> String {
-    const WEEKDAYS: [&str; 7] = ["Mon", "Tue", "Wed", "Thu", "Fri", "Sat", "Sun"];
-    const MONTHS: [&str; 12] = [
-        "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
-    ];
-    let (_, m, d) = civil_from_days(day);
-    // 1970-01-01 was a Thursday: weekday 0 = Monday.
-    let weekday = WEEKDAYS[(day + 3).rem_euclid(7) as usize];
-    format!("{weekday} {d} {}", MONTHS[m as usize - 1])
 }
 
 impl PriceSeries {
@@ -132,7 +117,7 @@ impl PriceSeries {
                 look_ahead: 0,
             };
             // 00:00 CET is 23:00 UTC of the day before.
-            let offset = candidate.first_day() * 1440 - 60 - start;
+            let offset = candidate.first_date().days_since_1970() * 1440 - 60 - start;
             if offset < 0 || offset % 30 != 0 {
                 return None;
             }
@@ -158,8 +143,8 @@ impl PriceSeries {
         let start = self.start_utc()?;
         let minutes = self.len() as i64 * i64::from(self.step_minutes.max(1));
         // Days in CET, the scenarios' time base; the last value starts a step before the end.
-        let day = |utc: i64| (utc + 60).div_euclid(1440);
-        (!self.is_empty()).then(|| day_span(day(start), day(start + minutes - 1)))
+        let day = |utc: i64| CalendarDate::from_days_since_1970((utc + 60).div_euclid(1440));
+        (!self.is_empty()).then(|| day(start).span_to(day(start + minutes - 1)))
     }
 }
 

@@ -89,6 +89,16 @@ impl CalendarDate {
         Self::new(year, month, day)
     }
 
+    /// The date of a day count since 1970-01-01, the import's time base.
+    pub(crate) fn from_days_since_1970(days_since_1970: i64) -> Self {
+        Self { days_since_1970 }
+    }
+
+    /// Days since 1970-01-01, the import's time base.
+    pub(crate) fn days_since_1970(self) -> i64 {
+        self.days_since_1970
+    }
+
     /// The date `days` later.
     pub fn plus_days(self, days: i64) -> Self {
         Self {
@@ -115,6 +125,18 @@ impl CalendarDate {
             WEEKDAY_NAMES[self.weekday() as usize],
             MONTH_NAMES[month as usize - 1]
         )
+    }
+
+    /// The days from `self` to `last`: `Wed 1 Oct – Tue 7 Oct 2025`, the year once when both days
+    /// share it (`Mon 29 Dec 2025 – Sun 4 Jan 2026` otherwise).
+    pub fn span_to(self, last: Self) -> String {
+        let (first_year, _, _) = self.ymd();
+        let (last_year, _, _) = last.ymd();
+        if first_year == last_year {
+            format!("{} – {last}", self.short())
+        } else {
+            format!("{self} – {last}")
+        }
     }
 }
 
@@ -247,6 +269,21 @@ mod tests {
         assert_eq!(iso.ymd(), (2018, 1, 8));
         assert_eq!(CalendarDate::from_iso("2018-02-30"), None);
         assert_eq!(CalendarDate::from_iso("slot 0"), None);
+        assert_eq!(iso.span_to(iso.plus_days(6)), "Mon 8 Jan – Sun 14 Jan 2018");
+        let new_year = CalendarDate::new(2025, 12, 29).unwrap();
+        assert_eq!(
+            new_year.span_to(new_year.plus_days(6)),
+            "Mon 29 Dec 2025 – Sun 4 Jan 2026"
+        );
+        // 2025's week 2 starts on a Wednesday, 2021's on a Friday.
+        assert_eq!(
+            CalendarDate::scenario_week_start(2025, 2).to_string(),
+            "Wed 8 Jan 2025"
+        );
+        assert_eq!(
+            CalendarDate::from_days_since_1970(iso.days_since_1970()),
+            iso
+        );
         for (year, doy) in [(2021, 0), (2024, 59), (2023, 364)] {
             let (m, day) = month_day(year, doy);
             let date = CalendarDate::new(year, m, day).unwrap();

@@ -251,6 +251,108 @@ fn duplicate_time() {
     assert!(matches!(kind, ErrorKind::Duplicate { .. }), "{kind:?}");
 }
 
+/// `text` with its (1-based) lines `a` and `b` swapped.
+fn swapped(text: &str, a: usize, b: usize) -> String {
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.swap(a - 1, b - 1);
+    lines.join("\n") + "\n"
+}
+
+#[test]
+fn swapped_rows_are_reported_as_out_of_order_not_as_missing_data() {
+    // Rows 4 and 5 (02:00 and 02:30) on lines 6 and 7, swapped.
+    let text = swapped(&week_text(10), 6, 7);
+    let e = week(&text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "w.csv:6:1: rows out of order: line 6 (2018-01-08T02:30) comes before line 7 \
+         (2018-01-08T02:00); sort the file by time"
+    );
+    assert_eq!(e.field, Some(1));
+    // With offsets: the same, the times as written.
+    let text = "time,price_ct_kwh,t_out_c,q_heat_w,p_el_w\n2021-01-06T01:30+01:00,1,2,3,4\n\
+                2021-01-06T02:30+01:00,1,2,3,4\n2021-01-06T02:00+01:00,1,2,3,4\n";
+    let kind = assert_at(week(text), 3, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::OutOfOrder {
+            line: 3,
+            time: "2021-01-06T02:30+01:00".into(),
+            later_line: 4,
+            later: "2021-01-06T02:00+01:00".into()
+        }
+    );
+    // A row moved to the end of the file is named where it is; the error stands where it belongs.
+    let text = week_text(10);
+    let mut lines: Vec<&str> = text.lines().collect();
+    let moved = lines.remove(5);
+    lines.push(moved);
+    let text = lines.join("\n") + "\n";
+    let kind = assert_at(week(&text), 6, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::OutOfOrder {
+            line: 6,
+            time: "2018-01-08T02:30".into(),
+            later_line: 11,
+            later: "2018-01-08T02:00".into()
+        }
+    );
+    // A row moved up: found where the time runs backwards, blamed on the row moved.
+    let text = swapped(&swapped(&week_text(10), 5, 7), 6, 7);
+    let kind = assert_at(week(&text), 5, 1);
+    assert!(
+        matches!(&kind, ErrorKind::OutOfOrder { line: 5, later_line: 6, time, .. } if time == "2018-01-08T02:30"),
+        "{kind:?}"
+    );
+    // Slot numbers out of order are told the same way.
+    let kind = assert_at(week(&swapped(&slot_text(6, 0), 4, 5)), 4, 1);
+    assert_eq!(
+        kind,
+        ErrorKind::OutOfOrder {
+            line: 4,
+            time: "slot 3".into(),
+            later_line: 5,
+            later: "slot 2".into()
+        }
+    );
+}
+
+#[test]
+fn gaps_and_repeats_are_not_taken_for_disorder() {
+    // A real hole stays missing data, even with a swap further down.
+    let text = swapped(
+        &with_line(&week_text(12), 4, "2018-01-08T01:30,20,1,2,3"),
+        10,
+        11,
+    );
+    assert!(matches!(
+        assert_at(week(&text), 4, 1),
+        ErrorKind::Gap { .. }
+    ));
+    // A hole followed by a later row that belongs into it is disorder.
+    let text = with_line(&week_text(12), 4, "2018-01-08T01:30,20,1,2,3");
+    let text = with_line(&text, 13, "2018-01-08T01:00,20,1,2,3");
+    let kind = assert_at(week(&text), 4, 1);
+    assert!(
+        matches!(
+            kind,
+            ErrorKind::OutOfOrder {
+                line: 4,
+                later_line: 13,
+                ..
+            }
+        ),
+        "{kind:?}"
+    );
+    // The same time twice is a repeat.
+    let text = with_line(&week_text(4), 4, "2018-01-08T00:30,20,1,2,3");
+    assert!(matches!(
+        assert_at(week(&text), 4, 1),
+        ErrorKind::Duplicate { .. }
+    ));
+}
+
 #[test]
 fn dst_duplicate_without_offsets_is_reported() {
     let text = format!(
@@ -889,6 +991,47 @@ fn smard_duplicate_on_an_ordinary_day() {
             previous: "2018-01-02T01:00+01:00".into()
         }
     );
+}
+
+#[test]
+fn smard_and_entsoe_rows_out_of_order() {
+    let text = format!(
+        "{SMARD_DE}\n01.01.2018;00:00;01:00;1\n01.01.2018;02:00;03:00;3\n01.01.2018;01:00;02:00;2\n\
+         01.01.2018;03:00;04:00;4\n"
+    );
+    let e = smard(&text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "smard.csv:3:1: rows out of order: line 3 (2018-01-01T02:00+01:00) comes before line 4 \
+         (2018-01-01T01:00+01:00); sort the file by time"
+    );
+    // Quarter hours: the swap, not an unpaired quarter or a repeat.
+    let kind = assert_at(
+        entsoe(&quarters(&["00:00", "00:30", "00:15", "00:45"])),
+        3,
+        2,
+    );
+    assert!(
+        matches!(
+            kind,
+            ErrorKind::OutOfOrder {
+                line: 3,
+                later_line: 4,
+                ..
+            }
+        ),
+        "{kind:?}"
+    );
+    // The autumn hour that repeats on the clock is no disorder, in quarter hours either.
+    let autumn: Vec<String> = [
+        "01:30", "01:45", "02:00", "02:15", "02:30", "02:45", "02:00", "02:15", "02:30", "02:45",
+        "03:00", "03:15",
+    ]
+    .iter()
+    .map(|t| format!("28.10.2018;{t};00:00;1"))
+    .collect();
+    let text = format!("{SMARD_DE}\n{}\n", autumn.join("\n"));
+    assert_eq!(smard(&text).map(|s| s.len()), Ok(6));
 }
 
 #[test]

@@ -120,8 +120,10 @@ fn smard_2015_needs_trimming_of_its_empty_first_days() {
 
 /// Every scenario week of every price year, tariff and weather writes a week CSV that loads again
 /// unchanged: the plausible ranges (prices, temperatures, demand) and the length limit accept all
-/// real data, 2022's scarcity prices and negative prices included, and no week asks for more heat
-/// than its heat pump can deliver.
+/// real data, 2022's scarcity prices and negative prices included, no week asks for more heat
+/// than its heat pump can deliver, and none is taken for demand in kW (the largest slot demand of
+/// every week that heats at all, at least 4.5 % of the heat pump's output, and the household load,
+/// at least 3 kW on average, stay well above the thresholds of `week_warnings`).
 #[test]
 fn every_scenario_week_passes_the_import_checks() {
     use psc_core::scenario::{
@@ -164,7 +166,9 @@ fn every_scenario_week_passes_the_import_checks() {
                     assert_eq!(back.week, week, "{name}");
                     let warnings = week_warnings(&week, &params);
                     assert!(
-                        warnings.iter().all(|w| !w.contains("cannot be held")),
+                        warnings
+                            .iter()
+                            .all(|w| !w.contains("cannot be held") && !w.contains("kW instead")),
                         "{name}: {warnings:?}"
                     );
                     for &p in &week.price_ct_kwh {

@@ -234,6 +234,23 @@ pub enum ErrorKind {
         /// The local time, as an ISO date and time.
         time: String,
     },
+    /// Rows that stand out of order: a later row holds a time that belongs before an earlier
+    /// row. Reported at the earlier row's time (the first row out of place); both rows are named
+    /// by line, so a swap or a moved row reads as such rather than as missing data.
+    #[error(
+        "rows out of order: line {line} ({time}) comes before line {later_line} ({later}); sort \
+         the file by time"
+    )]
+    OutOfOrder {
+        /// The line of the first row out of place (`u32` keeps the error small).
+        line: u32,
+        /// Its time (for files numbered by slot: `slot N`).
+        time: String,
+        /// The later line whose time belongs before it.
+        later_line: u32,
+        /// That line's time.
+        later: String,
+    },
     /// The same time twice, or time running backwards.
     #[error("time {found} repeats or runs backwards (previous row: {previous})")]
     Duplicate {
@@ -323,6 +340,24 @@ pub enum ErrorKind {
     Week(#[from] WeekError),
 }
 
+impl ErrorKind {
+    /// [`ErrorKind::OutOfOrder`] of the rows on `line` and `later_line` (see its fields).
+    pub(crate) fn out_of_order(
+        line: usize,
+        time: String,
+        later_line: usize,
+        later: String,
+    ) -> Self {
+        let short = |line: usize| u32::try_from(line).unwrap_or(u32::MAX);
+        ErrorKind::OutOfOrder {
+            line: short(line),
+            time,
+            later_line: short(later_line),
+            later,
+        }
+    }
+}
+
 /// The two kinds of file the importers read, for [`ErrorKind::OtherFormat`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DataFormat {
@@ -378,6 +413,8 @@ pub enum UnitHint {
     EurPerMwh,
     /// Temperatures in Kelvin where °C are expected: ` (Kelvin? subtract 273.15)`.
     Kelvin,
+    /// Powers in kW where W are expected: ` (kW instead of W? multiply by 1000)`.
+    Kilowatt,
 }
 
 impl std::fmt::Display for UnitHint {
@@ -386,6 +423,7 @@ impl std::fmt::Display for UnitHint {
             UnitHint::None => "",
             UnitHint::EurPerMwh => " (€/MWh instead of ct/kWh? divide by 10)",
             UnitHint::Kelvin => " (Kelvin? subtract 273.15)",
+            UnitHint::Kilowatt => " (kW instead of W? multiply by 1000)",
         })
     }
 }

@@ -19,8 +19,12 @@
 //!   demands an exact count ([`ErrorKind::WrongLength`]).
 //! - Plausible values: prices, outside temperatures and demands outside what they can be are
 //!   refused with a hint at the likely unit mix-up (€/MWh, Kelvin), see [`parse_week_csv`]; what
-//!   depends on the building (demand beyond the heat pump, a period shorter than a week) is no
-//!   error but a warning of [`week_warnings`] for the caller to show.
+//!   depends on the building (demand beyond the heat pump, demand too small for it as in kW
+//!   written as W, a period shorter than a week) is no error but a warning of [`week_warnings`]
+//!   for the caller to show beside the result.
+//! - Order: rows out of order (two swapped, one moved) are told as such, naming both lines
+//!   ([`ErrorKind::OutOfOrder`]), not as missing data or a repeat; one check serves the week
+//!   CSV's times and slots and both price exports.
 //! - Messages quote at most 60 characters of a value (then `…`), with control and invisible
 //!   characters replaced by `�`, so a binary file gives a short line; [`decode_text`] turns bytes
 //!   into text or an error at the first byte that is not UTF-8.

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{ErrorKind, ImportError, Plausible, UnitHint};
 use super::table::Ctx;
-use super::time::{Zone, civil_from_days, iso_naive, iso_with_offset, parse_iso};
+use super::time::{Zone, civil_from_days, iso_naive, iso_with_offset, out_of_order, parse_iso};
 use crate::scenario::CalendarDate;
 use crate::week::{LOOK_AHEAD_SLOTS, SLOTS_PER_WEEK};
 
@@ -264,9 +264,37 @@ pub(crate) fn build_series(
         }
     }
 
+    // A timeline error at point `r`, or rows out of order if they are (see `out_of_order`).
+    let timeline = |r: usize, a: At, kind: ErrorKind| {
+        let spans: Vec<_> = points
+            .iter()
+            .map(|p| {
+                let c = zone.candidates(p.local, p.summer);
+                Some((*c.first()?, *c.last()?))
+            })
+            .collect();
+        let Some((i, j)) = out_of_order(&spans, r) else {
+            return at(a, kind);
+        };
+        // The instant when a time has only one, else the wall-clock time as written.
+        let time = |k: usize| match spans[k] {
+            Some((lo, hi)) if lo == hi => shown(lo),
+            _ => iso_naive(points[k].local),
+        };
+        at(
+            points[i].time_at,
+            ErrorKind::out_of_order(
+                points[i].time_at.line,
+                time(i),
+                points[j].time_at.line,
+                time(j),
+            ),
+        )
+    };
+
     // Instants: the earliest reading after the previous row.
     let mut utc: Vec<i64> = Vec::with_capacity(points.len());
-    for p in &points {
+    for (k, p) in points.iter().enumerate() {
         let cands = zone.candidates(p.local, p.summer);
         if cands.is_empty() {
             return Err(at(
@@ -281,7 +309,8 @@ pub(crate) fn build_series(
             Some(&prev) => match cands.iter().find(|&&c| c > prev) {
                 Some(&c) => c,
                 None => {
-                    return Err(at(
+                    return Err(timeline(
+                        k,
                         p.time_at,
                         ErrorKind::Duplicate {
                             found: shown(*cands.last().unwrap_or(&prev)),
@@ -303,7 +332,8 @@ pub(crate) fn build_series(
         let next_at = points[i + 1].time_at;
         if !STEPS.contains(&d) {
             let step = prev.unwrap_or(60);
-            return Err(at(
+            return Err(timeline(
+                i + 1,
                 next_at,
                 if d > step {
                     ErrorKind::Gap {
@@ -322,7 +352,8 @@ pub(crate) fn build_series(
             && p != d
             && points[i].local.rem_euclid(1440) != 0
         {
-            return Err(at(
+            return Err(timeline(
+                i + 1,
                 next_at,
                 if d > p {
                     ErrorKind::Gap {
@@ -371,7 +402,8 @@ pub(crate) fn build_series(
             _ => {
                 let paired = utc[i].rem_euclid(30) == 0 && i + 1 < n && dur[i + 1] == 15;
                 if !paired {
-                    return Err(at(
+                    return Err(timeline(
+                        i,
                         points[i].time_at,
                         ErrorKind::Unaligned {
                             found: format!("the quarter hour at {} has no partner", shown(utc[i])),

@@ -145,6 +145,32 @@ impl Zone {
 /// Central European time, the zone of SMARD and of ENTSO-E's `MTU (CET/CEST)`.
 pub(crate) const CET: Zone = Zone::Eu { base: 60 };
 
+/// The first pair of rows out of order in a timeline, as indices `(i, j)` with `i < j`: row `j`
+/// is certainly earlier than a row before it, and `i` is the first row it belongs before.
+///
+/// The one order check of every import with a timeline (the week CSV's times and slots, SMARD,
+/// ENTSO-E), run when the row-by-row check fails, so that a swap or a moved row is told as rows
+/// out of order rather than as missing data or a repeat. `spans[k]` is the earliest and the latest
+/// instant row `k` can mean (two for a wall-clock time in the repeated autumn hour, so that the
+/// clock change is not taken for disorder), `None` for a row whose time cannot be read (skipped).
+/// Only a pair whose first row is at or before `failed`, the row where the check failed, is
+/// returned: a problem further down is not blamed for an earlier one.
+pub(crate) fn out_of_order(spans: &[Option<(i64, i64)>], failed: usize) -> Option<(usize, usize)> {
+    // The latest earliest-instant of the rows so far.
+    let mut latest: Option<i64> = None;
+    for (j, span) in spans.iter().enumerate() {
+        let Some((lo, hi)) = *span else { continue };
+        if latest.is_some_and(|m| hi < m) {
+            let i = spans[..j]
+                .iter()
+                .position(|s| s.is_some_and(|(l, _)| l > hi))?;
+            return (i <= failed).then_some((i, j));
+        }
+        latest = Some(latest.map_or(lo, |m| m.max(lo)));
+    }
+    None
+}
+
 /// Reads exactly `n` ASCII digits.
 fn digits(s: &str, n: usize) -> Option<u32> {
     if s.len() == n && s.bytes().all(|b| b.is_ascii_digit()) {
@@ -317,6 +343,32 @@ mod tests {
             "2018-10-28T02:00+01:00"
         );
         assert_eq!(CET.candidates(autumn, Some(false)), vec![c[1]]);
+    }
+
+    #[test]
+    fn rows_out_of_order_are_found_where_they_start() {
+        let spans = |t: &[i64]| t.iter().map(|&t| Some((t, t))).collect::<Vec<_>>();
+        // Two neighbours swapped: the first of them, before the second.
+        assert_eq!(out_of_order(&spans(&[0, 30, 90, 60, 120]), 2), Some((2, 3)));
+        // A row moved to the end belongs before the first later time.
+        assert_eq!(out_of_order(&spans(&[0, 60, 90, 120, 30]), 1), Some((1, 4)));
+        // In order (a gap is no disorder), or the disorder starts after the failed row.
+        assert_eq!(out_of_order(&spans(&[0, 30, 90, 120]), 2), None);
+        assert_eq!(out_of_order(&spans(&[0, 60, 90, 150, 120]), 1), None);
+        // A row that may mean a later instant (the repeated autumn hour) is no disorder, and
+        // unreadable rows are skipped.
+        let autumn = [
+            Some((0, 0)),
+            Some((30, 30)),
+            Some((0, 60)),
+            None,
+            Some((60, 60)),
+        ];
+        assert_eq!(out_of_order(&autumn, 4), None);
+        assert_eq!(
+            out_of_order(&[Some((60, 60)), None, Some((0, 0))], 0),
+            Some((0, 2))
+        );
     }
 
     #[test]

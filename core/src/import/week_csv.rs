@@ -8,7 +8,7 @@ use super::table::{
     Ctx, Row, check_duplicates, check_field_count, column_list, find_column,
     is_price_export_header, read_table, strip_bom,
 };
-use super::time::{CET, iso_naive, iso_with_offset, parse_iso};
+use super::time::{CET, iso_naive, iso_with_offset, out_of_order, parse_iso};
 use crate::week::LOOK_AHEAD_SLOTS;
 use crate::week::{SLOTS_PER_WEEK, Week};
 
@@ -89,8 +89,13 @@ pub struct ImportedWeek {
 /// hint "€/MWh instead of ct/kWh? divide by 10"), and a mean of all prices above 100 ct/kWh is
 /// refused as €/MWh too ([`ErrorKind::PriceUnit`], at the highest price); `t_out_c` from −50 to
 /// +50 °C (200–400 gets the hint "Kelvin? subtract 273.15"); `q_heat_w` and `p_el_w` ≥ 0 W. A
-/// demand beyond what the heat pump can deliver is no import error (the import does not know the
-/// heat pump): [`super::week_warnings`] reports it.
+/// demand beyond what the heat pump can deliver, or too small for the building (kW written as
+/// W), is no import error (the import does not know the building): [`super::week_warnings`]
+/// reports it.
+///
+/// Order: times (or slots) that do not count on are checked for rows out of order first, so two
+/// swapped rows give [`ErrorKind::OutOfOrder`] at the first of them, naming both lines, instead
+/// of missing data at one.
 pub fn parse_week_csv(
     text: &str,
     file: &str,
@@ -158,7 +163,9 @@ pub fn parse_week_csv(
     for (r, row) in table.rows.iter().enumerate() {
         check_field_count(header, row, ctx, b',')?;
         if let Some(c) = time_col {
-            let s = times.check(row, c, ctx)?;
+            let s = times
+                .check(row, c, ctx)
+                .map_err(|e| reordered(e, &table.rows, r, c, ctx, time_span))?;
             if r == 0 {
                 start = Some(s);
             }
@@ -182,14 +189,15 @@ pub fn parse_week_csv(
                     ));
                 }
                 (Some(s), Some(p)) if p.checked_add(1) != Some(s) => {
-                    return Err(ctx.cell(
+                    let e = ctx.cell(
                         row,
                         c,
                         ErrorKind::SlotSequence {
                             expected: p + 1,
                             found: v.to_owned(),
                         },
-                    ));
+                    );
+                    return Err(reordered(e, &table.rows, r, c, ctx, slot_span));
                 }
                 _ => prev_slot = slot,
             }
@@ -392,6 +400,90 @@ fn check_header_shape(header: &Row, ctx: Ctx<'_>) -> Result<(), ImportError> {
         }
     }
     Ok(())
+}
+
+/// A timeline error at row `r` (of the column `c`) as [`ErrorKind::OutOfOrder`] when the rows
+/// stand out of order there (see [`out_of_order`]); `span` reads a row's value as the instants it
+/// can mean and the value as messages show it. Other errors pass unchanged.
+fn reordered(
+    e: ImportError,
+    rows: &[Row],
+    r: usize,
+    c: usize,
+    ctx: Ctx<'_>,
+    span: fn(&str) -> Option<Reading>,
+) -> ImportError {
+    if !matches!(
+        e.kind,
+        ErrorKind::Gap { .. }
+            | ErrorKind::DstGap { .. }
+            | ErrorKind::Duplicate { .. }
+            | ErrorKind::DstDuplicate { .. }
+            | ErrorKind::StepChange { .. }
+            | ErrorKind::SlotSequence { .. }
+    ) {
+        return e;
+    }
+    let read = |row: &Row| row.cells.get(c).and_then(|cell| span(cell.value()));
+    // Times with and without offset are not comparable: only those written like the first row.
+    let offset = |row: &Row| {
+        row.cells
+            .get(c)
+            .and_then(|cell| parse_iso(cell.value()))
+            .map(|(_, o)| o.is_some())
+    };
+    let first = rows.first().and_then(offset);
+    let spans: Vec<_> = rows
+        .iter()
+        .map(|row| {
+            (offset(row) == first)
+                .then(|| read(row))
+                .flatten()
+                .map(|(s, _)| s)
+        })
+        .collect();
+    let Some((i, j)) = out_of_order(&spans, r) else {
+        return e;
+    };
+    let shown = |k: usize| read(&rows[k]).map(|(_, s)| s).unwrap_or_default();
+    ctx.cell(
+        &rows[i],
+        c,
+        ErrorKind::out_of_order(rows[i].line, shown(i), rows[j].line, shown(j)),
+    )
+}
+
+/// The earliest and latest instant a row's time can mean, and the time as messages show it.
+type Reading = ((i64, i64), String);
+
+/// A `time` value as the instants it can mean (minutes; UTC with an offset, else wall-clock
+/// minutes, a time of the repeated autumn hour meaning up to an hour later) and as messages show
+/// it.
+fn time_span(v: &str) -> Option<Reading> {
+    let (naive, offset) = parse_iso(v)?;
+    Some(match offset {
+        Some(o) => {
+            let t = naive - i64::from(o);
+            ((t, t), iso_with_offset(t, o))
+        }
+        None => {
+            let late = if CET.candidates(naive, None).len() == 2 {
+                60
+            } else {
+                0
+            };
+            ((naive, naive + late), iso_naive(naive))
+        }
+    })
+}
+
+/// A `slot` value as the instant it means (in slots) and as messages show it (`slot 7`).
+fn slot_span(v: &str) -> Option<Reading> {
+    if v.is_empty() || !v.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let s: i64 = v.parse().ok()?;
+    Some(((s, s), format!("slot {s}")))
 }
 
 /// Checks that `time` advances by 30 minutes row by row.

@@ -741,3 +741,40 @@ fn fidelity_compares_a_table2_run_with_the_papers_weeks() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn run_csv_warns_about_demand_in_kilowatts_and_still_runs() {
+    let dir = scratch("kw");
+    // A week of 6 kW of space heating and 0.5 kW of household load, written in the W columns.
+    let path = dir.join("kw.csv");
+    std::fs::write(&path, slot_csv(336, "30,0,6,0.5")).unwrap();
+    let out = psclab(&[
+        "run",
+        "--method",
+        "conventional,psc",
+        "--csv",
+        path.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(out.status.success(), "{err}");
+    let warnings: Vec<&str> = err.lines().collect();
+    assert_eq!(warnings.len(), 2, "{err}");
+    assert!(
+        warnings[0].starts_with("warning: the space-heating demand is implausibly small")
+            && warnings[0].contains("at most 6.0 W in any slot")
+            && warnings[0].ends_with("`q_heat_w` is in W (kW instead of W? multiply by 1000)"),
+        "{err}"
+    );
+    assert_eq!(
+        warnings[1],
+        "warning: the household electricity demand averages 0.5 W, implausibly small for the \
+         house's 12 flats (under 50 W); `p_el_w` is in W (kW instead of W? multiply by 1000)"
+    );
+    // The run still completes: the results follow on standard output.
+    let table = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        table.contains("conventional") && table.contains("psc"),
+        "{table}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

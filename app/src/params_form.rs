@@ -279,12 +279,14 @@ fn read_number(f: &ParamField, text: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-/// A rule of [`BuildingParams::validate`] in the form's words, with the fields it concerns.
+/// A rule of [`BuildingParams::validate`] in the form's words, with the fields it concerns: the
+/// core's range (`between 0 and 100,000 W`) after the field's label, or the comfort band's order.
 fn explain(error: &ParamError, p: &BuildingParams) -> FieldError {
     let ParamError::OutOfRange {
         name,
         value,
         expected,
+        ..
     } = error
     else {
         return FieldError {
@@ -297,8 +299,8 @@ fn explain(error: &ParamError, p: &BuildingParams) -> FieldError {
         .find(|f| f.core_name == *name)
         .map(|f| f.id);
     let n = short_number;
-    let (fields, message) = match *name {
-        "t_max_c" => (
+    let (fields, message) = match (*name, id) {
+        ("t_max_c", _) if p.t_max_c <= p.t_min_c => (
             vec!["p-tmin", "p-tmax"],
             format!(
                 "{} ({}) must be below {} ({}).",
@@ -308,7 +310,7 @@ fn explain(error: &ParamError, p: &BuildingParams) -> FieldError {
                 n(p.t_max_c)
             ),
         ),
-        "t_start_c" => (
+        ("t_start_c", _) if !(p.t_min_c..=p.t_max_c).contains(&p.t_start_c) => (
             vec!["p-tstart"],
             format!(
                 "{} ({}) must lie in the comfort band, {} to {} °C.",
@@ -318,38 +320,21 @@ fn explain(error: &ParamError, p: &BuildingParams) -> FieldError {
                 n(p.t_max_c)
             ),
         ),
-        "cop.minimum" => (
-            vec!["p-cop-min"],
-            format!("{} ({}) must be above 0.", label("p-cop-min"), n(*value)),
-        ),
-        _ => match id {
-            Some(id) => (
-                vec![id],
-                format!(
-                    "{} ({}{}) must be {}.",
-                    label(id),
-                    n(*value),
-                    field(id)
-                        .and_then(|f| f.also)
-                        .map(|also| format!(" = {}", also(*value)))
-                        .unwrap_or_default(),
-                    in_words(expected)
-                ),
+        (_, Some(id)) => (
+            vec![id],
+            format!(
+                "{} ({}{}) must be {expected}.",
+                label(id),
+                n(*value),
+                field(id)
+                    .and_then(|f| f.also)
+                    .map(|also| format!(" = {}", also(*value)))
+                    .unwrap_or_default(),
             ),
-            None => (Vec::new(), error.to_string()),
-        },
+        ),
+        (_, None) => (Vec::new(), error.to_string()),
     };
     FieldError { fields, message }
-}
-
-/// The core's expected range (`> 0 W`, `in (0, 1]`) as a phrase.
-fn in_words(expected: &str) -> String {
-    match expected.split_whitespace().next() {
-        Some(">") => "above 0".into(),
-        Some(">=") => "0 or more".into(),
-        Some("in") => "above 0 and at most 1".into(),
-        _ => expected.into(),
-    }
 }
 
 #[cfg(test)]
@@ -394,10 +379,10 @@ mod tests {
         let form = ParamsForm::from_params(&d);
         assert_eq!(form.to_params(&d), Ok(d.clone()));
         // A large power keeps its value (it used to come back as `1`).
-        let form = form_with(&[("p-hp", "1e12")]);
+        let form = form_with(&[("p-hp", "1e6")]);
         let p = form.to_params(&d).unwrap();
-        assert_eq!(p.p_hp_max_w, 1e12);
-        assert_eq!(ParamsForm::from_params(&p).text("p-hp"), "1000000000000");
+        assert_eq!(p.p_hp_max_w, 1e6);
+        assert_eq!(ParamsForm::from_params(&p).text("p-hp"), "1000000");
         // The end of the week comes from the base.
         let valued = BuildingParams {
             end_of_week: psc_core::EndOfWeek::Valued,
@@ -429,7 +414,7 @@ mod tests {
             (e[0].fields.clone(), e[0].message.as_str()),
             (
                 vec!["p-hp"],
-                "Heat pump, max. electrical power (W) (0) must be above 0."
+                "Heat pump, max. electrical power (W) (0) must be between 100 and 1,000,000 W."
             )
         );
         assert_eq!(
@@ -438,11 +423,20 @@ mod tests {
         );
         assert_eq!(
             errors(&[("p-loss", "-1")])[0].message,
-            "Storage losses (W) (-1) must be 0 or more."
+            "Storage losses (W) (-1) must be between 0 and 100,000 W."
         );
         assert_eq!(
             errors(&[("p-cop-min", "0")])[0].message,
-            "COP minimum (0) must be above 0."
+            "COP minimum (0) must be between 1 and 20."
+        );
+        // An absurd value gets the core's plausible range, in the field's unit.
+        assert_eq!(
+            errors(&[("p-loss", "1e9")])[0].message,
+            "Storage losses (W) (1000000000) must be between 0 and 100,000 W."
+        );
+        assert_eq!(
+            errors(&[("p-tmax", "90")])[0].message,
+            "Comfort band, T max (°C) (90) must be between 0 and 60 °C."
         );
         // No message uses the code's names.
         for changes in [
@@ -478,7 +472,7 @@ mod tests {
         assert_eq!(form_with(&[("p-cap", "lots")]).also_text("p-cap"), None);
         assert_eq!(
             errors(&[("p-cap", "-3600000")])[0].message,
-            "Storage capacity (J/K) (-3600000 = -1.0 kWh/K) must be above 0."
+            "Storage capacity (J/K) (-3600000 = -1.0 kWh/K) must be between 1,000,000 and 1e11 J/K."
         );
     }
 

@@ -290,8 +290,8 @@ fn run_method(
     let started = Instant::now();
     let trajectory =
         simulate_explained(week, params, controller.as_mut()).map_err(|e| match e {
-            // Names the method itself (`optimal: the week cannot be controlled: …`).
-            SimError::Control { .. } => anyhow::Error::new(e),
+            // Name the method themselves (`optimal: the week cannot be controlled: …`).
+            SimError::Control { .. } | SimError::StorageTemperature { .. } => anyhow::Error::new(e),
             other => anyhow::Error::new(other).context(format!("method {method}")),
         })?;
     Ok(MethodRun {
@@ -349,7 +349,12 @@ fn building_params(data: &DataArgs, cluster: Option<Cluster>) -> Result<Building
     if let Some(end) = data.end_of_week {
         params.end_of_week = end;
     }
-    params.validate()?;
+    match &data.params {
+        Some(path) => params
+            .validate()
+            .with_context(|| format!("{}", path.display()))?,
+        None => params.validate()?,
+    }
     Ok(params)
 }
 

@@ -638,6 +638,64 @@ fn train_writes_a_model_that_run_applies() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Absurd building parameters are refused with the field, its unit and its range (1 GW of losses
+/// used to print an end temperature of −3,999,770 °C).
+#[test]
+fn run_refuses_absurd_building_parameters_with_the_range() {
+    let dir = scratch("bad-params");
+    for (json, said) in [
+        (
+            r#"{"storage_loss_w": 1e9}"#,
+            "parameter `storage_loss_w` = 1000000000 W is out of range: it must be between 0 and \
+             100,000 W",
+        ),
+        (
+            r#"{"t_min_c": -300, "t_start_c": -290}"#,
+            "parameter `t_min_c` = -300 °C is out of range: it must be between 0 and 50 °C",
+        ),
+        (
+            r#"{"p_hp_max_w": 0}"#,
+            "parameter `p_hp_max_w` = 0 W is out of range: it must be between 100 and 1,000,000 W",
+        ),
+    ] {
+        let path = dir.join("p.json");
+        std::fs::write(&path, json).unwrap();
+        let out = psclab(&[
+            "run",
+            "--cluster",
+            "50",
+            "--week",
+            "2",
+            "--params",
+            path.to_str().unwrap(),
+        ]);
+        assert!(!out.status.success(), "{json} ran");
+        assert!(out.stdout.is_empty(), "{json} printed results");
+        let message = String::from_utf8(out.stderr).unwrap();
+        assert!(message.contains("p.json: "), "{message}");
+        assert!(message.contains(said), "{message}");
+        assert!(!message.contains("-3999"), "{message}");
+    }
+    // Within the ranges, the week runs.
+    let path = dir.join("p.json");
+    std::fs::write(&path, r#"{"storage_loss_w": 2000}"#).unwrap();
+    let out = psclab(&[
+        "run",
+        "--cluster",
+        "50",
+        "--week",
+        "2",
+        "--params",
+        path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// The smallest Table 2 preset: `psclab experiment` ends with the fidelity table, `psclab fidelity`
 /// prints it again from summary.json (and as JSON, with r in [−1, 1] and the paper's other weeks
 /// listed as missing), and a missing file or a run without the paper's weeks is a clear error.

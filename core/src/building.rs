@@ -31,16 +31,19 @@ pub enum ParamError {
     /// An end-of-week mode other than `free`, `valued` or `as-started`.
     #[error("unknown end of week `{0}`: expected free, valued or as-started")]
     UnknownEndOfWeek(String),
-    /// A building parameter is not finite or outside the range the physics needs
-    /// ([`BuildingParams::validate`]).
-    #[error("parameter `{name}` = {value} is out of range: {expected}")]
+    /// A building parameter is not finite or outside its plausible range
+    /// ([`BuildingParams::validate`], the ranges in [`BuildingParams::RANGES`]).
+    #[error("parameter `{name}` = {value}{} is out of range: it must be {expected}", unit_suffix(.unit))]
     OutOfRange {
         /// The field's name in [`BuildingParams`], e.g. `t_max_c` (the app marks that field).
         name: &'static str,
         /// The rejected value, in the field's unit.
         value: f64,
-        /// The admissible range in words, e.g. `> 0 W`.
-        expected: &'static str,
+        /// The field's unit (`W`, `°C`; empty for a share or a count).
+        unit: &'static str,
+        /// The admissible values in words with their unit, to follow "it must be", e.g.
+        /// `between 0 and 100,000 W` or `above t_min_c (20.5 °C)`.
+        expected: String,
     },
 }
 
@@ -166,6 +169,91 @@ impl std::str::FromStr for EndOfWeek {
     }
 }
 
+/// The plausible values of one building parameter ([`BuildingParams::RANGES`]): from `min` (or
+/// just above it) to `max`, both finite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamRange {
+    /// The field's name in [`BuildingParams`] (`cop.minimum` for a field of the COP line).
+    pub name: &'static str,
+    /// The smallest admissible value.
+    pub min: f64,
+    /// Whether `min` itself is refused (a share of the power must be above 0).
+    pub above_min: bool,
+    /// The largest admissible value (admitted).
+    pub max: f64,
+    /// The unit, empty for a share, a count or a COP.
+    pub unit: &'static str,
+}
+
+impl ParamRange {
+    const fn between(name: &'static str, min: f64, max: f64, unit: &'static str) -> Self {
+        Self {
+            name,
+            min,
+            above_min: false,
+            max,
+            unit,
+        }
+    }
+
+    const fn above(name: &'static str, min: f64, max: f64, unit: &'static str) -> Self {
+        Self {
+            above_min: true,
+            ..Self::between(name, min, max, unit)
+        }
+    }
+
+    /// Whether `value` is a finite number in the range.
+    pub fn contains(&self, value: f64) -> bool {
+        let low = if self.above_min {
+            value > self.min
+        } else {
+            value >= self.min
+        };
+        value.is_finite() && low && value <= self.max
+    }
+
+    /// The range in words with its unit, to follow "it must be": `between 0 and 100,000 W`,
+    /// `above 0 and at most 1`.
+    pub fn in_words(&self) -> String {
+        let (min, max) = (grouped(self.min), grouped(self.max));
+        let unit = unit_suffix(self.unit);
+        if self.above_min {
+            format!("above {min} and at most {max}{unit}")
+        } else {
+            format!("between {min} and {max}{unit}")
+        }
+    }
+}
+
+/// ` W` for a unit, nothing for none.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
+/// A bound as people write it: `100,000`, `0.2`, `1e11` for the very large.
+fn grouped(v: f64) -> String {
+    if v.abs() >= 1e7 {
+        return format!("{v:e}");
+    }
+    if v.fract() != 0.0 {
+        return v.to_string();
+    }
+    let digits = format!("{}", v.abs() as u64);
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    if v < 0.0 { format!("-{out}") } else { out }
+}
+
 /// Every parameter of the building's storage and its heat pump. Serde-serialisable so that the app
 /// can edit it and the CLI can read it from JSON.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -219,69 +307,90 @@ impl BuildingParams {
         }
     }
 
-    /// Rejects parameter sets the physics cannot work with (a user may edit every field).
+    /// The plausible range of every number of the parameters (docs/model.md §2, "Parameter
+    /// ranges"): physically possible for a storage heated by a heat pump in this model, and wide
+    /// enough for every preset and for the paper's values (shown first in each line). Outside them
+    /// the linear model's numbers mean nothing (a loss of 1 GW empties any storage below absolute
+    /// zero within a slot), so [`Self::validate`] refuses them.
+    /// - `p_hp_max_w` 9–18 kW: 100 W (a small domestic unit) to 1 MW (a district heat pump).
+    /// - `min_modulation` 0.2: above 0 (some heat whenever it runs) and at most 1 (full power).
+    /// - `storage_capacity_j_per_k` 1.512·10⁸ J/K (42 kWh/K): 10⁶ J/K (a 240-l water buffer) to
+    ///   10¹¹ J/K (28,000 kWh/K, a seasonal store of 24,000 m³ of water).
+    /// - `storage_loss_w` 45 W: 0 to 100 kW (losses beyond any heat pump of a house).
+    /// - `t_min_c` 20.5 °C, `t_max_c` 23.5 °C, `t_start_c` 22 °C: 0–50 °C, 0–60 °C and 0–60 °C (a
+    ///   heated floor is neither frozen nor hotter than a screed's 55–60 °C limit); besides,
+    ///   `t_max_c` lies above `t_min_c` and `t_start_c` in the band.
+    /// - `max_starts` 28: 0 to 336 (at most one start per slot of a week).
+    /// - `cop.intercept` 4.44 and `cop.minimum` 1: 1 to 20 (never less heat than electricity;
+    ///   20 is the Carnot limit of a 30 °C supply at 15 °C outside); `cop.slope_per_k` 0.18 per K:
+    ///   0 to 1 per K (a warmer source never lowers the COP).
+    /// - `slot_seconds` 1800 s: 60 s to 86,400 s (a minute to a day).
+    pub const RANGES: [ParamRange; 12] = [
+        ParamRange::between("p_hp_max_w", 100.0, 1e6, "W"),
+        ParamRange::above("min_modulation", 0.0, 1.0, ""),
+        ParamRange::between("storage_capacity_j_per_k", 1e6, 1e11, "J/K"),
+        ParamRange::between("storage_loss_w", 0.0, 1e5, "W"),
+        ParamRange::between("t_min_c", 0.0, 50.0, "°C"),
+        ParamRange::between("t_max_c", 0.0, 60.0, "°C"),
+        ParamRange::between("t_start_c", 0.0, 60.0, "°C"),
+        ParamRange::between("max_starts", 0.0, 336.0, ""),
+        ParamRange::between("cop.intercept", 1.0, 20.0, ""),
+        ParamRange::between("cop.slope_per_k", 0.0, 1.0, "per K"),
+        ParamRange::between("cop.minimum", 1.0, 20.0, ""),
+        ParamRange::between("slot_seconds", 60.0, 86_400.0, "s"),
+    ];
+
+    /// The value of a field named as in [`Self::RANGES`].
+    fn field_value(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "p_hp_max_w" => self.p_hp_max_w,
+            "min_modulation" => self.min_modulation,
+            "storage_capacity_j_per_k" => self.storage_capacity_j_per_k,
+            "storage_loss_w" => self.storage_loss_w,
+            "t_min_c" => self.t_min_c,
+            "t_max_c" => self.t_max_c,
+            "t_start_c" => self.t_start_c,
+            "max_starts" => f64::from(self.max_starts),
+            "cop.intercept" => self.cop.intercept,
+            "cop.slope_per_k" => self.cop.slope_per_k,
+            "cop.minimum" => self.cop.minimum,
+            "slot_seconds" => self.slot_seconds,
+            _ => return None,
+        })
+    }
+
+    /// Rejects parameter sets outside [`Self::RANGES`] (a user may edit every field), and a comfort
+    /// band upside down or a start temperature outside it. The one check of every caller: the
+    /// simulator, the CLI's `--params`, experiment configurations and the app's parameter form.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let checks: [(&'static str, f64, bool, &'static str); 7] = [
-            (
-                "p_hp_max_w",
-                self.p_hp_max_w,
-                self.p_hp_max_w > 0.0,
-                "> 0 W",
-            ),
-            (
-                "min_modulation",
-                self.min_modulation,
-                self.min_modulation > 0.0 && self.min_modulation <= 1.0,
-                "in (0, 1]",
-            ),
-            (
-                "storage_capacity_j_per_k",
-                self.storage_capacity_j_per_k,
-                self.storage_capacity_j_per_k > 0.0,
-                "> 0 J/K",
-            ),
-            (
-                "storage_loss_w",
-                self.storage_loss_w,
-                self.storage_loss_w >= 0.0,
-                ">= 0 W",
-            ),
-            (
-                "t_max_c",
-                self.t_max_c,
-                self.t_max_c > self.t_min_c,
-                "above t_min_c",
-            ),
-            (
-                "t_start_c",
-                self.t_start_c,
-                self.t_start_c >= self.t_min_c && self.t_start_c <= self.t_max_c,
-                "within [t_min_c, t_max_c]",
-            ),
-            (
-                "slot_seconds",
-                self.slot_seconds,
-                self.slot_seconds > 0.0,
-                "> 0 s",
-            ),
-        ];
-        for (name, value, ok, expected) in checks {
-            if !value.is_finite() || !ok {
+        for range in Self::RANGES {
+            let value = self.field_value(range.name).unwrap_or(f64::NAN);
+            if !range.contains(value) {
                 return Err(ParamError::OutOfRange {
-                    name,
+                    name: range.name,
                     value,
-                    expected,
+                    unit: range.unit,
+                    expected: range.in_words(),
                 });
             }
         }
-        if !(self.cop.intercept.is_finite()
-            && self.cop.slope_per_k.is_finite()
-            && self.cop.minimum > 0.0)
-        {
+        if self.t_max_c <= self.t_min_c {
             return Err(ParamError::OutOfRange {
-                name: "cop.minimum",
-                value: self.cop.minimum,
-                expected: "> 0 with finite intercept and slope",
+                name: "t_max_c",
+                value: self.t_max_c,
+                unit: "°C",
+                expected: format!("above t_min_c ({} °C)", self.t_min_c),
+            });
+        }
+        if !(self.t_min_c..=self.t_max_c).contains(&self.t_start_c) {
+            return Err(ParamError::OutOfRange {
+                name: "t_start_c",
+                value: self.t_start_c,
+                unit: "°C",
+                expected: format!(
+                    "within the comfort band [t_min_c, t_max_c] = [{}, {}] °C",
+                    self.t_min_c, self.t_max_c
+                ),
             });
         }
         Ok(())
@@ -485,5 +594,97 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    /// Sets the field named as in [`BuildingParams::RANGES`].
+    fn set(p: &mut BuildingParams, name: &str, v: f64) {
+        match name {
+            "p_hp_max_w" => p.p_hp_max_w = v,
+            "min_modulation" => p.min_modulation = v,
+            "storage_capacity_j_per_k" => p.storage_capacity_j_per_k = v,
+            "storage_loss_w" => p.storage_loss_w = v,
+            "t_min_c" => p.t_min_c = v,
+            "t_max_c" => p.t_max_c = v,
+            "t_start_c" => p.t_start_c = v,
+            "max_starts" => p.max_starts = v as u32,
+            "cop.intercept" => p.cop.intercept = v,
+            "cop.slope_per_k" => p.cop.slope_per_k = v,
+            "cop.minimum" => p.cop.minimum = v,
+            "slot_seconds" => p.slot_seconds = v,
+            other => panic!("no field {other}"),
+        }
+    }
+
+    #[test]
+    fn every_parameter_has_a_range_and_absurd_values_are_refused_by_name() {
+        for cluster in Cluster::ALL {
+            assert_eq!(BuildingParams::for_cluster(cluster).validate(), Ok(()));
+        }
+        let base = BuildingParams::default();
+        for range in BuildingParams::RANGES {
+            assert!(base.field_value(range.name).is_some(), "{}", range.name);
+            // Far beyond either end (and NaN): refused, the message names field, unit and range.
+            let mut absurd = vec![range.max * 1e3 + 1e9];
+            if range.name != "max_starts" {
+                absurd.extend([
+                    range.min - 1e3 * range.min.abs().max(1.0),
+                    f64::INFINITY,
+                    f64::NAN,
+                ]);
+            }
+            for v in absurd {
+                let mut p = base.clone();
+                set(&mut p, range.name, v);
+                let err = p.validate().unwrap_err();
+                let ParamError::OutOfRange { name, unit, .. } = &err else {
+                    panic!("{err}")
+                };
+                assert_eq!((*name, *unit), (range.name, range.unit), "{v}");
+                let text = err.to_string();
+                assert!(text.contains(&range.in_words()), "{text}");
+                assert!(text.contains(&format!("`{}`", range.name)), "{text}");
+            }
+            // The default lies in the range.
+            assert!(range.contains(base.field_value(range.name).unwrap()));
+        }
+        let p = BuildingParams {
+            storage_loss_w: 1e9,
+            ..BuildingParams::default()
+        };
+        assert_eq!(
+            p.validate().unwrap_err().to_string(),
+            "parameter `storage_loss_w` = 1000000000 W is out of range: it must be between 0 and 100,000 W"
+        );
+        let p = BuildingParams {
+            min_modulation: 0.0,
+            ..BuildingParams::default()
+        };
+        assert_eq!(
+            p.validate().unwrap_err().to_string(),
+            "parameter `min_modulation` = 0 is out of range: it must be above 0 and at most 1"
+        );
+    }
+
+    #[test]
+    fn the_comfort_band_and_the_start_keep_their_order() {
+        let p = BuildingParams {
+            t_start_c: 24.0,
+            ..BuildingParams::default()
+        };
+        assert_eq!(
+            p.validate().unwrap_err().to_string(),
+            "parameter `t_start_c` = 24 °C is out of range: it must be within the comfort band \
+             [t_min_c, t_max_c] = [20.5, 23.5] °C"
+        );
+        let p = BuildingParams {
+            t_min_c: 23.5,
+            ..BuildingParams::default()
+        };
+        assert!(
+            p.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("above t_min_c (23.5 °C)")
+        );
     }
 }

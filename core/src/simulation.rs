@@ -26,7 +26,33 @@ pub enum SimError {
         /// The controller's error.
         error: ControlError,
     },
+    /// The storage temperature left [`STORAGE_TEMPERATURE_RANGE_C`]: the week's heat demand or the
+    /// building parameters are out of proportion (e.g. a demand of megawatts for a small storage),
+    /// and every number after that slot would be meaningless, so the week is refused instead.
+    #[error(
+        "{method}: the storage temperature would reach {t_c:.1} °C after slot {} of {slots}, outside \
+         the physically possible {} to {} °C: the week's heat demand or the building parameters \
+         (capacity, losses, heat pump power) are out of proportion",
+        .slot + 1,
+        STORAGE_TEMPERATURE_RANGE_C.0,
+        STORAGE_TEMPERATURE_RANGE_C.1
+    )]
+    StorageTemperature {
+        /// The method whose week it was.
+        method: Method,
+        /// The slot (0-based) after which the temperature left the range.
+        slot: usize,
+        /// Slots of the week.
+        slots: usize,
+        /// The temperature the update gave, °C.
+        t_c: f64,
+    },
 }
+
+/// The temperatures a storage can physically have, °C: not below absolute zero, and not above the
+/// boiling point of the water in the floor's pipes (the COP line, for a 30 °C supply, means
+/// nothing there either). The simulator refuses a week whose storage leaves it.
+pub const STORAGE_TEMPERATURE_RANGE_C: (f64, f64) = (-273.15, 100.0);
 
 /// Everything that happened in one simulated week, per slot and in total.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -140,6 +166,15 @@ fn run(
         let x = params.admissible_modulation(decided);
         let (t_out, q) = (week.t_out_c[slot], week.q_heat_w[slot]);
         let t = params.next_temperature(t_prev, x, t_out, q);
+        let (coldest, hottest) = STORAGE_TEMPERATURE_RANGE_C;
+        if !(coldest..=hottest).contains(&t) {
+            return Err(SimError::StorageTemperature {
+                method,
+                slot,
+                slots: n,
+                t_c: t,
+            });
+        }
         if is_start(running_prev, x) {
             traj.starts += 1;
         }
@@ -270,6 +305,45 @@ mod tests {
             simulate(&week, &p, &mut Psc),
             Err(SimError::Params(_))
         ));
+    }
+
+    #[test]
+    fn a_storage_leaving_the_physically_possible_range_is_a_typed_error() {
+        let week = synthetic_week();
+        // 1 GW of losses would take the storage to −3,999,770 °C: refused by the parameters' range.
+        let absurd = BuildingParams {
+            storage_loss_w: 1e9,
+            ..BuildingParams::default()
+        };
+        assert!(matches!(
+            simulate(&week, &absurd, &mut Psc),
+            Err(SimError::Params(ParamError::OutOfRange {
+                name: "storage_loss_w",
+                ..
+            }))
+        ));
+        // Plausible parameters, a demand of 10 MW (an absurd imported week): the storage would
+        // fall below absolute zero within a few slots, and the simulator ends the week there with
+        // an error.
+        let mut cold = week.clone();
+        cold.q_heat_w = vec![1e7; cold.slots()];
+        let p = BuildingParams::default();
+        let err = simulate(&cold, &p, &mut Psc).unwrap_err();
+        let SimError::StorageTemperature { slot, t_c, .. } = err else {
+            panic!("{err}")
+        };
+        assert!(t_c < -273.15, "{t_c}");
+        // 10 MW for half an hour takes 119 K from 42 kWh/K: the third slot crosses.
+        assert_eq!(slot, 2);
+        let text = err.to_string();
+        assert!(
+            text.contains("physically possible -273.15 to 100 °C"),
+            "{text}"
+        );
+        assert!(
+            text.starts_with("psc: the storage temperature would reach -"),
+            "{text}"
+        );
     }
 
     #[test]

@@ -446,8 +446,9 @@ try {
   await page.waitForFunction(() => /^Loaded the neural network model/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 10_000 });
   check(true, 'a downloaded model loads again');
   await page.setInputFiles('#train-load', { name: 'junk.json', mimeType: 'application/json', buffer: Buffer.from('{"kind":"tree"}') });
-  await page.waitForFunction(() => /junk\.json is no model/.test(document.querySelector('#train-status')?.textContent ?? ''), null, { timeout: 10_000 });
-  check(true, `a bad model file is refused (${await page.$eval('#train-status', (e) => e.textContent)})`);
+  await page.waitForFunction(() => /junk\.json is no model/.test(document.querySelector('#train-load-error')?.textContent ?? ''), null, { timeout: 10_000 });
+  const refusal = await page.$eval('#train-load-error', (e) => ({ text: e.textContent, error: e.matches('.error[role="alert"]'), status: document.querySelector('#train-status').textContent }));
+  check(refusal.error && !/^Loaded/.test(refusal.status), `a bad model file is refused as an error, not a status (${refusal.text})`);
   await page.click('#apply-run');
   await page.waitForSelector('#results tbody tr[data-method="psc-ann"]', { timeout: 60_000 });
   check(true, 'the loaded model controls a week');

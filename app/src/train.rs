@@ -318,7 +318,7 @@ pub struct Trained {
 
 impl Trained {
     /// A model loaded from the file `name` (its JSON `text`), checked by loading it; the error
-    /// says why it is none.
+    /// says why it is none (the page shows it as an error, the success as [`Self::loaded_status`]).
     pub fn loaded(name: String, text: String) -> Result<(Self, ModelKind), String> {
         match TrainedModel::from_json(&text) {
             Ok(model) => Ok((
@@ -357,6 +357,11 @@ impl Trained {
             format!(
                 "Model: {} ({} rows, validation MSE {:.4}).",
                 self.title, self.rows, self.validation_mse
+    /// The status line after loading the model of a kind from a file.
+    pub fn loaded_status(&self, kind: ModelKind) -> String {
+        format!("Loaded the {} model from {}.", kind.label(), self.title)
+    }
+
             )
         }
     }
@@ -604,3 +609,18 @@ mod tests {
         assert_ne!(p.series[0].color, p.series[1].color);
     }
 }
+        // Every number is checked: a scaler dividing by 0 is refused by its field, as an error.
+        let shipped = include_str!("../models/psc-ann-c50.json");
+        let zero = shipped.replacen("\"std\":", "\"std\":0,\"was\":", 1);
+        assert_ne!(zero, shipped);
+        let err = Trained::loaded("zero.json".into(), zero).unwrap_err();
+        assert_eq!(
+            err,
+            "zero.json is no model of this app: model file: scaler.inputs[0].std = 0: a standard \
+             deviation must be a finite number > 0"
+        );
+        let (t, kind) = Trained::loaded("c50.json".into(), shipped.into()).unwrap();
+        assert_eq!(
+            t.loaded_status(kind),
+            "Loaded the neural network model from c50.json."
+        );

@@ -97,6 +97,8 @@ pub fn TrainPage() -> impl IntoView {
     let apply_building = RwSignal::new(1usize);
     let applied = RwSignal::new(None::<Arc<WeekRun>>);
     let apply_error = RwSignal::new(None::<String>);
+    // Why a model file was refused: shown as an error, apart from the status line.
+    let load_error = RwSignal::new(None::<String>);
 
     let stop_worker = move || {
         if let Some(w) = worker.get_value() {
@@ -220,16 +222,16 @@ pub fn TrainPage() -> impl IntoView {
         read_chosen_file(ev, move |name, text| {
             match Trained::loaded(name, text.unwrap_or_default()) {
                 Ok((t, kind)) => {
-                    status.set(format!(
-                        "Loaded the {} model from {}.",
-                        kind.label(),
-                        t.title
-                    ));
+                    load_error.set(None);
+                    status.set(t.loaded_status(kind));
                     live.set(Vec::new());
                     applied.set(None);
                     trained.set(Some(t));
                 }
-                Err(e) => status.set(e),
+                Err(e) => {
+                    status.set(String::new());
+                    load_error.set(Some(e));
+                }
             }
         });
     };
@@ -353,6 +355,7 @@ pub fn TrainPage() -> impl IntoView {
         </form>
         <progress id="train-progress" max="1" prop:value=move || fraction.get() aria-label="Training progress"></progress>
         <p id="train-status" role="status" aria-live="polite">{move || status.get()}</p>
+        <p class="error" id="train-load-error" role="alert">{move || load_error.get()}</p>
         // No empty chart before the first epoch.
         <Show when=move || curve.get().is_some()>
             <div class="figure">

@@ -300,12 +300,12 @@ fn run_method(
     })
 }
 
-/// PSC-ML with a model loaded from a file (the shapes are checked when it is read).
+/// PSC-ML with a model loaded from a file (every number of it is checked when it is read).
 fn run_model(path: &std::path::Path, week: &Week, params: &BuildingParams) -> Result<MethodRun> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let model = psc_core::learning::TrainedModel::from_json(&text)
-        .with_context(|| format!("{}: not a model file", path.display()))?;
+        .with_context(|| format!("{} is not a usable model", path.display()))?;
     let mut controller = PscMl::new(&model);
     let started = Instant::now();
     let trajectory = simulate_explained(week, params, &mut controller)?;

@@ -618,7 +618,8 @@ fn train_writes_a_model_that_run_applies() {
     assert!(!out.status.success());
     let message = String::from_utf8(out.stderr).unwrap();
     assert!(
-        message.contains("not a model file") && message.contains("layer 1"),
+        message.contains("bad.json is not a usable model")
+            && message.contains("layers[0].bias = 1 number: a layer of 8 outputs has 8 biases"),
         "{message}"
     );
     let out = psclab(&[
@@ -635,6 +636,64 @@ fn train_writes_a_model_that_run_applies() {
         bad.to_str().unwrap(),
     ]);
     assert!(!out.status.success());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A model file whose scaler divides by 0, or with a size written as text, is refused naming the
+/// field (it used to load and run PSC-ANN with confident numbers).
+#[test]
+fn run_refuses_a_broken_model_file_naming_the_field() {
+    let dir = scratch("bad-model");
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../app/models/psc-ann-c50.json"
+    ))
+    .unwrap();
+    let mut model: serde_json::Value = serde_json::from_str(&shipped).unwrap();
+    model["scaler"]["inputs"][1]["std"] = 0.into();
+    let zero = dir.join("zero-std.json");
+    std::fs::write(&zero, model.to_string()).unwrap();
+    let text = dir.join("text-size.json");
+    std::fs::write(
+        &text,
+        shipped.replacen("\"outputs\":50", "\"outputs\":\"50\"", 1),
+    )
+    .unwrap();
+    for (file, said) in [
+        (
+            &zero,
+            "zero-std.json is not a usable model: model file: scaler.inputs[1].std = 0: a \
+             standard deviation must be a finite number > 0",
+        ),
+        (
+            &text,
+            "text-size.json is not a usable model: model file, line 1, column ",
+        ),
+    ] {
+        let out = psclab(&[
+            "run",
+            "--method",
+            "psc,psc-ann",
+            "--cluster",
+            "50",
+            "--week",
+            "2",
+            "--model",
+            file.to_str().unwrap(),
+        ]);
+        assert!(!out.status.success(), "{file:?} ran");
+        assert!(out.stdout.is_empty(), "{file:?} printed results");
+        let message = String::from_utf8(out.stderr).unwrap();
+        assert!(message.contains(said), "{message}");
+        if file == &text {
+            assert!(
+                message.contains(
+                    ", at layers[0].outputs: found the text \"50\", expected a whole number from 0 to"
+                ),
+                "{message}"
+            );
+        }
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -106,18 +106,17 @@ fn a_model_whose_weights_do_not_fit_its_layers_is_refused() {
         .unwrap()
         .truncate(7);
     let err = TrainedModel::from_json(&json.to_string()).unwrap_err();
-    assert!(
-        err.to_string().contains("layer 2 (16 × 16) has 7 weights"),
-        "{err}"
+    assert_eq!(
+        err.to_string(),
+        "model file: layers[1].weight = 7 numbers: a layer of 16 inputs × 16 outputs has 256 weights"
     );
     let mut json: serde_json::Value =
         serde_json::from_str(&outcome.model.to_json().unwrap()).unwrap();
     json["layers"][0]["inputs"] = 4.into();
     let err = TrainedModel::from_json(&json.to_string()).unwrap_err();
-    assert!(
-        err.to_string()
-            .contains("layer 1 takes 4 inputs, expected 5"),
-        "{err}"
+    assert_eq!(
+        err.to_string(),
+        "model file: layers[0].inputs = 4: the first layer takes the 5 features, so expected 5"
     );
 }
 

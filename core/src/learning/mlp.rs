@@ -187,6 +187,11 @@ impl DenseLayer {
     }
 }
 
+/// `1 number`, `7 numbers`: how long a list of the file is.
+fn numbers(n: usize) -> String {
+    format!("{n} number{}", if n == 1 { "" } else { "s" })
+}
+
 /// A trained MLP with its standardisation: takes raw features, returns a modulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MlpModel {
@@ -199,41 +204,106 @@ pub struct MlpModel {
 }
 
 impl MlpModel {
-    /// Every layer's weights and biases fit its sizes, the layers chain from the five features to
-    /// one output, and every number is finite.
-    pub fn check_shapes(&self) -> Result<(), String> {
+    /// Every number of the model is usable, or the first that is not, named by its path in the
+    /// model file: the scaler's means are finite and its standard deviations finite and above 0
+    /// (the inputs are divided by them, the label's turns every output back into a modulation),
+    /// every layer's weights and biases fit its sizes and are finite, and the layers chain from
+    /// the five features to one output.
+    pub fn check(&self) -> Result<(), LearnError> {
+        let bad = |field: String, value: String, problem: &str| LearnError::ModelField {
+            field,
+            value: Some(value),
+            problem: problem.into(),
+        };
+        let scales = self
+            .scaler
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(j, s)| (format!("scaler.inputs[{j}]"), s))
+            .chain([("scaler.label".to_string(), &self.scaler.label)]);
+        for (path, scale) in scales {
+            if !scale.mean.is_finite() {
+                return Err(bad(
+                    format!("{path}.mean"),
+                    scale.mean.to_string(),
+                    "a mean must be a finite number",
+                ));
+            }
+            if !(scale.std.is_finite() && scale.std > 0.0) {
+                return Err(bad(
+                    format!("{path}.std"),
+                    scale.std.to_string(),
+                    "a standard deviation must be a finite number > 0",
+                ));
+            }
+        }
         if self.layers.is_empty() {
-            return Err("the network has no layers".into());
+            return Err(bad(
+                "layers".into(),
+                "[]".into(),
+                "the network needs at least one layer",
+            ));
         }
         let mut inputs = N_FEATURES;
         for (k, l) in self.layers.iter().enumerate() {
-            let n = k + 1;
+            let path = format!("layers[{k}]");
             if l.inputs != inputs {
-                return Err(format!(
-                    "layer {n} takes {} inputs, expected {inputs}",
-                    l.inputs
+                let what = if k == 0 {
+                    format!("the first layer takes the {N_FEATURES} features")
+                } else {
+                    format!("layer {k} has {inputs} outputs")
+                };
+                return Err(bad(
+                    format!("{path}.inputs"),
+                    l.inputs.to_string(),
+                    &format!("{what}, so expected {inputs}"),
                 ));
             }
-            if l.weight.len() != l.inputs.saturating_mul(l.outputs) || l.bias.len() != l.outputs {
-                return Err(format!(
-                    "layer {n} ({} × {}) has {} weights and {} biases, expected {} and {}",
-                    l.inputs,
-                    l.outputs,
-                    l.weight.len(),
-                    l.bias.len(),
-                    l.inputs.saturating_mul(l.outputs),
-                    l.outputs
+            if l.outputs == 0 {
+                return Err(bad(
+                    format!("{path}.outputs"),
+                    "0".into(),
+                    "a layer needs at least one output",
                 ));
             }
-            if l.weight.iter().chain(&l.bias).any(|v| !v.is_finite()) {
-                return Err(format!(
-                    "layer {n} has a weight that is not a finite number"
+            let weights = l.inputs.saturating_mul(l.outputs);
+            if l.weight.len() != weights {
+                return Err(bad(
+                    format!("{path}.weight"),
+                    numbers(l.weight.len()),
+                    &format!(
+                        "a layer of {} inputs × {} outputs has {weights} weights",
+                        l.inputs, l.outputs
+                    ),
                 ));
+            }
+            if l.bias.len() != l.outputs {
+                return Err(bad(
+                    format!("{path}.bias"),
+                    numbers(l.bias.len()),
+                    &format!("a layer of {} outputs has {} biases", l.outputs, l.outputs),
+                ));
+            }
+            for (name, values) in [("weight", &l.weight), ("bias", &l.bias)] {
+                if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                    return Err(bad(
+                        format!("{path}.{name}[{i}]"),
+                        values[i].to_string(),
+                        &format!(
+                            "a {name} must be a finite number (as a 32-bit float: at most 3.4e38)"
+                        ),
+                    ));
+                }
             }
             inputs = l.outputs;
         }
         if inputs != 1 {
-            return Err(format!("the last layer has {inputs} outputs, expected 1"));
+            return Err(bad(
+                format!("layers[{}].outputs", self.layers.len() - 1),
+                inputs.to_string(),
+                "the last layer gives the modulation, so expected 1",
+            ));
         }
         Ok(())
     }
@@ -241,7 +311,9 @@ impl MlpModel {
     /// Network output in standardised label units.
     fn forward_standardised(&self, z: &[f32; N_FEATURES]) -> f32 {
         let mut a: Vec<f32> = z.to_vec();
-        let mut b = Vec::with_capacity(self.config.neurons);
+        // Sized by the layers, not by the configuration (a file could say anything there).
+        let widest = self.layers.iter().map(|l| l.outputs).max().unwrap_or(1);
+        let mut b = Vec::with_capacity(widest);
         let last = self.layers.len() - 1;
         for (k, layer) in self.layers.iter().enumerate() {
             layer.forward(&a, &mut b, k < last);

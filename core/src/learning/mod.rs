@@ -6,6 +6,7 @@
 pub(crate) mod dataset;
 pub(crate) mod features;
 pub(crate) mod mlp;
+pub(crate) mod model_file;
 pub(crate) mod trees;
 
 use crate::method::ModelKind;
@@ -46,9 +47,50 @@ pub enum LearnError {
     /// reported an error).
     #[error("training failed: {0}")]
     Training(String),
-    /// A model file could not be written or read, or its shapes do not fit together.
+    /// A model could not be written as JSON.
     #[error("model file: {0}")]
     Serde(String),
+    /// A model file is no JSON of a model: where, at which field, and what was expected there in
+    /// plain words (`line 3, column 18, at layers[0].inputs: found the text "5", expected a whole
+    /// number …`).
+    #[error("model file, line {line}, column {column}{}: {problem}", at_path(.path))]
+    ModelFormat {
+        /// The line of the file (1-based).
+        line: usize,
+        /// The column within the line (1-based, in bytes).
+        column: usize,
+        /// The field's path in the file (`scaler.inputs[0].std`), empty at the top level.
+        path: String,
+        /// What is wrong, in plain words.
+        problem: String,
+    },
+    /// A field of a model file is valid JSON but not a usable model: a standard deviation of 0,
+    /// a weight that is not finite, layers that do not chain, a tree node pointing nowhere.
+    #[error("model file: {field}{}: {problem}", value_part(.value))]
+    ModelField {
+        /// The field's path in the file's JSON, e.g. `scaler.inputs[0].std` or
+        /// `layers[1].weight[7]`.
+        field: String,
+        /// The value found there, as the file writes it (none when the field is missing).
+        value: Option<String>,
+        /// What the field must be.
+        problem: String,
+    },
+}
+
+fn at_path(path: &str) -> String {
+    if path.is_empty() {
+        String::new()
+    } else {
+        format!(", at {path}")
+    }
+}
+
+fn value_part(value: &Option<String>) -> String {
+    value
+        .as_ref()
+        .map(|v| format!(" = {v}"))
+        .unwrap_or_default()
 }
 
 /// A trained model mapping one slot's features to a modulation (before the overrule rules).
@@ -129,13 +171,41 @@ impl TrainedModel {
         serde_json::to_string(self).map_err(|e| LearnError::Serde(e.to_string()))
     }
 
-    /// Reads a model and checks its shapes, so that a file edited or cut short is refused here
-    /// instead of failing when the model is applied.
+    /// Reads a model and checks every number of it, so that a file edited or cut short is refused
+    /// here, naming the field, instead of giving confident wrong numbers (or failing) when the
+    /// model is applied: the network's shapes, finite weights and biases, finite means and
+    /// standard deviations above 0 of the scaler (the label's is inverted for every prediction),
+    /// and trees whose splits look at one of the five features and end in leaves.
     pub fn from_json(text: &str) -> Result<Self, LearnError> {
-        let model: Self =
-            serde_json::from_str(text).map_err(|e| LearnError::Serde(e.to_string()))?;
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| model_file::format_error(text, &e))?;
+        // The variant is read from the text itself, not through the tag, so that its errors
+        // keep their line and column (serde reads a tagged enum into a buffer first).
+        let variant = |e: serde_json::Error| model_file::format_error(text, &e);
+        let model = match value.get("kind").and_then(serde_json::Value::as_str) {
+            Some("mlp") => TrainedModel::Mlp(serde_json::from_str(text).map_err(variant)?),
+            Some("forest") => {
+                let forest = serde_json::from_str(text).map_err(variant)?;
+                model_file::check_forest(&value)?;
+                TrainedModel::Forest(forest)
+            }
+            Some("boosting") => {
+                let boosted = serde_json::from_str(text).map_err(variant)?;
+                model_file::check_boosting(&value)?;
+                TrainedModel::Boosting(boosted)
+            }
+            _ => {
+                return Err(LearnError::ModelField {
+                    field: "kind".into(),
+                    value: value
+                        .get("kind")
+                        .map(|k| k.to_string().chars().take(40).collect()),
+                    problem: "the kind of model must be \"mlp\", \"forest\" or \"boosting\"".into(),
+                });
+            }
+        };
         if let TrainedModel::Mlp(m) = &model {
-            m.check_shapes().map_err(LearnError::Serde)?;
+            m.check()?;
         }
         Ok(model)
     }

@@ -11,7 +11,7 @@ use psc_core::controller::{Explanation, Rule};
 use psc_core::scenario::CalendarDate;
 use psc_core::{Method, ModelKind};
 
-use crate::data::WeekRun;
+use crate::data::{ScenarioDays, WeekRun};
 
 const INPUT_COLOR: RGBColor = RGBColor(60, 60, 60);
 const BAND_COLOR: RGBColor = RGBColor(0, 128, 0);
@@ -88,6 +88,8 @@ pub struct Panel {
 pub struct Extras {
     /// The date of day 0 (00:00): the x axis then shows dates.
     pub start: Option<CalendarDate>,
+    /// With imported prices, where weather and demand come from (the dates are the prices').
+    pub scenario_days: Option<ScenarioDays>,
     /// Rows of coloured cells drawn under the plot on its x scale (the rule that decided each
     /// slot).
     pub strips: Vec<Strip>,
@@ -101,6 +103,7 @@ pub struct Extras {
 pub fn week_extras(run: &WeekRun, i: usize) -> Extras {
     Extras {
         start: run.start,
+        scenario_days: run.scenario_days,
         strips: if i == 3 { rule_strips(run) } else { Vec::new() },
         pinned: Vec::new(),
     }
@@ -385,9 +388,14 @@ pub fn describe_with(panel: &Panel, extras: &Extras) -> String {
         .map(|s| s.values.len())
         .max()
         .unwrap_or(0);
-    let along = match extras.start {
-        Some(_) => format!("the week {}", x_description(panel, extras)),
-        None => format!("the {}", panel.x_label),
+    let along = match (extras.start, extras.scenario_days) {
+        (Some(_), None) => format!("the week {}", x_description(panel, extras)),
+        (Some(_), Some(days)) => format!(
+            "the week {}: prices of these days (imported), {}",
+            x_description(panel, extras),
+            days.note()
+        ),
+        (None, _) => format!("the {}", panel.x_label),
     };
     let mut out = format!("{}: {points} points along {along}.", panel.title);
     if !extras.pinned.is_empty() {
@@ -1080,6 +1088,16 @@ pub fn slot_time(start: Option<CalendarDate>, slot: usize) -> String {
     format!("{date}, {}–{}", clock(minutes), clock(minutes + 30))
 }
 
+/// When a slot of a run is, for the readout: [`slot_time`] on the run's own dates (its prices'),
+/// and with imported prices the scenario day whose weather and demand the slot has.
+pub fn run_slot_time(run: &WeekRun, slot: usize) -> String {
+    let time = slot_time(run.start, slot);
+    match run.scenario_days {
+        Some(days) => format!("{time} (imported prices; {})", days.slot_note(slot)),
+        None => time,
+    }
+}
+
 /// One method's row of the readout: its values at the slot and why it decided so.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReadoutRow {
@@ -1157,7 +1175,7 @@ pub fn pinned_inputs(pinned: &WeekRun, current: &WeekRun, slot: usize) -> Option
         let same = slot < current.week.slots() && slot_inputs(current, slot) == inputs;
         format!(
             "Pinned run (dashed) at {}: {}",
-            slot_time(pinned.start, slot),
+            run_slot_time(pinned, slot),
             if same {
                 "the same inputs".to_string()
             } else {
@@ -1192,7 +1210,7 @@ pub fn Readout(
     };
     let heading = move || {
         match at() {
-        Some((r, s)) => format!("At {}", slot_time(r.start, s)),
+        Some((r, s)) => format!("At {}", run_slot_time(&r, s)),
         None => "Point at a chart (or focus one and use the arrow keys) to read every method's values at that half-hour.".to_string(),
     }
     };
@@ -1509,6 +1527,59 @@ mod tests {
         assert!(
             d.contains(&format!("along the week {start} – {}", start.plus_days(6))),
             "{d}"
+        );
+    }
+
+    /// A run on imported 2025 prices is dated by them: the ticks, the readout and the
+    /// descriptions name 2025's days and weekdays (week 2 from Wednesday 8 January), and say that
+    /// weather and demand are the scenario's week 2 on its 2021 calendar (from Friday 8 January).
+    #[test]
+    fn imported_prices_date_ticks_readout_and_descriptions() {
+        use crate::data::{ImportedPrices, run_week_with};
+        use psc_core::import::PriceSeries;
+        let prices = ImportedPrices {
+            file: "smard-2025.csv".into(),
+            series: PriceSeries {
+                start: "2025-01-01T00:00+01:00".into(),
+                step_minutes: 60,
+                eur_per_mwh: (0..24 * 24).map(|h| 40.0 + (h % 24) as f64).collect(),
+            },
+        };
+        let settings = Settings::default();
+        let run = run_week_with(&settings, None, Some(&prices)).unwrap();
+        assert_eq!(slot_time(run.start, 49), "Thu 9 Jan 2025, 00:30–01:00");
+        assert_eq!(
+            run_slot_time(&run, 49),
+            "Thu 9 Jan 2025, 00:30–01:00 (imported prices; weather and demand of Sat 9 Jan 2021, \
+             week 2 of the scenario)"
+        );
+        let extras = week_extras(&run, 0);
+        assert_eq!(extras.start, run.start);
+        let ticks: Vec<String> = (0..7).map(|d| day_label(extras.start, d, false)).collect();
+        assert_eq!(ticks[0], "Wed 8 Jan");
+        assert_eq!(ticks[6], "Tue 14 Jan");
+        assert_eq!(day_label(extras.start, 1, true), "Thu 9");
+        for (i, panel) in panels(&run).iter().enumerate() {
+            let d = describe_with(panel, &week_extras(&run, i));
+            assert!(
+                d.contains(
+                    "along the week Wed 8 Jan 2025 – Tue 14 Jan 2025: prices of these days \
+                     (imported), weather and demand of week 2 of the scenario (2021 calendar)."
+                ),
+                "{d}"
+            );
+        }
+        // Pinned beside the scenario's own week, each is dated by its own calendar.
+        let embedded = run_week(&settings, None).unwrap();
+        let line = pinned_inputs(&run, &embedded, 49).unwrap();
+        assert!(
+            line.starts_with("Pinned run (dashed) at Thu 9 Jan 2025, 00:30–01:00 (imported"),
+            "{line}"
+        );
+        let line = pinned_inputs(&embedded, &run, 49).unwrap();
+        assert!(
+            line.starts_with("Pinned run (dashed) at Sat 9 Jan 2021, 00:30–01:00: "),
+            "{line}"
         );
     }
 

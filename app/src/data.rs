@@ -118,12 +118,13 @@ pub fn params_from_stored(text: &str) -> Option<BuildingParams> {
         .filter(|p| p.validate().is_ok())
 }
 
-/// What a run shows as its title: the settings, with the imported file instead of the price year.
+/// What a run shows as its title: the settings, with the imported file and its days instead of the
+/// price year, and where weather and demand then come from.
 pub fn run_title(settings: &Settings, prices: Option<&ImportedPrices>) -> String {
     match prices {
         None => settings.describe(),
         Some(p) => format!(
-            "cluster {} kWh/(m²·a), {}, week {} (imported prices from {}{}, {}, {}, end of week {})",
+            "cluster {} kWh/(m²·a), {}, week {} (imported prices from {}{}, {}, {}, end of week {}); {}",
             settings.cluster,
             building_label(settings.building),
             settings.week,
@@ -133,7 +134,8 @@ pub fn run_title(settings: &Settings, prices: Option<&ImportedPrices>) -> String
                 .unwrap_or_default(),
             tariff_label(settings.tariff),
             weather_label(settings.weather),
-            settings.end_of_week.name()
+            settings.end_of_week.name(),
+            ScenarioDays::of(settings).note()
         ),
     }
 }
@@ -142,6 +144,47 @@ pub fn run_title(settings: &Settings, prices: Option<&ImportedPrices>) -> String
 /// number the weeks of the price year from 1 January ([`CalendarDate::scenario_week_start`]).
 pub fn week_start(settings: &Settings) -> CalendarDate {
     CalendarDate::scenario_week_start(settings.price_year.year(), settings.week)
+}
+
+/// With imported prices, the scenario week whose weather and demand a run keeps: the same week
+/// number on the scenario's own calendar, so other days than the prices' and, in general, other
+/// weekdays (2025's week 2 starts on a Wednesday, 2021's on a Friday). The run is dated by its
+/// prices ([`WeekRun::start`]); this says where the rest comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ScenarioDays {
+    /// 1–52, the settings' week.
+    pub week: u32,
+    /// The scenario week's first day ([`week_start`]).
+    pub start: CalendarDate,
+}
+
+impl ScenarioDays {
+    /// The scenario days of the settings' week.
+    pub fn of(settings: &Settings) -> Self {
+        Self {
+            week: settings.week,
+            start: week_start(settings),
+        }
+    }
+
+    /// `weather and demand of week 2 of the scenario (2021 calendar)`.
+    pub fn note(self) -> String {
+        format!(
+            "weather and demand of week {} of the scenario ({} calendar)",
+            self.week,
+            self.start.ymd().0
+        )
+    }
+
+    /// The scenario day of a slot, for the readout: `weather and demand of Sat 9 Jan 2021, week 2
+    /// of the scenario`.
+    pub fn slot_note(self, slot: usize) -> String {
+        format!(
+            "weather and demand of {}, week {} of the scenario",
+            self.start.plus_days((slot / 48) as i64),
+            self.week
+        )
+    }
 }
 
 /// One week simulated by every method the core knows.
@@ -159,8 +202,13 @@ pub struct WeekRun {
     /// The shipped PSC-ANN model this run used (the week explorer's), for the note on what it was
     /// trained on.
     pub shipped: Option<ShippedUse>,
-    /// The day slot 0 starts on (00:00), for the time axes; `None` when unknown.
+    /// The day slot 0 starts on (00:00), for the time axes; `None` when unknown. With imported
+    /// prices the prices' own day ([`PriceWeek::first_date`]): every date and weekday of a slot
+    /// is the prices'.
     pub start: Option<CalendarDate>,
+    /// With imported prices, where weather and demand come from (other days); `None` when the
+    /// run's inputs share [`Self::start`]'s calendar.
+    pub scenario_days: Option<ScenarioDays>,
 }
 
 impl WeekRun {
@@ -259,7 +307,12 @@ pub fn run_week_with(
     let week = load_week_with(settings, prices)?;
     let params = settings.building_params(custom);
     let mut run = run_methods(run_title(settings, prices), week, params);
-    run.start = Some(week_start(settings));
+    // Dated once, by the prices' own calendar.
+    run.start = Some(match prices {
+        Some(p) => p.week(settings.week)?.first_date(),
+        None => week_start(settings),
+    });
+    run.scenario_days = prices.map(|_| ScenarioDays::of(settings));
     match run_shipped_model(&run.week, &run.params, settings.cluster) {
         // None while the model is being fetched: the week runs again when it arrives.
         Ok(t) => run.trajectories.extend(t),
@@ -296,6 +349,7 @@ pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun
         failures,
         shipped: None,
         start: None,
+        scenario_days: None,
     }
 }
 
@@ -407,6 +461,54 @@ mod tests {
              2021); they \
              hold no whole heating week"
         );
+    }
+
+    /// A SMARD export of January 2025 prices the default week 2 (of the 2021 scenario) with its
+    /// own days: the run is dated Wednesday 8 January 2025 (1 January + 7 days), not 2021's Friday
+    /// 8 January, and says where weather and demand come from.
+    #[test]
+    fn imported_prices_date_the_run_by_their_own_calendar() {
+        let s = Settings::default();
+        let january = ImportedPrices {
+            file: "smard-2025.csv".into(),
+            series: PriceSeries {
+                start: "2025-01-01T00:00+01:00".into(),
+                ..imported(24 * 24).series
+            },
+        };
+        let run = run_week_with(&s, None, Some(&january)).unwrap();
+        let start = run.start.unwrap();
+        assert_eq!(start, CalendarDate::new(2025, 1, 8).unwrap());
+        assert_eq!(start.to_string(), "Wed 8 Jan 2025");
+        assert_eq!(start, january.week(2).unwrap().first_date());
+        assert_eq!(start.plus_days(1).to_string(), "Thu 9 Jan 2025");
+        // The scenario's week 2 starts on another weekday.
+        let days = run.scenario_days.unwrap();
+        assert_eq!(
+            (days.week, days.start.to_string()),
+            (2, "Fri 8 Jan 2021".into())
+        );
+        assert_ne!(days.start.weekday(), start.weekday());
+        assert_eq!(
+            days.slot_note(49),
+            "weather and demand of Sat 9 Jan 2021, week 2 of the scenario"
+        );
+        assert!(
+            run.title
+                .contains("smard-2025.csv of Wed 8 Jan – Tue 14 Jan 2025")
+                && run
+                    .title
+                    .ends_with("; weather and demand of week 2 of the scenario (2021 calendar)"),
+            "{}",
+            run.title
+        );
+        // The prices are 2025's week: slot 0 is the file's hour 7 · 24.
+        assert_eq!(run.week.price_ct_kwh, january.week_prices(&s).unwrap());
+        assert_eq!(january.week(2).unwrap().first_slot, 7 * 48);
+        // Without an import the run is the scenario's, on one calendar.
+        let embedded = run_week(&s, None).unwrap();
+        assert_eq!(embedded.start, Some(days.start));
+        assert_eq!(embedded.scenario_days, None);
     }
 
     #[test]

@@ -12,7 +12,7 @@ use psc_core::import::{
 use psc_core::scenario::{CalendarDate, YearSeries};
 
 use crate::chart::{Panel, SLOT_DAYS, Series};
-use crate::data::ImportedPrices;
+use crate::data::{ImportedPrices, ScenarioDays};
 use crate::settings::{Settings, heating_weeks, week_ranges};
 
 const INK: plotters::style::RGBColor = plotters::style::RGBColor(60, 60, 60);
@@ -284,11 +284,13 @@ pub fn describe_prices(prices: &ImportedPrices, settings: &Settings) -> String {
     )
 }
 
-/// Which days of the file price the settings' week, in one sentence, or why none do.
+/// Which days of the file price the settings' week and date its charts, and where weather and
+/// demand then come from; or why no days do.
 pub fn week_note(prices: &ImportedPrices, settings: &Settings) -> String {
     match prices.week(settings.week) {
         Ok(w) => format!(
-            "Week {} of the week explorer is priced with {}{}.",
+            "Week {} of the week explorer is priced with {}{}. Its charts are dated by these \
+             days, with {}.",
             w.week,
             w.dates(),
             if w.look_ahead > 0 {
@@ -298,7 +300,8 @@ pub fn week_note(prices: &ImportedPrices, settings: &Settings) -> String {
                 )
             } else {
                 String::new()
-            }
+            },
+            ScenarioDays::of(settings).note()
         ),
         Err(e) => format!("{e}."),
     }
@@ -478,7 +481,8 @@ mod tests {
         assert!(
             text.ends_with(
                 "Week 2 of the week explorer is priced with Fri 8 Jan – Thu 14 Jan 2021 (and 47 \
-                 half-hours after it for PSC's window)."
+                 half-hours after it for PSC's window). Its charts are dated by these days, with \
+                 weather and demand of week 2 of the scenario (2021 calendar)."
             ),
             "{text}"
         );

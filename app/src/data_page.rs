@@ -13,7 +13,8 @@ use crate::chart::{Figure, WeekChart};
 use crate::data::{ImportedPrices, WeekRun, run_methods, scenarios_for};
 use crate::data_view::{
     ImportKind, Imported, describe_prices, error_context, import_text, imported_price_panel,
-    imported_week_start, other_input_hint, stats, week_note, year_panels,
+    imported_week_params, imported_week_start, imported_week_warnings, other_input_hint, stats,
+    week_note, year_panels,
 };
 use crate::files::read_chosen_file;
 use crate::params_form::{FieldError, PARAM_FIELDS, ParamsForm, STARTS_NOTE, params_in_use_note};
@@ -153,7 +154,11 @@ fn ImportData() -> impl IntoView {
                 cluster: cluster.get_untracked(),
                 ..state.settings.get_untracked()
             };
-            let params = settings.building_params(state.params.get_untracked().as_ref());
+            let params = imported_week_params(
+                settings,
+                settings.cluster,
+                state.params.get_untracked().as_ref(),
+            );
             let start = imported_week_start(&file, &week).ok();
             let mut r = run_methods(
                 format!(
@@ -186,12 +191,29 @@ fn ImportData() -> impl IntoView {
                 .into_iter()
                 .map(|c| view! { <option value=c.to_string() prop:selected=move || cluster.get() == c>{format!("{c} kWh/(m²·a), {} kW", c.heat_pump_w() / 1000.0)}</option> })
                 .collect_view();
+            // Beside the week, for the heat pump chosen below: the file loads, but its numbers
+            // may not be what was meant (demand in kW, say).
+            let warned = week.clone();
+            let warnings = move || {
+                let warnings = imported_week_warnings(
+                    &warned,
+                    state.settings.get(),
+                    cluster.get(),
+                    state.params.get().as_ref(),
+                );
+                (!warnings.is_empty()).then(|| view! {
+                    <div id="import-warnings" class="note import-warning" role="status">
+                        {warnings.into_iter().map(|w| view! { <p><strong>"Warning: "</strong>{w}</p> }).collect_view()}
+                    </div>
+                })
+            };
             view! {
                 <p id="import-status" role="status" class="ok">
                     {format!("Loaded {file}: {} slots{}{}.", week.slots,
                         week.start.as_ref().map(|s| format!(" from {s}")).unwrap_or_default(),
                         if week.lookahead > 0 { format!(", {} look-ahead prices", week.lookahead) } else { String::new() })}
                 </p>
+                {warnings}
                 <p id="import-axis-note" class="note">
                     {match imported_week_start(&file, &week) {
                         Ok(date) => format!("The time axes show the file's dates, from {date}."),

@@ -7,9 +7,10 @@ use std::sync::Arc;
 
 use psc_core::import::{
     DataFormat, ErrorKind, ImportError, ImportedWeek, PriceOptions, PriceSeries, WeekCsvOptions,
-    parse_prices, parse_week_csv,
+    parse_prices, parse_week_csv, week_warnings,
 };
 use psc_core::scenario::{CalendarDate, YearSeries};
+use psc_core::{BuildingParams, Cluster};
 
 use crate::chart::{Panel, SLOT_DAYS, Series};
 use crate::data::{ImportedPrices, ScenarioDays};
@@ -143,6 +144,33 @@ pub fn imported_week_start(file: &str, week: &ImportedWeek) -> Result<CalendarDa
              days and hours from its first row (day 0, 00:00) instead of showing dates."
         )),
     }
+}
+
+/// The building an imported week runs in: the heat pump of the cluster chosen beside the week
+/// (or the custom parameters, when set) with the week explorer's end of the week.
+pub fn imported_week_params(
+    settings: Settings,
+    cluster: Cluster,
+    custom: Option<&BuildingParams>,
+) -> BuildingParams {
+    Settings {
+        cluster,
+        ..settings
+    }
+    .building_params(custom)
+}
+
+/// What the page warns beside an imported week in the building it runs in: the core's
+/// [`week_warnings`] (demand too small for the building, as in kW written as W; demand beyond the
+/// heat pump; a period shorter than a week), one sentence each. They follow the chosen cluster:
+/// the same file can be plausible for one heat pump and not for another.
+pub fn imported_week_warnings(
+    week: &ImportedWeek,
+    settings: Settings,
+    cluster: Cluster,
+    custom: Option<&BuildingParams>,
+) -> Vec<String> {
+    week_warnings(&week.week, &imported_week_params(settings, cluster, custom))
 }
 
 /// Which importer a file input uses.
@@ -360,6 +388,66 @@ mod tests {
             ),
             other => panic!("expected an error, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn an_imported_week_in_kilowatts_is_warned_about_beside_it() {
+        let week = crate::data::load_week(&Settings::default()).unwrap();
+        let text = week_to_csv(&week, Some("2018-01-08T00:00"));
+        let settings = Settings::default();
+        let warnings =
+            |text: String, cluster: Cluster, custom: Option<&BuildingParams>| match import_text(
+                ImportKind::WeekCsv,
+                "w.csv",
+                Some(text),
+            ) {
+                Imported::Week { week, .. } => {
+                    imported_week_warnings(&week, settings, cluster, custom)
+                }
+                other => panic!("expected a week, got {other:?}"),
+            };
+        // The embedded week as it is: nothing to warn about.
+        assert_eq!(
+            warnings(text.clone(), settings.cluster, None),
+            Vec::<String>::new()
+        );
+        // The same week with `q_heat_w` and `p_el_w` in kW: it loads, and both are named with
+        // the fix, for every cluster's heat pump.
+        let in_kw = week_to_csv(
+            &psc_core::Week {
+                q_heat_w: week.q_heat_w.iter().map(|q| q / 1000.0).collect(),
+                p_el_w: week.p_el_w.iter().map(|p| p / 1000.0).collect(),
+                ..week.clone()
+            },
+            Some("2018-01-08T00:00"),
+        );
+        for cluster in Cluster::ALL {
+            let w = warnings(in_kw.clone(), cluster, None);
+            assert_eq!(w.len(), 2, "{cluster}: {w:?}");
+            assert!(
+                w[0].starts_with("the space-heating demand is implausibly small for this building")
+                    && w[0].ends_with("`q_heat_w` is in W (kW instead of W? multiply by 1000)"),
+                "{}",
+                w[0]
+            );
+            assert!(
+                w[0].contains(&format!("{:.0} W × COP", cluster.heat_pump_w())),
+                "{}",
+                w[0]
+            );
+            assert!(
+                w[1].contains("`p_el_w` is in W (kW instead of W?"),
+                "{}",
+                w[1]
+            );
+        }
+        // Custom parameters are the building: a heat pump of 10 W finds the kW week plausible.
+        let tiny = BuildingParams {
+            p_hp_max_w: 10.0,
+            ..BuildingParams::for_cluster(settings.cluster)
+        };
+        let w = warnings(in_kw, settings.cluster, Some(&tiny));
+        assert!(w.iter().all(|w| !w.contains("q_heat_w")), "{w:?}");
     }
 
     #[test]

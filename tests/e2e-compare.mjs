@@ -179,9 +179,9 @@ try {
   await page.goto('about:blank');
   await page.goto(`${base}#page=week&cluster=80&week=40&pin=cluster:33,week:2`, { waitUntil: 'load' });
   await captionHas(page, /cluster 80 kWh.*week 40/);
-  await page.waitForSelector('#pin-link-note', { timeout: 10_000 });
-  const note = await page.$eval('#pin-link-note', (e) => e.textContent);
-  check(/^Not used from the link: pin=cluster:33,week:2 \(cluster 33 is not one of 25, 50, 80; the pin was dropped\)\.$/.test(note), `an invalid pin is named (${note})`);
+  await page.waitForSelector('#link-note', { timeout: 10_000 });
+  const note = await page.$eval('#link-note', (e) => e.textContent);
+  check(/^The link's pin=cluster:33,week:2 is not a run to pin \(cluster 33 is not one of 25, 50 or 80\): the pin was dropped\.$/.test(note), `an invalid pin is named (${note})`);
   check((await page.$$('#compare')).length === 0, 'no comparison from an invalid pin');
   check(!page.url().includes('pin=') && page.url().includes('week=40'), `only the pin is dropped from the URL (${new URL(page.url()).hash})`);
   check(errors.length === 0, `no page errors (${errors.join('; ')})`);

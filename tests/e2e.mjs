@@ -474,7 +474,7 @@ try {
   await page.click('#exp-start');
   await page.waitForSelector('#exp-results tbody tr', { timeout: 240_000 });
   const expStatuses = await page.evaluate(() => window.__expStatuses);
-  const inWords = expStatuses.filter((t) => /^\d+ % — .*\(\d+ of \d+ tasks done/.test(t));
+  const inWords = expStatuses.filter((t) => /^\d+ % — .*\(\d+ of \d+ tasks? done/.test(t));
   check(inWords.length >= 1, `progress in words (${inWords.at(-1)})`);
   console.log(`small experiment took ${Date.now() - tExp} ms`);
   const methods = await page.$$eval('#exp-results tbody tr', (rows) => rows.map((r) => r.dataset.method));
@@ -518,7 +518,7 @@ try {
   await page.selectOption('#exp-preset', 'figure1');
   await tabTo('#exp-start');
   await page.keyboard.press('Enter');
-  await page.waitForFunction(() => /tasks done/.test(document.querySelector('#exp-status')?.textContent ?? ''), null, { timeout: 60_000 });
+  await page.waitForFunction(() => /tasks? done/.test(document.querySelector('#exp-status')?.textContent ?? ''), null, { timeout: 60_000 });
   check(true, 'Enter on "Run experiment" starts it');
   await tabTo('#exp-cancel');
   await page.keyboard.press('Enter');

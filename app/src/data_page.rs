@@ -20,6 +20,7 @@ use crate::files::read_chosen_file;
 use crate::params_form::{FieldError, PARAM_FIELDS, ParamsForm, STARTS_NOTE, params_in_use_note};
 use crate::results::ResultsTable;
 use crate::settings::{Settings, building_label, evaluation_buildings};
+use crate::shipped_note::ImportedModelNote;
 use crate::state::AppState;
 
 /// The whole page.
@@ -131,6 +132,8 @@ fn ImportData() -> impl IntoView {
     let state = expect_context::<AppState>();
     let imported = RwSignal::new(None::<Imported>);
     let run = RwSignal::new(None::<Arc<WeekRun>>);
+    // The cluster whose heat pump the imported week ran with (its shipped PSC-ANN is offered).
+    let run_cluster = RwSignal::new(state.settings.get_untracked().cluster);
     let cluster = RwSignal::new(state.settings.get_untracked().cluster);
     // Set by "Use these prices": whether local storage kept them.
     let used = RwSignal::new(None::<bool>);
@@ -170,6 +173,7 @@ fn ImportData() -> impl IntoView {
                 params,
             );
             r.start = start;
+            run_cluster.set(settings.cluster);
             run.set(Some(Arc::new(r)));
         }
     };
@@ -296,6 +300,7 @@ fn ImportData() -> impl IntoView {
             </Show>
             <div aria-live="polite">{result}</div>
             <Show when=move || run.get().is_some()>
+                <ImportedModelNote run cluster=run_cluster.into()/>
                 <ResultsTable run=run.into()/>
                 <div class="figure"><WeekChart run=run.into()/></div>
             </Show>

@@ -5,15 +5,19 @@
 
 use psc_core::experiment::{
     Experiment, ExperimentConfig, Record, Summary, Task, TaskOutput, TaskTimes, preset,
+    preset_names,
 };
 use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
 use serde::{Deserialize, Serialize};
 
 use crate::data::scenarios_for;
-use crate::form::{Link, join_list, parse_buildings, parse_weeks, parse_whole};
+use crate::form::{
+    Link, NotUsed, count, join_list, one_of, parse_buildings, parse_weeks, parse_whole,
+};
 use crate::protocol::Request;
 use crate::route::{compact_list, scenario_query};
+use crate::settings::expected;
 
 /// Local-storage key of the last finished experiment ([`Outcome`]).
 pub const STORE_KEY: &str = "psc-ml-lab.experiment";
@@ -87,12 +91,15 @@ impl ExperimentForm {
     }
 
     /// The form a link gives: its preset (or [`DEFAULT_PRESET`]), overridden by the link's values;
-    /// and the values of the link that were not valid ([`Link::ignored`]).
-    pub fn from_query(hash: &str) -> (Self, Vec<String>) {
+    /// and what of the link the form did not use ([`Link::finish`]).
+    pub fn from_query(hash: &str) -> (Self, Vec<NotUsed>) {
         let mut link = Link::new(hash);
-        let name = link
-            .value_if("preset", |p: &String| preset(p).is_some())
-            .unwrap_or_else(|| DEFAULT_PRESET.to_string());
+        let name = link.value_if(
+            "preset",
+            &format!("a preset ({})", one_of(&preset_names().collect::<Vec<_>>())),
+            |p: &String| preset(p).is_some(),
+            DEFAULT_PRESET.to_string(),
+        );
         let mut form = Self::for_preset(&name);
         // The text fields are checked when the experiment starts (with the field in the error).
         for field in TextField::ALL {
@@ -100,16 +107,12 @@ impl ExperimentForm {
                 *form.text_mut(field) = v;
             }
         }
-        if let Some(y) = link.value("prices") {
-            form.price_year = y;
-        }
-        if let Some(e) = link.value("end") {
-            form.end_of_week = e;
-        }
-        if let Some(c) = link.list("clusters") {
+        form.price_year = link.value("prices", &expected("prices"), form.price_year);
+        form.end_of_week = link.value("end", &expected("end"), form.end_of_week);
+        if let Some(c) = link.list("clusters", &expected("cluster")) {
             form.clusters = c;
         }
-        (form, link.ignored)
+        (form, link.finish("the Experiments page"))
     }
 
     /// The inverse of [`Self::from_query`], without `#page=experiments&`.
@@ -235,10 +238,10 @@ impl Outcome {
             String::new()
         };
         format!(
-            "Done: {} records in {} with {} worker(s).{split}",
-            self.records.len(),
+            "Done: {} in {} with {}.{split}",
+            count(self.records.len(), "record", "records"),
             format_seconds(self.seconds),
-            self.workers
+            count(self.workers, "worker", "workers")
         )
     }
 }
@@ -347,10 +350,10 @@ impl WorkerPool {
             .map(|s| format!(", about {} left", format_seconds(s)))
             .unwrap_or_default();
         format!(
-            "{:.0} % — {message} ({} of {} tasks done{left})",
+            "{:.0} % — {message} ({} of {} done{left})",
             100.0 * overall,
             self.outputs.len(),
-            self.tasks.len()
+            count(self.tasks.len(), "task", "tasks")
         )
     }
 
@@ -394,7 +397,7 @@ mod tests {
     #[test]
     fn a_bare_link_is_the_smoke_preset() {
         let (form, ignored) = ExperimentForm::from_query("#page=experiments");
-        assert_eq!(ignored, Vec::<String>::new());
+        assert_eq!(ignored, []);
         assert_eq!(form, ExperimentForm::for_preset(DEFAULT_PRESET));
         let smoke = preset(DEFAULT_PRESET).unwrap();
         assert_eq!(
@@ -410,7 +413,7 @@ mod tests {
     fn query_form_query_round_trip() {
         let query = "preset=smoke&clusters=80,25&weeks=1,40&buildings=2,3&training_weeks=2&runs=1&epochs=3&prices=2018&end=as-started";
         let (form, ignored) = ExperimentForm::from_query(&format!("#page=experiments&{query}"));
-        assert_eq!(ignored, Vec::<String>::new());
+        assert_eq!(ignored, []);
         assert_eq!(form.to_query(), query);
         assert_eq!(form.clusters, [Cluster::C80, Cluster::C25]);
         assert_eq!(
@@ -421,7 +424,7 @@ mod tests {
         for (name, _) in psc_core::experiment::PRESETS {
             let form = ExperimentForm::for_preset(name);
             let (back, ignored) = ExperimentForm::from_query(&form.to_query());
-            assert_eq!(ignored, Vec::<String>::new(), "{name}");
+            assert_eq!(ignored, [], "{name}");
             assert_eq!(back.to_query(), form.to_query(), "{name}");
             assert_eq!(back.to_config(), form.to_config(), "{name}");
         }
@@ -451,7 +454,7 @@ mod tests {
             ("weeks", "20", "week 20 is not a heating week (1–12, 39–52)"),
         ] {
             let (form, ignored) = ExperimentForm::from_query(&format!("#{field}={value}"));
-            assert_eq!(ignored, Vec::<String>::new(), "texts are checked later");
+            assert_eq!(ignored, [], "texts are checked later");
             assert_eq!(form.to_config().unwrap_err(), error, "{field}={value}");
         }
     }
@@ -460,9 +463,34 @@ mod tests {
     fn bad_link_values_are_reported_and_fall_back() {
         let (form, ignored) =
             ExperimentForm::from_query("#preset=nope&clusters=25,33&prices=1999&end=paid");
+        let pairs: Vec<String> = ignored.iter().map(NotUsed::pair).collect();
         assert_eq!(
-            ignored,
+            pairs,
             ["preset=nope", "prices=1999", "end=paid", "clusters=33"]
+        );
+        assert!(
+            ignored[0]
+                .to_string()
+                .starts_with("The link's preset=nope is not a preset (smoke, "),
+            "{}",
+            ignored[0]
+        );
+        assert!(
+            ignored[0]
+                .to_string()
+                .ends_with(&format!(": showing preset {DEFAULT_PRESET}.")),
+            "{}",
+            ignored[0]
+        );
+        assert_eq!(
+            ignored[3].to_string(),
+            "The link's clusters=33 is not a cluster (25, 50 or 80): left out of clusters."
+        );
+        // A key the page does not read is named too.
+        let (_, ignored) = ExperimentForm::from_query("#page=experiments&epoch=3");
+        assert_eq!(
+            ignored.iter().map(|n| n.to_string()).collect::<Vec<_>>(),
+            ["The link's epoch=3 is not a setting of the Experiments page: it was left out."]
         );
         let smoke = ExperimentForm::for_preset(DEFAULT_PRESET);
         assert_eq!(form.preset, DEFAULT_PRESET);

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::chart::{BarAxes, Panel, Series, grouped_bars, method_color, shade};
 use crate::files;
+use crate::train::LOSS_UNIT;
 
 /// A CSV download of the results, with the columns the CLI writes (the core's [`to_csv`]):
 /// `records.csv` (one row per [`Record`]) and `table2.csv` (one per [`WeekRow`]).
@@ -146,8 +147,8 @@ pub fn loss_figure(summary: &Summary) -> Option<Panel> {
         .collect();
     (!series.is_empty()).then(|| Panel {
         id: "exp-loss",
-        title: "Validation loss per epoch of the networks (Figure 4)".into(),
-        unit: "MSE",
+        title: format!("Validation loss per epoch of the networks (Figure 4, {LOSS_UNIT})"),
+        unit: LOSS_UNIT,
         series,
         band: None,
         y_range: None,

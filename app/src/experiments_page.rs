@@ -29,13 +29,14 @@ use crate::experiment_results::{
     method_name, scenario_words, table2, table2_cell,
 };
 use crate::files;
-use crate::form::ignored_note;
+use crate::form::{count, ignored_note};
 use crate::guide::Guide;
 use crate::paper_comparison::PaperComparisonSection;
 use crate::price_years::PriceYearsSection;
 use crate::protocol::Response;
 use crate::route::{Page, location_hash, replace_hash};
 use crate::storage;
+use crate::train::LOSS_UNIT;
 use crate::workers;
 
 /// A running experiment: its schedule and the workers that run it.
@@ -204,7 +205,7 @@ pub fn ExperimentsPage() -> impl IntoView {
         }
         fraction.set(0.0);
         running.set(true);
-        status.set(format!("Starting {n} worker(s) …"));
+        status.set(format!("Starting {} …", count(n, "worker", "workers")));
     };
     let start = move |ev: leptos::ev::SubmitEvent| {
         ev.prevent_default();
@@ -314,7 +315,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                 </p>
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
                 <table class="results" id="exp-results" aria-describedby="exp-results-note">
-                    <caption id="exp-results-caption">{format!("{}: mean weekly results, {scenario} ({} records, {} with {} worker(s))", o.config.name, o.records.len(), format_seconds(o.seconds), o.workers)}</caption>
+                    <caption id="exp-results-caption">{format!("{}: mean weekly results, {scenario} ({}, {} with {})", o.config.name, count(o.records.len(), "record", "records"), format_seconds(o.seconds), count(o.workers, "worker", "workers"))}</caption>
                     <thead><tr>
                         <th scope="col">"Cluster"</th><th scope="col">"Method"</th>{method_head}
                     </tr></thead>
@@ -381,7 +382,7 @@ pub fn ExperimentsPage() -> impl IntoView {
         <div class="figure">
             <Figure
                 panels=Signal::derive(move || outcome.get().and_then(|o| loss_figure(&o.summary)).map(|p| vec![p]))
-                slots=vec![("exp-loss", "Validation loss per epoch of each trained network".to_string())]
+                slots=vec![("exp-loss", format!("Validation loss per epoch of each trained network ({LOSS_UNIT})"))]
             />
         </div>
         </Show>

@@ -57,7 +57,6 @@ use crate::experiments_page::ExperimentsPage;
 use crate::guide::{Guide, GuidedStart};
 use crate::pin::week_hash;
 use crate::route::{Nav, Page, location_hash};
-use crate::settings::Settings;
 use crate::state::{AppState, PinnedRun};
 use crate::train_page::TrainPage;
 use crate::week_page::WeekPage;
@@ -97,12 +96,12 @@ pub fn App() -> impl IntoView {
         let next = Page::from_hash(&hash);
         if next == Page::Week {
             pinned.follow(&hash);
-            let linked = Settings::from_query(&hash);
-            if linked != state.settings.get_untracked() && page.get_untracked() == Page::Week {
+            let shown = state.settings.get_untracked();
+            let linked = state.follow(&hash);
+            if linked != shown && page.get_untracked() == Page::Week {
                 // An edited link on the week explorer itself: show (and run) what it names.
                 visit.update(|v| *v += 1);
             }
-            state.settings.set(linked);
         }
         if next != page.get_untracked() {
             page.set(next);

@@ -1,11 +1,11 @@
-//! A pinned run of the week explorer (issue 11, "compare runs"): the reader pins a run, changes a
+//! A pinned run of the week explorer ("compare runs"): the reader pins a run, changes a
 //! setting and sees the pinned run beside the current one. A pin is the settings that made it,
 //! not its results (a week runs in about 10 ms, so the page runs it again), and it lives in the
 //! URL beside the current settings — `#page=week&cluster=50&…&pin=cluster:25,building:3,week:2,…`
 //! — so a copied link reproduces the comparison. One pin at a time: the charts tell the pinned
 //! run from the current one by its dashes, which a second pin could not have.
 
-use crate::form::ignored_note;
+use crate::form::{NotUsed, Unused, ignored_note};
 use crate::route::hash_value;
 use crate::settings::Settings;
 
@@ -21,7 +21,7 @@ pub enum LinkedPin {
     Pinned(Settings),
     /// The link's pin is not valid: the note says what was not used and why (the page drops the
     /// pin and keeps the rest of the link).
-    Invalid(String),
+    Invalid(NotUsed),
 }
 
 /// The pin's URL value: every setting as `key:value`, comma-separated, with the keys and values
@@ -45,7 +45,7 @@ pub fn decode_pin(text: &str) -> Result<Settings, String> {
         if seen.contains(&key) {
             return Err(format!("{key} is given twice"));
         }
-        pin.set(key, value)?;
+        pin.set(key, value).map_err(|why| why.clause(key, value))?;
         seen.push(key);
     }
     if seen.is_empty() {
@@ -55,17 +55,21 @@ pub fn decode_pin(text: &str) -> Result<Settings, String> {
 }
 
 /// The pin of a link (a URL hash), if any, read by [`decode_pin`]; an invalid one comes with the
-/// page's note on what of a link it did not use ([`ignored_note`]).
+/// note on what of the link the page did not use ([`NotUsed`]).
 pub fn pin_in(hash: &str) -> LinkedPin {
     let Some(text) = hash_value(hash, PIN_KEY) else {
         return LinkedPin::None;
     };
     match decode_pin(&text) {
         Ok(pin) => LinkedPin::Pinned(pin),
-        Err(why) => LinkedPin::Invalid(
-            ignored_note(&[format!("{PIN_KEY}={text} ({why}; the pin was dropped)")])
-                .unwrap_or_default(),
-        ),
+        Err(why) => LinkedPin::Invalid(NotUsed {
+            key: PIN_KEY.to_string(),
+            value: text,
+            why: Unused::Invalid {
+                expected: format!("a run to pin ({why})"),
+                instead: "the pin was dropped".to_string(),
+            },
+        }),
     }
 }
 
@@ -79,6 +83,19 @@ pub fn week_hash(settings: Settings, pin: Option<Settings>) -> String {
         ),
         None => format!("#page=week&{}", settings.to_query()),
     }
+}
+
+/// What the week explorer says of its link: the notes on what of it was not used that the link's
+/// settings came with ([`Settings::from_link`]: `linked`, shown while the `current` settings are
+/// still those, since "showing cluster 50" is stale once the reader picks another), then the note
+/// on a dropped pin ([`pin_in`]). `None` when there is nothing to say.
+pub fn link_note(
+    linked: &(Settings, Vec<NotUsed>),
+    current: Settings,
+    pin: Option<&NotUsed>,
+) -> Option<String> {
+    let settings: &[NotUsed] = if linked.0 == current { &linked.1 } else { &[] };
+    ignored_note(&settings.iter().chain(pin).cloned().collect::<Vec<_>>())
 }
 
 /// What the pinned run is, said by the settings in which it differs from the current run
@@ -157,11 +174,11 @@ mod tests {
     fn an_invalid_pin_is_refused_in_words() {
         assert_eq!(
             decode_pin("cluster:33,week:2"),
-            Err("cluster 33 is not one of 25, 50, 80".to_string())
+            Err("cluster 33 is not one of 25, 50 or 80".to_string())
         );
         assert_eq!(
             decode_pin("week:20"),
-            Err("week 20 is not one of the heating weeks 1–12, 39–52".to_string())
+            Err("week 20 is not one of 1–12, 39–52".to_string())
         );
         assert!(
             decode_pin("colour:red")
@@ -193,15 +210,52 @@ mod tests {
         // An invalid pin is dropped with the page's note, and the rest of the link still reads.
         let bad = format!("#page=week&{}&pin=cluster:33", current.to_query());
         assert_eq!(Settings::from_query(&bad), current);
+        let LinkedPin::Invalid(note) = pin_in(&bad) else {
+            panic!("an invalid pin")
+        };
         assert_eq!(
-            pin_in(&bad),
-            LinkedPin::Invalid(
-                "Not used from the link: pin=cluster:33 (cluster 33 is not one of 25, 50, 80; \
-                 the pin was dropped)."
-                    .to_string()
-            )
+            note.to_string(),
+            "The link's pin=cluster:33 is not a run to pin (cluster 33 is not one of 25, 50 or \
+             80): the pin was dropped."
         );
         assert!(matches!(pin_in("#page=week&pin="), LinkedPin::Invalid(_)));
+    }
+
+    #[test]
+    fn the_link_note_names_the_settings_and_the_pin_not_used() {
+        let hash = "#page=week&cluster=33&week=40&pin=week:20";
+        let linked = Settings::from_link(hash);
+        let LinkedPin::Invalid(pin) = pin_in(hash) else {
+            panic!("an invalid pin")
+        };
+        let current = linked.0;
+        assert_eq!(current.week, 40);
+        assert_eq!(
+            link_note(&linked, current, Some(&pin)).as_deref(),
+            Some(
+                "The link's cluster=33 is not a cluster (25, 50 or 80): showing cluster 50. \
+                 The link's pin=week:20 is not a run to pin (week 20 is not one of 1–12, 39–52): \
+                 the pin was dropped."
+            )
+        );
+        // Once the reader changes a setting, only the pin's note is still true.
+        let changed = Settings {
+            cluster: Cluster::C80,
+            ..current
+        };
+        assert_eq!(
+            link_note(&linked, changed, Some(&pin)),
+            Some(pin.to_string())
+        );
+        assert_eq!(link_note(&linked, changed, None), None);
+        assert_eq!(
+            link_note(
+                &Settings::from_link("#page=week"),
+                Settings::default(),
+                None
+            ),
+            None
+        );
     }
 
     #[test]

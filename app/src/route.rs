@@ -57,6 +57,19 @@ impl Page {
     }
 }
 
+/// Every `key=value` part of a hash or query, in order, the value unescaped; a part without `=`
+/// has an empty value, empty parts are skipped.
+pub fn hash_pairs(hash: &str) -> Vec<(String, String)> {
+    hash.trim_start_matches(['#', '?'])
+        .split('&')
+        .filter(|pair| !pair.is_empty())
+        .map(|pair| {
+            let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
+            (unescape(key), unescape(value))
+        })
+        .collect()
+}
+
 /// The value of `key` in a hash or query (`#page=train&epochs=4`), if given.
 pub fn hash_value(hash: &str, key: &str) -> Option<String> {
     hash.trim_start_matches(['#', '?'])
@@ -179,6 +192,15 @@ mod tests {
             "not UTF-8"
         );
         assert_eq!(compact_list("1, 2 ;40"), "1,2,40");
+        assert_eq!(
+            hash_pairs("#page=week&&w=1%202&junk&cluster="),
+            [
+                ("page".to_string(), "week".to_string()),
+                ("w".to_string(), "1 2".to_string()),
+                ("junk".to_string(), String::new()),
+                ("cluster".to_string(), String::new()),
+            ]
+        );
     }
 
     #[test]

@@ -8,6 +8,10 @@ use psc_core::scenario::{
 };
 use psc_core::{BuildingParams, Cluster, EndOfWeek};
 
+use crate::form::{NotUsed, Unused, one_of};
+use crate::pin::PIN_KEY;
+use crate::route::{Page, hash_pairs};
+
 /// The paper's heating weeks, in calendar order.
 pub fn heating_weeks() -> &'static [u32] {
     &HEATING_WEEKS
@@ -139,84 +143,166 @@ pub fn weather_label(w: WeatherYear) -> &'static str {
     }
 }
 
+/// Why [`Settings::set`] refused a value.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Refused {
+    /// The key names no setting of the week explorer.
+    NotASetting,
+    /// The value is not one the setting takes: `what` the setting is ("a cluster"), `choices`
+    /// its values (`25, 50 or 80`).
+    NotOne { what: &'static str, choices: String },
+}
+
+impl Refused {
+    /// The refusal in a clause about `key`'s `value` (the pin's reason): `cluster 33 is not one
+    /// of 25, 50 or 80`.
+    pub fn clause(&self, key: &str, value: &str) -> String {
+        match self {
+            Refused::NotASetting => format!("{key} is not a setting of the week explorer"),
+            Refused::NotOne { choices, .. } => format!("{key} {value} is not one of {choices}"),
+        }
+    }
+}
+
+/// What a setting of the URL is and the values it takes (`("a cluster", "25, 50 or 80")`); `None`
+/// for a key that is no setting. The Train and Experiments pages read the same keys in the same
+/// words ([`expected`]).
+pub fn setting_choices(key: &str) -> Option<(&'static str, String)> {
+    let strings = |items: Vec<String>| one_of(&items);
+    Some(match key {
+        "cluster" => (
+            "a cluster",
+            strings(Cluster::ALL.map(|c| c.to_string()).to_vec()),
+        ),
+        "building" => ("a building", format!("0–{}", evaluation_buildings())),
+        "week" => ("a heating week", week_ranges(heating_weeks())),
+        "tariff" => (
+            "a tariff",
+            strings(TARIFFS.map(|t| tariff_key(t).to_string()).to_vec()),
+        ),
+        "prices" => (
+            "a price year",
+            strings(PriceYear::ALL.map(|y| y.to_string()).to_vec()),
+        ),
+        "weather" => (
+            "a weather year",
+            strings(WEATHERS.map(|w| weather_key(w).to_string()).to_vec()),
+        ),
+        "end" => (
+            "an end of the week",
+            strings(EndOfWeek::ALL.map(|e| e.name().to_string()).to_vec()),
+        ),
+        _ => return None,
+    })
+}
+
+/// What a setting's key takes, for the notes on a link: `a cluster (25, 50 or 80)`.
+pub fn expected(key: &str) -> String {
+    setting_choices(key)
+        .map(|(what, choices)| format!("{what} ({choices})"))
+        .unwrap_or_else(|| format!("a value of {key}"))
+}
+
+/// The page of the week explorer in the notes on its link.
+const WEEK_PAGE: &str = "the week explorer";
+
 impl Settings {
-    /// Reads `key=value` pairs from a URL hash or query (leading `#` or `?` allowed). Unknown keys are
-    /// ignored and invalid values fall back to the default, so an edited link never breaks the page.
+    /// Reads `key=value` pairs from a URL hash or query (leading `#` or `?` allowed); what it
+    /// does not use stays the default (see [`Self::from_link`] for the notes on it).
     pub fn from_query(text: &str) -> Self {
+        Self::from_link(text).0
+    }
+
+    /// The settings a link gives, and what of it the week explorer did not use: unknown keys,
+    /// values that are no choice of their setting (the setting keeps its default, which the note
+    /// names) and a `page` that is no page. So an edited link never breaks the page, and the page
+    /// says what it shows instead. `pin` is read by [`crate::pin::pin_in`].
+    pub fn from_link(text: &str) -> (Self, Vec<NotUsed>) {
         let mut settings = Self::default();
-        let text = text.trim_start_matches(['#', '?']);
-        for pair in text.split('&') {
-            if let Some((key, value)) = pair.split_once('=') {
-                // Not a setting (`page=`, `pin=`) or not a valid one: the default stays.
-                let _ = settings.set(key, value);
+        let mut refused = Vec::new();
+        let mut notes = Vec::new();
+        for (key, value) in hash_pairs(text) {
+            match key.as_str() {
+                PIN_KEY => {}
+                "page" => {
+                    if !Page::ALL.iter().any(|p| p.key() == value) {
+                        let keys: Vec<&str> = Page::ALL.iter().map(|p| p.key()).collect();
+                        notes.push(NotUsed {
+                            key,
+                            value,
+                            why: Unused::Invalid {
+                                expected: format!("a page ({})", one_of(&keys)),
+                                instead: format!("showing {WEEK_PAGE}"),
+                            },
+                        });
+                    }
+                }
+                _ => {
+                    if let Err(why) = settings.set(&key, &value) {
+                        refused.push((key, value, why));
+                    }
+                }
             }
         }
-        settings
+        // What is shown instead is known once every value is read (a key may come twice).
+        let pairs = settings.pairs();
+        for (key, value, why) in refused {
+            let why = match why {
+                Refused::NotASetting => Unused::UnknownKey { page: WEEK_PAGE },
+                Refused::NotOne { what, choices } => Unused::Invalid {
+                    expected: format!("{what} ({choices})"),
+                    instead: pairs
+                        .iter()
+                        .find(|(k, _)| *k == key)
+                        .map(|(k, v)| format!("showing {k} {v}"))
+                        .unwrap_or_default(),
+                },
+            };
+            notes.push(NotUsed { key, value, why });
+        }
+        (settings, notes)
     }
 
     /// Sets the setting named by its URL key (those of [`Self::pairs`]) from its URL value; an
-    /// unknown key or an invalid value is refused in words (the setting keeps its value).
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
-        let join = |items: Vec<String>| items.join(", ");
-        let (ok, choices) = match key {
-            "cluster" => (
-                value.parse::<Cluster>().map(|c| self.cluster = c).is_ok(),
-                join(Cluster::ALL.map(|c| c.to_string()).to_vec()),
-            ),
-            "building" => (
-                value
-                    .parse()
-                    .ok()
-                    .filter(|b| *b <= evaluation_buildings())
-                    .map(|b| self.building = b)
-                    .is_some(),
-                format!("0–{}", evaluation_buildings()),
-            ),
-            "week" => (
-                value
-                    .parse()
-                    .ok()
-                    .filter(|w| heating_weeks().contains(w))
-                    .map(|w| self.week = w)
-                    .is_some(),
-                format!("the heating weeks {}", week_ranges(heating_weeks())),
-            ),
-            "tariff" => (
-                TARIFFS
-                    .into_iter()
-                    .find(|t| tariff_key(*t) == value)
-                    .map(|t| self.tariff = t)
-                    .is_some(),
-                join(TARIFFS.map(|t| tariff_key(t).to_string()).to_vec()),
-            ),
-            "prices" => (
-                value
-                    .parse::<PriceYear>()
-                    .map(|y| self.price_year = y)
-                    .is_ok(),
-                join(PriceYear::ALL.map(|y| y.to_string()).to_vec()),
-            ),
-            "weather" => (
-                WEATHERS
-                    .into_iter()
-                    .find(|w| weather_key(*w) == value)
-                    .map(|w| self.weather = w)
-                    .is_some(),
-                join(WEATHERS.map(|w| weather_key(w).to_string()).to_vec()),
-            ),
-            "end" => (
-                value
-                    .parse::<EndOfWeek>()
-                    .map(|e| self.end_of_week = e)
-                    .is_ok(),
-                join(EndOfWeek::ALL.map(|e| e.name().to_string()).to_vec()),
-            ),
-            _ => return Err(format!("{key} is not a setting of the week explorer")),
+    /// unknown key or an invalid value is refused, saying why (the setting keeps its value).
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), Refused> {
+        let ok = match key {
+            "cluster" => value.parse::<Cluster>().map(|c| self.cluster = c).is_ok(),
+            "building" => value
+                .parse()
+                .ok()
+                .filter(|b| *b <= evaluation_buildings())
+                .map(|b| self.building = b)
+                .is_some(),
+            "week" => value
+                .parse()
+                .ok()
+                .filter(|w| heating_weeks().contains(w))
+                .map(|w| self.week = w)
+                .is_some(),
+            "tariff" => TARIFFS
+                .into_iter()
+                .find(|t| tariff_key(*t) == value)
+                .map(|t| self.tariff = t)
+                .is_some(),
+            "prices" => value
+                .parse::<PriceYear>()
+                .map(|y| self.price_year = y)
+                .is_ok(),
+            "weather" => WEATHERS
+                .into_iter()
+                .find(|w| weather_key(*w) == value)
+                .map(|w| self.weather = w)
+                .is_some(),
+            "end" => value
+                .parse::<EndOfWeek>()
+                .map(|e| self.end_of_week = e)
+                .is_ok(),
+            _ => return Err(Refused::NotASetting),
         };
-        if ok {
-            Ok(())
-        } else {
-            Err(format!("{key} {value} is not one of {choices}"))
+        match setting_choices(key) {
+            Some((what, choices)) if !ok => Err(Refused::NotOne { what, choices }),
+            _ => Ok(()),
         }
     }
 
@@ -419,5 +505,60 @@ mod tests {
         let s = Settings::from_query("page=week&tariff=nope&prices=2016&weather=extreme-winter");
         assert_eq!((s.tariff, s.price_year), (d.tariff, d.price_year));
         assert_eq!(s.weather, WeatherYear::ExtremeWinter);
+    }
+
+    #[test]
+    fn a_link_names_every_value_it_does_not_use() {
+        let (s, notes) = Settings::from_link("#page=week&cluster=33&week=99");
+        assert_eq!(s, Settings::default());
+        let said: Vec<String> = notes.iter().map(NotUsed::to_string).collect();
+        assert_eq!(
+            said,
+            [
+                "The link's cluster=33 is not a cluster (25, 50 or 80): showing cluster 50.",
+                "The link's week=99 is not a heating week (1–12, 39–52): showing week 2.",
+            ]
+        );
+        // Every setting, an unknown key and a page that is none; the valid values are used.
+        let (s, notes) = Settings::from_link(
+            "#page=weeks&building=99&tariff=flat&prices=2016&weather=sunny&end=paid&colour=red\
+             &week=40&pin=cluster:33",
+        );
+        assert_eq!(s.week, 40);
+        let said: Vec<String> = notes.iter().map(NotUsed::to_string).collect();
+        assert_eq!(
+            said,
+            [
+                "The link's page=weeks is not a page (week, train, experiments, data or about): \
+                 showing the week explorer.",
+                "The link's building=99 is not a building (0–20): showing building 1.",
+                "The link's tariff=flat is not a tariff (scaled or surcharges): showing tariff \
+                 scaled.",
+                "The link's prices=2016 is not a price year (2015, 2018, 2021, 2022, 2023 or \
+                 2024): showing prices 2021.",
+                "The link's weather=sunny is not a weather year (average or extreme-winter): \
+                 showing weather average.",
+                "The link's end=paid is not an end of the week (free, valued or as-started): \
+                 showing end free.",
+                "The link's colour=red is not a setting of the week explorer: it was left out.",
+            ]
+        );
+        // What is shown instead is what the link's valid value of the same key gave.
+        let (s, notes) = Settings::from_link("cluster=80&cluster=33");
+        assert_eq!(s.cluster, Cluster::C80);
+        assert!(notes[0].to_string().ends_with("showing cluster 80."));
+        // The app's own links are used whole.
+        for p in Page::ALL {
+            assert_eq!(Settings::from_link(&format!("#page={}", p.key())).1, []);
+        }
+        let s = Settings {
+            cluster: Cluster::C25,
+            week: 41,
+            ..Settings::default()
+        };
+        assert_eq!(
+            Settings::from_link(&format!("#page=week&{}", s.to_query())),
+            (s, vec![])
+        );
     }
 }

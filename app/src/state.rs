@@ -8,7 +8,9 @@ use leptos::prelude::*;
 use psc_core::BuildingParams;
 
 use crate::data::{ImportedPrices, params_from_stored};
+use crate::form::NotUsed;
 use crate::pin::{LinkedPin, pin_in};
+use crate::route::Page;
 use crate::settings::Settings;
 use crate::storage::{persist, restore};
 
@@ -22,6 +24,9 @@ pub const PRICES_KEY: &str = "psc-ml-lab.prices";
 #[derive(Clone, Copy)]
 pub struct AppState {
     pub settings: RwSignal<Settings>,
+    /// The settings the last link gave and what of it the week explorer did not use
+    /// ([`Settings::from_link`]); set with the settings by [`AppState::follow`].
+    pub linked: RwSignal<(Settings, Vec<NotUsed>)>,
     /// `None`: the cluster's defaults.
     pub params: RwSignal<Option<BuildingParams>>,
     /// `None`: the embedded prices of the chosen price year.
@@ -31,11 +36,27 @@ pub struct AppState {
 impl AppState {
     /// The state at start: settings from the URL, the Data page's choices from local storage.
     pub fn restored(hash: &str) -> Self {
+        let mut linked = Settings::from_link(hash);
+        if Page::from_hash(hash) != Page::Week {
+            // Another page's link: its page says what of it that page did not use.
+            linked.1.clear();
+        }
         Self {
-            settings: RwSignal::new(Settings::from_query(hash)),
+            settings: RwSignal::new(linked.0),
+            linked: RwSignal::new(linked),
             params: RwSignal::new(restore(PARAMS_KEY, params_from_stored)),
             prices: RwSignal::new(restore(PRICES_KEY, ImportedPrices::from_stored).map(Arc::new)),
         }
+    }
+
+    /// Takes the settings of a link (a URL hash) with the notes on what of it was not used; the
+    /// settings it gives.
+    pub fn follow(&self, hash: &str) -> Settings {
+        let linked = Settings::from_link(hash);
+        let settings = linked.0;
+        self.settings.set(settings);
+        self.linked.set(linked);
+        settings
     }
 
     /// Uses (and stores) custom parameters, or the cluster's defaults for `None`.
@@ -60,8 +81,8 @@ impl AppState {
 #[derive(Clone, Copy)]
 pub struct PinnedRun {
     pub pin: RwSignal<Option<Settings>>,
-    /// "Not used from the link: pin=… (why)", when the link's pin was invalid and dropped.
-    pub note: RwSignal<Option<String>>,
+    /// What the link's pin was and why it was dropped, when it was invalid.
+    pub note: RwSignal<Option<NotUsed>>,
 }
 
 impl PinnedRun {

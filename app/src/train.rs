@@ -13,10 +13,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::chart::{Panel, Series, method_color, shade};
 use crate::data::{WeekRun, load_week, run_methods, run_title, week_start};
-use crate::form::{FieldProblem, Link, parse_at_least, parse_positive, parse_weeks};
+use crate::form::{
+    FieldProblem, Link, NotUsed, one_of, parse_at_least, parse_positive, parse_weeks,
+};
 use crate::protocol::TrainJob;
 use crate::route::{compact_list, scenario_query};
-use crate::settings::{Settings, building_label, evaluation_buildings};
+use crate::settings::{Settings, building_label, evaluation_buildings, expected};
 
 /// Local-storage key of the last trained (or loaded) model.
 pub const STORE_KEY: &str = "psc-ml-lab.train";
@@ -44,32 +46,40 @@ pub struct TrainForm {
 
 impl TrainForm {
     /// The form a link gives (`start`: the week explorer's settings, for what the link lacks), and
-    /// the values of the link that were not valid ([`Link::ignored`]).
-    pub fn from_query(hash: &str, start: &Settings) -> (Self, Vec<String>) {
+    /// what of the link the form did not use ([`Link::finish`]).
+    pub fn from_query(hash: &str, start: &Settings) -> (Self, Vec<NotUsed>) {
         let mut link = Link::new(hash);
         let d = MlpConfig::default();
+        let whole = "a whole number";
+        let kinds = ModelKind::ALL.map(ModelKind::name);
         let form = Self {
-            cluster: link.value("cluster").unwrap_or(start.cluster),
-            building: link
-                .value("building")
-                .unwrap_or(0usize)
-                .min(evaluation_buildings()),
+            cluster: link.value("cluster", &expected("cluster"), start.cluster),
+            building: link.value_if(
+                "building",
+                &expected("building"),
+                |b| *b <= evaluation_buildings(),
+                0usize,
+            ),
             weeks: link
                 .text("weeks")
                 .unwrap_or_else(|| "1, 3, 5, 7, 9".to_string()),
-            kind: link.value("model").unwrap_or(ModelKind::Mlp),
-            layers: link.value("layers").unwrap_or(d.hidden_layers),
-            neurons: link.value("neurons").unwrap_or(d.neurons),
-            batch: link.value("batch").unwrap_or(d.batch_size),
-            lr: link.value("lr").unwrap_or(d.learning_rate),
-            epochs: link.value("epochs").unwrap_or(d.epochs),
-            trees: link.value("trees").unwrap_or(50),
-            depth: link.value("depth").unwrap_or(6),
-            seed: link.value("seed").unwrap_or(1),
-            price_year: link.value("prices").unwrap_or(start.price_year),
-            end_of_week: link.value("end").unwrap_or(start.end_of_week),
+            kind: link.value(
+                "model",
+                &format!("a model ({})", one_of(&kinds)),
+                ModelKind::Mlp,
+            ),
+            layers: link.value("layers", whole, d.hidden_layers),
+            neurons: link.value("neurons", whole, d.neurons),
+            batch: link.value("batch", whole, d.batch_size),
+            lr: link.value("lr", "a number", d.learning_rate),
+            epochs: link.value("epochs", whole, d.epochs),
+            trees: link.value("trees", whole, 50),
+            depth: link.value("depth", whole, 6),
+            seed: link.value("seed", whole, 1),
+            price_year: link.value("prices", &expected("prices"), start.price_year),
+            end_of_week: link.value("end", &expected("end"), start.end_of_week),
         };
-        (form, link.ignored)
+        (form, link.finish("the Train page"))
     }
 
     /// The inverse of [`Self::from_query`], without `#page=train&`.
@@ -297,12 +307,23 @@ pub fn epoch_fraction(model: &ModelConfig, epoch: usize) -> Option<f64> {
     }
 }
 
-/// The status line of an epoch.
+/// The loss per epoch is the MSE of the network's standardised label (the modulation less its
+/// mean, over its standard deviation), so it is not the model's validation MSE in modulation²
+/// ([`validation_mse_text`]): both say their unit wherever they are shown.
+pub const LOSS_UNIT: &str = "standardised MSE";
+
+/// The status line of an epoch: its losses in [`LOSS_UNIT`].
 pub fn epoch_status(e: &EpochReport) -> String {
     format!(
-        "epoch {} of {}: training loss {:.4}, validation loss {:.4}",
+        "epoch {} of {}: training loss {:.4}, validation loss {:.4} ({LOSS_UNIT})",
         e.epoch, e.epochs, e.train_loss, e.validation_loss
     )
+}
+
+/// The trained model's validation MSE, in modulation² (what the core's `validation_mse` is, for
+/// every kind of model): `validation MSE 0.0495 (modulation²)`.
+pub fn validation_mse_text(mse: f64) -> String {
+    format!("validation MSE {mse:.4} (modulation²)")
 }
 
 /// The last trained model and its curve (what survives a reload).
@@ -336,13 +357,18 @@ impl Trained {
         }
     }
 
+    /// The status line after loading the model of a kind from a file.
+    pub fn loaded_status(&self, kind: ModelKind) -> String {
+        format!("Loaded the {} model from {}.", kind.label(), self.title)
+    }
+
     /// The status line after training.
     pub fn status(&self) -> String {
         format!(
-            "Trained {} on {} rows: validation MSE {:.4}{}.",
+            "Trained {} on {} rows: {}{}.",
             self.title,
             self.rows,
-            self.validation_mse,
+            validation_mse_text(self.validation_mse),
             self.best_epoch
                 .map(|b| format!(", best epoch {b}"))
                 .unwrap_or_default()
@@ -355,13 +381,10 @@ impl Trained {
             format!("Model: loaded from {}.", self.title)
         } else {
             format!(
-                "Model: {} ({} rows, validation MSE {:.4}).",
-                self.title, self.rows, self.validation_mse
-    /// The status line after loading the model of a kind from a file.
-    pub fn loaded_status(&self, kind: ModelKind) -> String {
-        format!("Loaded the {} model from {}.", kind.label(), self.title)
-    }
-
+                "Model: {} ({} rows, {}).",
+                self.title,
+                self.rows,
+                validation_mse_text(self.validation_mse)
             )
         }
     }
@@ -379,11 +402,11 @@ pub fn loss_panel(epochs: &[EpochReport]) -> Panel {
     };
     Panel {
         id: "loss-chart",
-        title: "Loss per epoch (MSE, standardised modulation)".into(),
-        unit: "MSE",
+        title: format!("Loss per epoch ({LOSS_UNIT}, not the validation MSE in modulation²)"),
+        unit: LOSS_UNIT,
         series: vec![
-            series("training", shade(color, 1, 2), |e| e.train_loss),
-            series("validation", color, |e| e.validation_loss),
+            series("training loss", shade(color, 1, 2), |e| e.train_loss),
+            series("validation loss", color, |e| e.validation_loss),
         ],
         band: None,
         y_range: None,
@@ -427,7 +450,7 @@ mod tests {
     #[test]
     fn a_bare_link_gives_the_defaults() {
         let (form, link) = TrainForm::from_query("#page=train", &start());
-        assert_eq!(link, Vec::<String>::new());
+        assert_eq!(link, []);
         let d = MlpConfig::default();
         assert_eq!(
             (form.cluster, form.building, form.weeks.as_str()),
@@ -448,7 +471,7 @@ mod tests {
     fn query_form_query_round_trip() {
         let query = "cluster=25&building=2&weeks=1,2,40&model=forest&layers=3&neurons=16&batch=64&lr=0.005&epochs=4&trees=20&depth=4&seed=9&prices=2015&end=valued";
         let (form, link) = TrainForm::from_query(&format!("#page=train&{query}"), &start());
-        assert_eq!(link, Vec::<String>::new());
+        assert_eq!(link, []);
         assert_eq!(form.to_query(), query);
         assert_eq!(
             (form.cluster, form.building, form.kind, form.lr),
@@ -473,21 +496,39 @@ mod tests {
     #[test]
     fn bad_link_values_are_reported_and_fall_back() {
         let (form, link) = TrainForm::from_query(
-            "#page=train&cluster=33&building=99&model=svm&epochs=many&prices=1999&end=paid&seed=3",
+            "#page=train&cluster=33&building=99&model=svm&epochs=many&prices=1999&end=paid&seed=3\
+             &week=2",
             &start(),
         );
+        let pairs: Vec<String> = link.iter().map(NotUsed::pair).collect();
         assert_eq!(
-            link,
+            pairs,
             [
                 "cluster=33",
+                "building=99",
                 "model=svm",
                 "epochs=many",
                 "prices=1999",
-                "end=paid"
+                "end=paid",
+                "week=2",
             ]
         );
+        let said: Vec<String> = link.iter().map(|n| n.to_string()).collect();
+        assert_eq!(
+            said[..4],
+            [
+                "The link's cluster=33 is not a cluster (25, 50 or 80): showing cluster 50.",
+                "The link's building=99 is not a building (0–20): showing building 0.",
+                "The link's model=svm is not a model (mlp, forest or boosting): showing model mlp.",
+                "The link's epochs=many is not a whole number: showing epochs 20.",
+            ]
+        );
+        assert_eq!(
+            said[6],
+            "The link's week=2 is not a setting of the Train page: it was left out."
+        );
         assert_eq!(form.cluster, start().cluster);
-        assert_eq!(form.building, evaluation_buildings(), "the last building");
+        assert_eq!(form.building, 0, "building 99 is none");
         assert_eq!(form.kind, ModelKind::Mlp);
         assert_eq!(form.epochs, MlpConfig::default().epochs);
         assert_eq!(form.price_year, start().price_year);
@@ -572,6 +613,21 @@ mod tests {
             err.starts_with("junk.json is no model of this app: "),
             "{err}"
         );
+        // Every number is checked: a scaler dividing by 0 is refused by its field, as an error.
+        let shipped = include_str!("../models/psc-ann-c50.json");
+        let zero = shipped.replacen("\"std\":", "\"std\":0,\"was\":", 1);
+        assert_ne!(zero, shipped);
+        let err = Trained::loaded("zero.json".into(), zero).unwrap_err();
+        assert_eq!(
+            err,
+            "zero.json is no model of this app: model file: scaler.inputs[0].std = 0: a standard \
+             deviation must be a finite number > 0"
+        );
+        let (t, kind) = Trained::loaded("c50.json".into(), shipped.into()).unwrap();
+        assert_eq!(
+            t.loaded_status(kind),
+            "Loaded the neural network model from c50.json."
+        );
     }
 
     #[test]
@@ -603,24 +659,33 @@ mod tests {
         };
         let p = loss_panel(&[e(1), e(2)]);
         assert_eq!(p.series.len(), 2);
+        // The curve and the status line name two different numbers by their units.
+        assert_eq!(p.unit, "standardised MSE");
+        assert_eq!(p.series[1].name, "validation loss");
+        assert!(p.title.contains("standardised MSE"), "{}", p.title);
+        assert_eq!(
+            epoch_status(&e(2)),
+            "epoch 2 of 2: training loss 0.5000, validation loss 2.0000 (standardised MSE)"
+        );
+        let trained = Trained {
+            title: "neural network".into(),
+            model_json: String::new(),
+            validation_mse: 0.04951,
+            best_epoch: Some(2),
+            rows: 1680,
+            epochs: vec![e(1), e(2)],
+        };
+        assert_eq!(
+            trained.status(),
+            "Trained neural network on 1680 rows: validation MSE 0.0495 (modulation²), best epoch 2."
+        );
+        assert_eq!(
+            trained.summary(),
+            "Model: neural network (1680 rows, validation MSE 0.0495 (modulation²))."
+        );
         assert_eq!(p.series[0].values, vec![1.0, 0.5]);
         // A network's curves: PSC-ANN's colour, training in a darker shade.
         assert_eq!(p.series[1].color, method_color(Method::PSC_ANN));
         assert_ne!(p.series[0].color, p.series[1].color);
     }
 }
-        // Every number is checked: a scaler dividing by 0 is refused by its field, as an error.
-        let shipped = include_str!("../models/psc-ann-c50.json");
-        let zero = shipped.replacen("\"std\":", "\"std\":0,\"was\":", 1);
-        assert_ne!(zero, shipped);
-        let err = Trained::loaded("zero.json".into(), zero).unwrap_err();
-        assert_eq!(
-            err,
-            "zero.json is no model of this app: model file: scaler.inputs[0].std = 0: a standard \
-             deviation must be a finite number > 0"
-        );
-        let (t, kind) = Trained::loaded("c50.json".into(), shipped.into()).unwrap();
-        assert_eq!(
-            t.loaded_status(kind),
-            "Loaded the neural network model from c50.json."
-        );

@@ -24,8 +24,8 @@ use crate::settings::{building_label, evaluation_buildings, heating_weeks};
 use crate::state::AppState;
 use crate::storage;
 use crate::train::{
-    MLP_FIELDS, NumberField, SEED_FIELD, STORE_KEY, TREE_FIELDS, TrainForm, Trained, apply_model,
-    epoch_fraction, epoch_status, job_title, loss_panel,
+    LOSS_UNIT, MLP_FIELDS, NumberField, SEED_FIELD, STORE_KEY, TREE_FIELDS, TrainForm, Trained,
+    apply_model, epoch_fraction, epoch_status, job_title, loss_panel,
 };
 use crate::workers;
 
@@ -359,7 +359,7 @@ pub fn TrainPage() -> impl IntoView {
         // No empty chart before the first epoch.
         <Show when=move || curve.get().is_some()>
             <div class="figure">
-                <Figure panels=curve slots=vec![("loss-chart", "Training and validation loss per epoch".to_string())]/>
+                <Figure panels=curve slots=vec![("loss-chart", format!("Training and validation loss per epoch ({LOSS_UNIT})"))]/>
             </div>
         </Show>
         <Show when=move || trained.get().is_some()>

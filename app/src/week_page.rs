@@ -10,7 +10,8 @@ use leptos::prelude::*;
 use crate::chart::WeekChart;
 use crate::controls::Controls;
 use crate::data::{WeekRun, run_week_kept};
-use crate::pin::{pin_differences, pin_summary, week_hash};
+use crate::form::count;
+use crate::pin::{link_note, pin_differences, pin_summary, week_hash};
 use crate::results::{ComparisonTable, ResultsTable};
 use crate::route::replace_hash;
 use crate::shipped_note::ShippedModelNote;
@@ -116,6 +117,9 @@ pub fn WeekPage() -> impl IntoView {
     });
     let pinned_run = Signal::derive(move || pinned_result.get().and_then(|r| r.ok()));
     let pin_this = move |_| {
+    // What of the link was not used (its settings' notes while they are shown, a dropped pin).
+    let linked = state.linked;
+    let link_text = move || linked.with(|l| link_note(l, settings.get(), pin_note.get().as_ref()));
         pin.set(Some(settings.get_untracked()));
         pin_note.set(None);
     };
@@ -156,9 +160,9 @@ pub fn WeekPage() -> impl IntoView {
         (true, _) => format!("Running {} …", settings.get().describe()),
         (false, None) => "Choose a week: it runs as soon as you change a setting.".to_string(),
         (false, Some(Ok(r))) => format!(
-            "Simulated {} with {} method(s).",
+            "Simulated {} with {}.",
             r.title,
-            r.trajectories.len()
+            count(r.trajectories.len(), "method", "methods")
         ),
         (false, Some(Err(e))) => format!("The week could not be loaded: {e}"),
     };
@@ -195,8 +199,8 @@ pub fn WeekPage() -> impl IntoView {
             </Show>
             <span id="pin-summary" class="pin-summary" aria-live="polite">{summary}</span>
         </div>
-        <Show when=move || pin_note.get().is_some()>
-            <p class="note" id="pin-link-note" role="status">{move || pin_note.get()}</p>
+        <Show when=move || link_text().is_some()>
+            <p class="note" id="link-note" role="status">{link_text}</p>
         </Show>
         <Show when=move || pinned_error().is_some()>
             <p class="error" id="pin-error" role="alert">{pinned_error}</p>

@@ -75,3 +75,32 @@ fn every_solve_training_and_evaluation_is_counted_and_timed() {
     );
     assert_eq!(untimed.records().len(), timed.records().len());
 }
+
+/// The progress of a task speaks of the methods as the pages do (`PSC-ANN: epoch 2 of 2`), not by
+/// their codes.
+#[test]
+fn progress_names_the_methods_by_their_labels() {
+    let set = ScenarioSet::new(&config().scenario).unwrap();
+    let mut experiment = Experiment::new(config(), &set).unwrap();
+    let mut messages = Vec::new();
+    for (index, task) in experiment.tasks().to_vec().iter().enumerate() {
+        let output = experiment
+            .run_task(index, task, &mut |p| {
+                messages.push(p.message.clone());
+                ControlFlow::Continue(())
+            })
+            .unwrap();
+        experiment.absorb(output);
+    }
+    let ann = Method::PSC_ANN.label();
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains(&format!("run 1: {ann}: epoch 2 of 2, validation loss "))),
+        "{messages:#?}"
+    );
+    assert!(
+        messages.iter().all(|m| !m.contains(Method::PSC_ANN.name())),
+        "{messages:#?}"
+    );
+}

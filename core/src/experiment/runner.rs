@@ -732,7 +732,7 @@ impl<'s> Experiment<'s> {
         let mut cancelled = false;
         let outcome = train(config, data, seed, &mut |e: &EpochReport| {
             let message = format!(
-                "{label}: epoch {}/{}, validation loss {:.4}",
+                "{label}: epoch {} of {}, validation loss {:.4}",
                 e.epoch, e.epochs, e.validation_loss
             );
             if self.report(index, 0.5, message, progress).is_err() {
@@ -909,6 +909,7 @@ impl<'s> Experiment<'s> {
                 let label = format!(
                     "cluster {cluster}, week {week}, run {}: {method}{}",
                     run + 1,
+                    method.label(),
                     if variant.is_empty() {
                         String::new()
                     } else {

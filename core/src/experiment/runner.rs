@@ -907,7 +907,7 @@ impl<'s> Experiment<'s> {
                     None => variant.clone(),
                 };
                 let label = format!(
-                    "cluster {cluster}, week {week}, run {}: {method}{}",
+                    "cluster {cluster}, week {week}, run {}: {}{}",
                     run + 1,
                     method.label(),
                     if variant.is_empty() {

@@ -1299,8 +1299,8 @@ pub fn WeekChart(
             slot.set(None);
         }
     });
-    let time =
-        Callback::new(move |s: usize| slot_time(run.get_untracked().and_then(|r| r.start), s));
+    // Tracked: the slider's text follows the week shown when the run changes under the cursor.
+    let time = Callback::new(move |s: usize| slot_time(run.get().and_then(|r| r.start), s));
     let cursor = Cursor { slot, slots, time };
     let slots_ids = [
         ("chart-price", "Electricity price of the week in ct/kWh"),

@@ -96,16 +96,20 @@ pub struct Extras {
     /// The pinned run's lines ([`crate::pin`]), drawn dashed and lighter in their own colours
     /// under the current run's, slot by slot of the pinned run's own week.
     pub pinned: Vec<Series>,
+    /// Each line in a row of its own on the same axes (small multiples), named in its row: step
+    /// lines that share their values (off, the minimum, 100 %) would hide each other in one plot.
+    pub small_multiples: bool,
 }
 
 /// The extras of the `i`-th panel of [`panels`]: every panel gets the dates, the modulation
-/// panel the rule strips.
+/// panel the rule strips and one row per method.
 pub fn week_extras(run: &WeekRun, i: usize) -> Extras {
     Extras {
         start: run.start,
         scenario_days: run.scenario_days,
         strips: if i == 3 { rule_strips(run) } else { Vec::new() },
         pinned: Vec::new(),
+        small_multiples: i == 3,
     }
 }
 
@@ -541,9 +545,59 @@ fn panel_days(panel: &Panel, extras: &Extras) -> f64 {
         * panel.x_step_days
 }
 
-/// Rough width of a text in CSS pixels (canvas text cannot be measured before drawing).
+/// Rough width of a text in CSS pixels (canvas text cannot be measured before drawing): on the
+/// generous side (wide sans-serif fonts, capitals), so that what is laid out by it fits.
 fn text_width(text: &str, font_px: f64) -> f64 {
-    text.chars().count() as f64 * font_px * 0.56
+    text.chars().count() as f64 * font_px * 0.6
+}
+
+/// `text` broken at spaces into lines of at most `max_width` CSS px (a word longer than a line
+/// gets a line of its own): a chart's title wraps instead of running off a narrow canvas.
+pub fn wrap_text(text: &str, max_width: f64, font_px: f64) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        match lines.last_mut() {
+            Some(line) if text_width(&format!("{line} {word}"), font_px) <= max_width => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
+/// Whether a tick label centred at `x` (CSS px) lies wholly on a canvas `width` wide: a label
+/// that would be cut at the edge (the week's last day on a tablet) is left out.
+pub fn tick_fits(x: f64, label: &str, font_px: f64, width: f64) -> bool {
+    let half = text_width(label, font_px) / 2.0;
+    x - half >= 0.0 && x + half <= width
+}
+
+/// A text drawn on a canvas, in CSS px from its left edge: left-aligned at `x`, or centred on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawnText {
+    pub text: String,
+    pub x: f64,
+    pub font_px: f64,
+    pub centred: bool,
+}
+
+/// The texts a canvas shows, as JSON for its `data-texts` attribute: a canvas is only pixels, so
+/// this says what was laid out where (the browser test measures each text with the real font).
+pub fn drawn_texts_json(texts: &[DrawnText]) -> String {
+    let items: Vec<serde_json::Value> = texts
+        .iter()
+        .map(|t| {
+            serde_json::json!({
+                "text": t.text,
+                "x": (t.x * 10.0).round() / 10.0,
+                "font": t.font_px,
+                "centred": t.centred,
+            })
+        })
+        .collect();
+    serde_json::Value::Array(items).to_string()
 }
 
 /// The legend entries laid out in rows across `width`: (row, x offset) per entry.
@@ -569,6 +623,49 @@ pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<PlotAre
     draw_with(canvas, panel, &Extras::default())
 }
 
+/// One row of a small-multiples panel: its name and colour, the current run's line (index into
+/// the panel's series) and the pinned run's line of the same method (index into the pinned
+/// lines), matched by colour, which is one per method ([`method_color`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MultipleRow {
+    pub name: String,
+    pub color: RGBColor,
+    pub line: Option<usize>,
+    pub pinned: Option<usize>,
+}
+
+/// The rows of a small-multiples panel: one per line of the run, then one per pinned line of a
+/// method the run does not have.
+pub fn multiple_rows(panel: &Panel, pinned: &[Series]) -> Vec<MultipleRow> {
+    let mut rows: Vec<MultipleRow> = panel
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| MultipleRow {
+            name: s.name.clone(),
+            color: s.color,
+            line: Some(i),
+            pinned: pinned.iter().position(|p| p.color == s.color),
+        })
+        .collect();
+    for (i, p) in pinned.iter().enumerate() {
+        if !rows.iter().any(|r| r.pinned == Some(i)) {
+            rows.push(MultipleRow {
+                name: p.name.clone(),
+                color: p.color,
+                line: None,
+                pinned: Some(i),
+            });
+        }
+    }
+    rows
+}
+
+/// Height of one row of a small-multiples panel, CSS px: its name above a low plot.
+const MULTIPLE_ROW_H: f64 = 62.0;
+/// Room above each row's plot for its name, CSS px.
+const MULTIPLE_NAME_H: f64 = 16.0;
+
 /// [`draw`] with the week's dates and rule strips.
 pub fn draw_with(
     canvas: web_sys::HtmlCanvasElement,
@@ -582,7 +679,13 @@ pub fn draw_with(
     let font = |css: f64| ("sans-serif", f64::from(px(css)));
     let margin = 8.0;
     let pinned = !extras.pinned.is_empty();
-    let labelled = panel.series.len() > 1 || pinned;
+    let rows = if extras.small_multiples {
+        multiple_rows(panel, &extras.pinned)
+    } else {
+        Vec::new()
+    };
+    let multiples = !rows.is_empty();
+    let labelled = (panel.series.len() > 1 || pinned) && !multiples;
     let mut names: Vec<String> = if labelled {
         panel.series.iter().map(|s| s.name.clone()).collect()
     } else {
@@ -592,36 +695,51 @@ pub fn draw_with(
     if pinned {
         names.push(PINNED_LEGEND.to_string());
     }
+    let mut texts = Vec::new();
+    let title_font = if narrow { 13.0 } else { 15.0 };
+    let title_lines = wrap_text(&panel.title, layout.css_width - 2.0 * margin, title_font);
+    let title_line_h = title_font + 5.0;
     let legend_font = 12.0;
     let (legend_at, legend_row_count) =
         legend_rows(&names, layout.css_width - 2.0 * margin, legend_font);
-    let title_h = 24.0;
+    let title_h = 4.0 + title_lines.len().max(1) as f64 * title_line_h;
     let legend_h = legend_row_count as f64 * 18.0;
-    let plot_h = if narrow { 170.0 } else { 180.0 };
+    let plot_h = match (multiples, narrow) {
+        (true, _) => rows.len() as f64 * MULTIPLE_ROW_H,
+        (false, true) => 170.0,
+        (false, false) => 180.0,
+    };
     let x_label_h = 40.0;
     let strip_h = extras.strips.len() as f64 * 24.0;
     let total_h = title_h + legend_h + plot_h + x_label_h + strip_h + margin;
     canvas.set_width(px(layout.css_width) as u32);
     canvas.set_height(px(total_h) as u32);
+    let element = canvas.clone();
     let backend = CanvasBackend::with_canvas_object(canvas)
         .ok_or_else(|| format!("{}: no 2D context", panel.id))?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (top, rest) = root.split_vertically(px(title_h + legend_h));
     let (chart_area, strip_area) = rest.split_vertically(px(plot_h + x_label_h));
-    top.draw(&Text::new(
-        panel.title.clone(),
-        (px(margin), px(4.0)),
-        font(if narrow { 13.0 } else { 15.0 })
-            .into_font()
-            .color(&BLACK),
-    ))
-    .map_err(|e| err(&e))?;
+    for (k, line) in title_lines.iter().enumerate() {
+        top.draw(&Text::new(
+            line.clone(),
+            (px(margin), px(4.0 + k as f64 * title_line_h)),
+            font(title_font).into_font().color(&BLACK),
+        ))
+        .map_err(|e| err(&e))?;
+        texts.push(DrawnText {
+            text: line.clone(),
+            x: margin,
+            font_px: title_font,
+            centred: false,
+        });
+    }
     for (i, (name, (row, x))) in names.iter().zip(&legend_at).enumerate() {
         let y = px(title_h + 18.0 * *row as f64 + 9.0);
         let x0 = px(margin + x);
         let sample = vec![(x0, y), (x0 + px(20.0), y)];
-        match panel.series.get(i) {
+        match panel.series.get(i).filter(|_| labelled) {
             Some(s) => top.draw(&PathElement::new(
                 sample,
                 s.color.stroke_width(px(2.5) as u32),
@@ -640,6 +758,12 @@ pub fn draw_with(
             font(legend_font).into_font().color(&BLACK),
         ))
         .map_err(|e| err(&e))?;
+        texts.push(DrawnText {
+            text: name.clone(),
+            x: margin + x + 26.0,
+            font_px: legend_font,
+            centred: false,
+        });
     }
     let days = panel_days(panel, extras);
     // A little room on the right for the dots at the lines' ends.
@@ -653,110 +777,137 @@ pub fn draw_with(
     let (y0, y1) = panel.y_bounds_with(&extras.pinned);
     // Enough decimals that neighbouring labels differ (losses span tenths, prices tens).
     let decimals = label_decimals(y1 - y0);
-    let mut chart = ChartBuilder::on(&chart_area)
-        .margin_left(px(margin))
-        .margin_right(px(margin + 4.0))
-        .margin_top(px(4.0))
-        .x_label_area_size(px(x_label_h))
-        .y_label_area_size(px(Y_LABEL_AREA))
-        .build_cartesian_2d(0.0..x_max, y0..y1)
-        .map_err(|e| err(&e))?;
     let start = extras.start;
     let whole_days = days >= 1.0 && panel.x_step_days < 1.0;
     let x_desc = x_description(panel, extras);
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(panel.unit)
-        .x_labels(if narrow { 5 } else { 8 })
-        // Whole numbers only: two epochs would otherwise read 0, 0, 1, 2, 2.
-        .x_label_formatter(&|d| {
-            if (d - d.round()).abs() < 1e-9 {
-                if whole_days {
+    let tick_font = 11.0;
+    // The plots of the panel, top to bottom: one, or one per row of small multiples (the last
+    // one carries the x axis).
+    let plots: Vec<DrawingArea<CanvasBackend, plotters::coord::Shift>> = if multiples {
+        let mut plots = Vec::with_capacity(rows.len());
+        let mut rest = chart_area;
+        for _ in 1..rows.len() {
+            let (row, below) = rest.split_vertically(px(MULTIPLE_ROW_H));
+            plots.push(row);
+            rest = below;
+        }
+        plots.push(rest);
+        plots
+    } else {
+        vec![chart_area]
+    };
+    let last = plots.len() - 1;
+    let mut area_top = None;
+    let mut area = None;
+    for (k, plot) in plots.iter().enumerate() {
+        let axis = k == last;
+        let mut chart = ChartBuilder::on(plot)
+            .margin_left(px(margin))
+            .margin_right(px(margin + 4.0))
+            .margin_top(px(if multiples { MULTIPLE_NAME_H } else { 4.0 }))
+            .x_label_area_size(if axis { px(x_label_h) } else { 0 })
+            .y_label_area_size(px(Y_LABEL_AREA))
+            .build_cartesian_2d(0.0..x_max, y0..y1)
+            .map_err(|e| err(&e))?;
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        let css_x = |d: f64| {
+            (f64::from(xr.start) + d / x_max * f64::from(xr.end - xr.start)) / layout.pixel_ratio
+        };
+        let ticks = std::cell::RefCell::new(Vec::<DrawnText>::new());
+        {
+            let label = |d: &f64| {
+                let d = *d;
+                if !axis || (d - d.round()).abs() >= 1e-9 {
+                    return String::new();
+                }
+                // Whole numbers only: two epochs would otherwise read 0, 0, 1, 2, 2.
+                let text = if whole_days {
                     day_label(start, d.round() as i64, narrow)
                 } else {
                     format!("{d:.0}")
+                };
+                let x = css_x(d);
+                if !tick_fits(x, &text, tick_font, layout.css_width) {
+                    return String::new();
                 }
-            } else {
-                String::new()
+                let mut ticks = ticks.borrow_mut();
+                if !ticks.iter().any(|t| (t.x - x).abs() < 0.5) {
+                    ticks.push(DrawnText {
+                        text: text.clone(),
+                        x,
+                        font_px: tick_font,
+                        centred: true,
+                    });
+                }
+                text
+            };
+            let y_label = |v: &f64| format!("{v:.decimals$}");
+            let mut mesh = chart.configure_mesh();
+            mesh.x_labels(if narrow { 5 } else { 8 })
+                .x_label_formatter(&label)
+                .y_labels(match (multiples, narrow) {
+                    (true, _) => 2,
+                    (false, true) => 4,
+                    (false, false) => 6,
+                })
+                .y_label_formatter(&y_label)
+                .label_style(font(tick_font))
+                .axis_desc_style(font(tick_font))
+                .light_line_style(RGBColor(235, 235, 235));
+            if axis {
+                mesh.x_desc(x_desc.clone());
             }
-        })
-        .y_labels(if narrow { 4 } else { 6 })
-        .y_label_formatter(&|v| format!("{v:.decimals$}"))
-        .label_style(font(11.0))
-        .axis_desc_style(font(11.0))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| err(&e))?;
-    if let Some((lo, hi)) = panel.band {
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(0.0, lo), (days, hi)],
-                BAND_COLOR.mix(0.12).filled(),
-            )))
-            .map_err(|e| err(&e))?;
-    }
-    if let Some(level) = panel.start_level {
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(0.0, level), (days, level)],
-                px(6.0) as u32,
-                px(4.0) as u32,
-                INPUT_COLOR.stroke_width(px(1.0) as u32),
-            ))
-            .map_err(|e| err(&e))?;
-    }
-    // The pinned run under the current one: dashed, lighter, its end an open circle.
-    for s in &extras.pinned {
-        let style = pinned_color(s.color).stroke_width(px(2.0) as u32);
-        let line = points(&s.values, s.steps, panel.x_step_days);
-        let end = line.last().copied();
-        chart
-            .draw_series(DashedLineSeries::new(
-                line,
-                px(7.0) as u32,
-                px(4.0) as u32,
-                style,
-            ))
-            .map_err(|e| err(&e))?;
-        if panel.start_level.is_some()
-            && let Some(end) = end
-        {
-            chart
-                .draw_series(std::iter::once(Circle::new(end, px(4.0) as u32, style)))
-                .map_err(|e| err(&e))?;
+            if !multiples || k == 0 {
+                mesh.y_desc(panel.unit);
+            }
+            mesh.draw().map_err(|e| err(&e))?;
         }
-    }
-    for s in &panel.series {
-        let color = s.color;
-        chart
-            .draw_series(LineSeries::new(
-                points(&s.values, s.steps, panel.x_step_days),
-                color.stroke_width(px(2.0) as u32),
+        texts.extend(ticks.into_inner());
+        if axis {
+            texts.push(DrawnText {
+                text: x_desc.clone(),
+                x: css_x(x_max / 2.0),
+                font_px: tick_font,
+                centred: true,
+            });
+        }
+        let (lines, theirs): (Vec<&Series>, Vec<&Series>) = match rows.get(k) {
+            Some(row) => (
+                row.line.iter().map(|&i| &panel.series[i]).collect(),
+                row.pinned.iter().map(|&i| &extras.pinned[i]).collect(),
+            ),
+            None => (
+                panel.series.iter().collect(),
+                extras.pinned.iter().collect(),
+            ),
+        };
+        draw_lines(&mut chart, panel, days, &lines, &theirs, &layout)?;
+        if let Some(row) = rows.get(k) {
+            plot.draw(&Text::new(
+                row.name.clone(),
+                (xr.start, px(2.0)),
+                font(12.0).into_font().color(&row.color),
             ))
             .map_err(|e| err(&e))?;
-        if panel.start_level.is_some()
-            && let Some(end) = points(&s.values, s.steps, panel.x_step_days).last()
-        {
-            chart
-                .draw_series(std::iter::once(Circle::new(
-                    *end,
-                    px(4.0) as u32,
-                    color.filled(),
-                )))
-                .map_err(|e| err(&e))?;
+            texts.push(DrawnText {
+                text: row.name.clone(),
+                x: f64::from(xr.start) / layout.pixel_ratio,
+                font_px: 12.0,
+                centred: false,
+            });
         }
+        area_top.get_or_insert(f64::from(yr.start));
+        area = Some(PlotArea {
+            x0: f64::from(xr.start),
+            x1: f64::from(xr.end),
+            y0: area_top.unwrap_or(f64::from(yr.start)),
+            y1: f64::from(yr.end),
+            width: f64::from(px(layout.css_width)),
+            height: f64::from(px(total_h)),
+            x_max_days: x_max,
+        });
     }
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    let area = PlotArea {
-        x0: f64::from(xr.start),
-        x1: f64::from(xr.end),
-        y0: f64::from(yr.start),
-        y1: f64::from(yr.end),
-        width: f64::from(px(layout.css_width)),
-        height: f64::from(px(total_h)),
-        x_max_days: x_max,
-    };
+    let area = area.ok_or_else(|| format!("{}: nothing to draw", panel.id))?;
     // The rule strips: one row per method, each slot in the colour of the rule that decided it,
     // on the plot's own x scale.
     for (i, strip) in extras.strips.iter().enumerate() {
@@ -768,6 +919,12 @@ pub fn draw_with(
                 font(11.0).into_font().color(&BLACK),
             ))
             .map_err(|e| err(&e))?;
+        texts.push(DrawnText {
+            text: strip.name.clone(),
+            x: area.x0 / layout.pixel_ratio,
+            font_px: 11.0,
+            centred: false,
+        });
         let band = (top_y + px(13.0), top_y + px(22.0));
         let strip_origin = strip_area.get_base_pixel();
         let mut t = 0;
@@ -788,7 +945,81 @@ pub fn draw_with(
         }
     }
     root.present().map_err(|e| err(&e))?;
+    // What a test reads back: a canvas cannot be asked for its text.
+    let _ = element.set_attribute("data-texts", &drawn_texts_json(&texts));
     Ok(area)
+}
+
+/// Draws the band, the start level, the pinned run's lines (dashed, lighter, the end an open
+/// circle) and then the run's lines (the end a dot where the panel has a start level).
+fn draw_lines(
+    chart: &mut PercentChart<'_>,
+    panel: &Panel,
+    days: f64,
+    lines: &[&Series],
+    pinned: &[&Series],
+    layout: &Layout,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", panel.id);
+    let px = |css: f64| layout.px(css);
+    if let Some((lo, hi)) = panel.band {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(0.0, lo), (days, hi)],
+                BAND_COLOR.mix(0.12).filled(),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    if let Some(level) = panel.start_level {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, level), (days, level)],
+                px(6.0) as u32,
+                px(4.0) as u32,
+                INPUT_COLOR.stroke_width(px(1.0) as u32),
+            ))
+            .map_err(|e| err(&e))?;
+    }
+    for s in pinned {
+        let style = pinned_color(s.color).stroke_width(px(2.0) as u32);
+        let line = points(&s.values, s.steps, panel.x_step_days);
+        let end = line.last().copied();
+        chart
+            .draw_series(DashedLineSeries::new(
+                line,
+                px(7.0) as u32,
+                px(4.0) as u32,
+                style,
+            ))
+            .map_err(|e| err(&e))?;
+        if panel.start_level.is_some()
+            && let Some(end) = end
+        {
+            chart
+                .draw_series(std::iter::once(Circle::new(end, px(4.0) as u32, style)))
+                .map_err(|e| err(&e))?;
+        }
+    }
+    for s in lines {
+        let color = s.color;
+        let line = points(&s.values, s.steps, panel.x_step_days);
+        let end = line.last().copied();
+        chart
+            .draw_series(LineSeries::new(line, color.stroke_width(px(2.0) as u32)))
+            .map_err(|e| err(&e))?;
+        if panel.start_level.is_some()
+            && let Some(end) = end
+        {
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    end,
+                    px(4.0) as u32,
+                    color.filled(),
+                )))
+                .map_err(|e| err(&e))?;
+        }
+    }
+    Ok(())
 }
 
 /// The legend entry of the pinned run's lines.
@@ -884,6 +1115,9 @@ pub struct Cursor {
     pub slots: Signal<usize>,
     /// Says the slot's time in words (for the slider's `aria-valuetext`).
     pub time: Callback<usize, String>,
+    /// The point the cursor explains, in viewport (client) CSS px: where the pointer or finger
+    /// is, or the cursor line's middle when the keys moved it. The readout keeps clear of it.
+    pub point: RwSignal<Option<(f64, f64)>>,
 }
 
 impl Cursor {
@@ -970,9 +1204,34 @@ pub fn PanelCanvas(
         };
         let point = move |ev: leptos::ev::PointerEvent| {
             if let Some(slot) = slot_at(f64::from(ev.client_x())) {
+                cursor
+                    .point
+                    .set(Some((f64::from(ev.client_x()), f64::from(ev.client_y()))));
                 cursor.slot.set(Some(slot));
             }
         };
+        // Where the cursor line of `slot` is on the page, its middle (keys and focus).
+        let line_point = move |slot: usize| -> Option<(f64, f64)> {
+            let (canvas, a, p) = (
+                canvas_ref.get_untracked()?,
+                area.get_untracked()?,
+                panel.get_untracked()?,
+            );
+            let rect = canvas.get_bounding_client_rect();
+            let x = a.px_at((slot as f64 + 0.5) * p.x_step_days) / a.width;
+            let y = (a.y0 + a.y1) / 2.0 / a.height;
+            Some((
+                rect.left() + x * rect.width(),
+                rect.top() + y * rect.height(),
+            ))
+        };
+        let move_to = move |slot: usize| {
+            cursor.point.set(line_point(slot));
+            cursor.slot.set(Some(slot));
+        };
+        // A press focuses the layer too (a tap only after the finger is lifted): that focus
+        // keeps the finger's point.
+        let pressed = StoredValue::new(false);
         let line_style = move || {
             let (Some(a), Some(p), Some(slot)) = (area.get(), panel.get(), cursor.slot.get())
             else {
@@ -1002,16 +1261,29 @@ pub fn PanelCanvas(
                 aria-valuetext=value_text
                 aria-describedby=desc_id.clone()
                 on:pointermove=point
-                on:pointerdown=point
+                on:pointerdown=move |ev| {
+                    pressed.set_value(true);
+                    set_timeout(
+                        move || {
+                            pressed.try_set_value(false);
+                        },
+                        std::time::Duration::from_millis(800),
+                    );
+                    point(ev);
+                }
                 on:focus=move |_| {
-                    if cursor.slot.get_untracked().is_none() && cursor.slots.get_untracked() > 0 {
-                        cursor.slot.set(Some(0));
+                    if !pressed.get_value() && cursor.slots.get_untracked() > 0 {
+                        move_to(cursor.slot.get_untracked().unwrap_or(0));
                     }
                 }
                 on:keydown=move |ev: leptos::ev::KeyboardEvent| {
-                    if let Some(slot) = cursor.after_key(&ev.key(), cursor.slot.get_untracked()) {
+                    if ev.key() == "Escape" {
+                        cursor.slot.set(None);
+                    } else if let Some(slot) =
+                        cursor.after_key(&ev.key(), cursor.slot.get_untracked())
+                    {
                         ev.prevent_default();
-                        cursor.slot.set(Some(slot));
+                        move_to(slot);
                     }
                 }>
                 <div class="cursor-line" style=line_style></div>
@@ -1185,13 +1457,102 @@ pub fn pinned_inputs(pinned: &WeekRun, current: &WeekRun, slot: usize) -> Option
     })
 }
 
+/// Where the readout's card goes in the viewport (CSS px), clear of the point it explains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CardPlacement {
+    pub left: f64,
+    pub top: f64,
+    pub width: f64,
+    /// The card scrolls inside this height (it never grows out of the viewport).
+    pub max_height: f64,
+}
+
+/// The least distance of the card from the viewport's edges and from the point, CSS px.
+pub const CARD_MARGIN: f64 = 8.0;
+/// From this viewport width the card goes beside the point, the half of the screen without it;
+/// narrower, the full width above or below it.
+pub const CARD_BESIDE_FROM: f64 = 960.0;
+/// The widest card beside the point, CSS px.
+const CARD_WIDTH: f64 = 460.0;
+/// The lowest card, CSS px (its heading and a row or two, scrolling).
+const CARD_MIN_HEIGHT: f64 = 120.0;
+
+impl CardPlacement {
+    /// Whether the card covers the point (with the margin around it).
+    pub fn covers(&self, (x, y): (f64, f64)) -> bool {
+        let m = CARD_MARGIN / 2.0;
+        (self.left - m..=self.left + self.width + m).contains(&x)
+            && (self.top - m..=self.top + self.max_height + m).contains(&y)
+    }
+}
+
+/// The card for a `point` (client px) in a `viewport` (width, height): beside it on wide screens,
+/// staying on its side while the point keeps clear of it (`previous`), so that it does not jump
+/// with every move of the mouse; on narrow screens above or below the finger, whichever leaves
+/// more room, the full width (every column readable, none cut).
+pub fn card_placement(
+    viewport: (f64, f64),
+    point: (f64, f64),
+    previous: Option<CardPlacement>,
+) -> CardPlacement {
+    let (w, h) = viewport;
+    let (x, y) = point;
+    let m = CARD_MARGIN;
+    if w >= CARD_BESIDE_FROM {
+        let width = (w * 0.4).min(CARD_WIDTH);
+        let right = w - m - width;
+        let kept = previous
+            .filter(|p| p.width == width && (p.left == m || p.left == right))
+            .filter(|p| !(p.left - m..=p.left + p.width + m).contains(&x));
+        let left = match kept {
+            Some(p) => p.left,
+            None if x > w / 2.0 => m,
+            None => right,
+        };
+        return CardPlacement {
+            left,
+            top: m,
+            width,
+            max_height: (h - 2.0 * m).max(CARD_MIN_HEIGHT),
+        };
+    }
+    let above = y - 2.0 * m;
+    let below = h - y - 2.0 * m;
+    let (top, max_height) = if below >= above {
+        (y + m, below)
+    } else {
+        (m, above)
+    };
+    CardPlacement {
+        left: m,
+        top,
+        width: (w - 2.0 * m).max(0.0),
+        max_height: max_height.max(CARD_MIN_HEIGHT),
+    }
+}
+
+/// The viewport's size without scroll bars, CSS px.
+fn viewport_size() -> Option<(f64, f64)> {
+    let root = web_sys::window()?.document()?.document_element()?;
+    Some((
+        f64::from(root.client_width()),
+        f64::from(root.client_height()),
+    ))
+}
+
 /// The values at the cursor: the slot's inputs and every method's state, cost so far and reason;
-/// with a pinned run, its values too.
+/// with a pinned run, its values too. A card beside the point the cursor explains (on a phone
+/// above or below the finger), inside the viewport; a line of text where the figure starts says
+/// how to get it.
 #[component]
 pub fn Readout(
     run: Signal<Option<std::sync::Arc<WeekRun>>>,
     /// The cursor's slot (not named `slot`: that word marks a slot in `view!`).
     at_slot: RwSignal<Option<usize>>,
+    /// Where the point the cursor explains is on the screen ([`Cursor::point`]).
+    point: RwSignal<Option<(f64, f64)>>,
+    /// The positioned box the card is placed in.
+    anchor: NodeRef<html::Div>,
     /// The pinned run, if any ([`crate::pin`]).
     #[prop(optional)]
     pinned: Option<Signal<Option<std::sync::Arc<WeekRun>>>>,
@@ -1208,13 +1569,28 @@ pub fn Readout(
         let p = pinned()?;
         pinned_inputs(&p, &r, s)
     };
-    let heading = move || {
-        match at() {
-        Some((r, s)) => format!("At {}", run_slot_time(&r, s)),
-        None => "Point at a chart (or focus one and use the arrow keys) to read every method's values at that half-hour.".to_string(),
-    }
-    };
+    let heading = move || at().map(|(r, s)| format!("At {}", run_slot_time(&r, s)));
     let inputs = move || at().map(|(r, s)| slot_inputs(&r, s));
+    let placed = StoredValue::new(None::<CardPlacement>);
+    // Without a point (not pointed at yet), the card stays where the figure starts. The hint
+    // above it stays too: the charts do not move under the finger when the card shows.
+    let card_style = move || {
+        slot.track();
+        let (Some(p), Some(anchor), Some(viewport)) = (point.get(), anchor.get(), viewport_size())
+        else {
+            return "position: static".to_string();
+        };
+        let place = card_placement(viewport, p, placed.get_value());
+        placed.set_value(Some(place));
+        let origin = anchor.get_bounding_client_rect();
+        format!(
+            "left: {:.1}px; top: {:.1}px; width: {:.1}px; max-height: {:.1}px",
+            place.left - origin.left(),
+            place.top - origin.top(),
+            place.width,
+            place.max_height
+        )
+    };
     let rows = move || {
         let theirs = at()
             .zip(pinned())
@@ -1231,40 +1607,45 @@ pub fn Readout(
                 pinned_value(pin.as_ref().map(|p| format!("{:.0} %", p.modulation_pct)));
             let cost = pinned_value(pin.as_ref().map(|p| format!("{:.2} €", p.cost_so_far_eur)));
             view! {
-                <tr data-method=row.method.name()>
-                    <th scope="row">
+                <tr role="row" data-method=row.method.name()>
+                    <th role="rowheader" scope="row">
                         <span class="swatch" style:background-color=color aria-hidden="true"></span>
                         {row.method.label()}
                     </th>
-                    <td class="storage"><span class="current-value">{format!("{:.2} °C", row.storage_c)}</span>{storage}</td>
-                    <td class="modulation"><span class="current-value">{format!("{:.0} %", row.modulation_pct)}</span>{modulation}</td>
-                    <td class="cost-so-far"><span class="current-value">{format!("{:.2} €", row.cost_so_far_eur)}</span>{cost}</td>
-                    <td class="why">{row.why}</td>
+                    <td role="cell" class="storage"><span class="current-value">{format!("{:.2} °C", row.storage_c)}</span>{storage}</td>
+                    <td role="cell" class="modulation"><span class="current-value">{format!("{:.0} %", row.modulation_pct)}</span>{modulation}</td>
+                    <td role="cell" class="cost-so-far"><span class="current-value">{format!("{:.2} €", row.cost_so_far_eur)}</span>{cost}</td>
+                    <td role="cell" class="why">{row.why}</td>
                 </tr>
             }
         }).collect_view()
     };
     view! {
         <section id="readout" class="readout" aria-label="Values at the cursor">
-            <p id="readout-time" aria-live="polite"><strong>{heading}</strong></p>
-            <Show when=move || at().is_some()>
+            <p id="readout-hint" class="hint">
+                "Point at a chart or tap it (or focus one and use the arrow keys) to read every \
+                 method's values at that half-hour."
+            </p>
+            <div id="readout-card" class="readout-card" hidden=move || at().is_none() style=card_style>
+                <button type="button" class="readout-close" aria-label="Close the values at the cursor"
+                    on:click=move |_| slot.set(None)>"×"</button>
+                <p id="readout-time" aria-live="polite"><strong>{heading}</strong></p>
                 <p id="readout-inputs">{inputs}</p>
                 <Show when=move || pinned_line().is_some()>
                     <p id="readout-pinned" class="pinned-line">{pinned_line}</p>
                 </Show>
-                <div class="table-scroll" role="region" tabindex="0" aria-label="Every method at the cursor">
-                    <table id="readout-table" class="results readout-table">
-                        <thead><tr>
-                            <th scope="col">"Method"</th>
-                            <th scope="col">"Storage"</th>
-                            <th scope="col">"Modulation"</th>
-                            <th scope="col">"Cost so far"</th>
-                            <th scope="col">"Why"</th>
-                        </tr></thead>
-                        <tbody>{rows}</tbody>
-                    </table>
-                </div>
-            </Show>
+                <table id="readout-table" role="table" class="results readout-table"
+                    aria-label="Every method at the cursor">
+                    <thead role="rowgroup"><tr role="row">
+                        <th role="columnheader" scope="col">"Method"</th>
+                        <th role="columnheader" scope="col">"Storage"</th>
+                        <th role="columnheader" scope="col">"Modulation"</th>
+                        <th role="columnheader" scope="col">"Cost so far"</th>
+                        <th role="columnheader" scope="col" class="why">"Why"</th>
+                    </tr></thead>
+                    <tbody role="rowgroup">{rows}</tbody>
+                </table>
+            </div>
         </section>
     }
 }
@@ -1301,7 +1682,14 @@ pub fn WeekChart(
     });
     // Tracked: the slider's text follows the week shown when the run changes under the cursor.
     let time = Callback::new(move |s: usize| slot_time(run.get().and_then(|r| r.start), s));
-    let cursor = Cursor { slot, slots, time };
+    let point = RwSignal::new(None::<(f64, f64)>);
+    let cursor = Cursor {
+        slot,
+        slots,
+        time,
+        point,
+    };
+    let anchor = NodeRef::<html::Div>::new();
     let slots_ids = [
         ("chart-price", "Electricity price of the week in ct/kWh"),
         ("chart-outside", "Outside temperature of the week in °C"),
@@ -1342,8 +1730,10 @@ pub fn WeekChart(
         })
         .collect_view();
     view! {
-        <Readout run at_slot=slot pinned/>
-        {charts}
+        <div class="week-chart" node_ref=anchor>
+            <Readout run at_slot=slot point anchor pinned/>
+            {charts}
+        </div>
     }
 }
 
@@ -1673,5 +2063,123 @@ mod tests {
                 .ends_with(": the same inputs")
         );
         assert_eq!(pinned_inputs(&pinned, &current, 100_000), None);
+    }
+
+    #[test]
+    fn titles_wrap_and_cut_tick_labels_are_left_out() {
+        let run = run_week(&Settings::default(), None).unwrap();
+        let title = &panels(&run)[2].title;
+        for (width, font) in [(390.0, 13.0), (820.0, 15.0), (1280.0, 15.0)] {
+            let room = width - 16.0;
+            let lines = wrap_text(title, room, font);
+            assert_eq!(&lines.join(" "), title, "nothing of the title is lost");
+            assert!(
+                lines.iter().all(|l| text_width(l, font) <= room),
+                "{width}: {lines:?}"
+            );
+        }
+        assert!(wrap_text(title, 374.0, 13.0).len() >= 2, "a phone wraps it");
+        assert_eq!(wrap_text("Outside temperature", 374.0, 13.0).len(), 1);
+        assert!(wrap_text("", 100.0, 13.0).is_empty());
+        // A word longer than a line keeps a line of its own.
+        assert_eq!(
+            wrap_text("a verylongword b", 30.0, 10.0),
+            ["a", "verylongword", "b"]
+        );
+        // The week's last day sits at the plot's right edge: its label would be cut there.
+        let width = 820.0;
+        let (x0, x1) = (8.0 + Y_LABEL_AREA, width - 12.0);
+        let at_day = |d: f64| x0 + d / (7.0 * 1.01) * (x1 - x0);
+        assert!(!tick_fits(at_day(7.0), "Fri 15 Jan", 11.0, width));
+        assert!(tick_fits(at_day(6.0), "Thu 14 Jan", 11.0, width));
+        assert!(tick_fits(at_day(0.0), "Fri 8 Jan", 11.0, width));
+        assert!(!tick_fits(3.0, "Fri 8 Jan", 11.0, width));
+        let json = drawn_texts_json(&[DrawnText {
+            text: "Mon \"4\"".into(),
+            x: 12.345,
+            font_px: 11.0,
+            centred: true,
+        }]);
+        let back: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(back[0]["text"], "Mon \"4\"");
+        assert_eq!(back[0]["x"], 12.3);
+        assert_eq!(back[0]["centred"], true);
+    }
+
+    #[test]
+    fn the_readout_card_stays_in_the_viewport_clear_of_the_point() {
+        for (w, h) in [(390.0, 844.0), (820.0, 1180.0), (1280.0, 800.0)] {
+            for fx in [0.02, 0.3, 0.5, 0.7, 0.98] {
+                for fy in [0.05, 0.3, 0.5, 0.7, 0.95] {
+                    let p = (w * fx, h * fy);
+                    let c = card_placement((w, h), p, None);
+                    assert!(
+                        c.left >= 0.0
+                            && c.top >= 0.0
+                            && c.left + c.width <= w
+                            && c.top + c.max_height <= h,
+                        "{w}×{h} at {p:?}: {c:?}"
+                    );
+                    assert!(!c.covers(p), "{w}×{h} at {p:?}: {c:?}");
+                    if w < CARD_BESIDE_FROM {
+                        // Every column readable: the full width, above or below the finger.
+                        assert_eq!(c.width, w - 2.0 * CARD_MARGIN);
+                        assert!(c.max_height >= h / 2.0 - 2.0 * CARD_MARGIN - 1e-9);
+                    }
+                }
+            }
+        }
+        // Beside the point, the card keeps its side while the point stays clear of it.
+        let view = (1280.0, 800.0);
+        let first = card_placement(view, (300.0, 400.0), None);
+        assert!(first.left > 640.0, "{first:?}");
+        assert_eq!(card_placement(view, (700.0, 400.0), Some(first)), first);
+        let crossed = card_placement(view, (first.left + 10.0, 400.0), Some(first));
+        assert_eq!(crossed.left, CARD_MARGIN);
+        assert!(!crossed.covers((first.left + 10.0, 400.0)));
+    }
+
+    #[test]
+    fn the_modulation_has_a_row_per_method_with_its_pinned_line() {
+        use psc_core::Cluster;
+        let run = run_week(&Settings::default(), None).unwrap();
+        assert!(week_extras(&run, 3).small_multiples);
+        assert!(
+            (0..5)
+                .filter(|&i| i != 3)
+                .all(|i| !week_extras(&run, i).small_multiples)
+        );
+        let pinned = run_week(
+            &Settings {
+                cluster: Cluster::C25,
+                ..Settings::default()
+            },
+            None,
+        )
+        .unwrap();
+        let ours = &panels(&run)[3];
+        let mut extras = week_extras_with(&run, 3, ours, Some(&panels(&pinned)[3]));
+        let rows = multiple_rows(ours, &extras.pinned);
+        assert_eq!(rows.len(), run.trajectories.len());
+        for (row, (s, t)) in rows.iter().zip(ours.series.iter().zip(&run.trajectories)) {
+            assert_eq!((row.name.as_str(), row.color), (s.name.as_str(), s.color));
+            assert_eq!(row.color, method_color(t.method));
+            let p = &extras.pinned[row.pinned.expect("the pinned run ran it too")];
+            assert_eq!(p.name, format!("{} (pinned)", s.name));
+        }
+        // A method only the pinned run has gets a row of its own.
+        extras.pinned.push(Series {
+            name: "other (pinned)".into(),
+            color: RGBColor(1, 2, 3),
+            values: vec![0.0; 3],
+            steps: true,
+        });
+        let rows = multiple_rows(ours, &extras.pinned);
+        let last = rows.last().unwrap();
+        assert_eq!(
+            (last.name.as_str(), last.line, last.pinned),
+            ("other (pinned)", None, Some(extras.pinned.len() - 1))
+        );
+        assert!(multiple_rows(ours, &[]).iter().all(|r| r.pinned.is_none()));
     }
 }

@@ -1,7 +1,8 @@
 //! The guided start: on the first visit, three steps a teacher can follow — look at a week, train a
 //! model, reproduce Table 2 — each one link, each with what the paper found there (the numbers are
 //! the README's). Dismissed, it stays hidden across visits (local storage) until About shows it
-//! again ([`Guide::show`]).
+//! again ([`Guide::show`]). It starts folded to one line of links, so that the week's result is
+//! on the first screen; unfolded, each step says what the paper found there (remembered too).
 
 use leptos::prelude::*;
 
@@ -10,6 +11,9 @@ use crate::storage;
 
 /// Local-storage key: present once the guide was dismissed.
 const DISMISSED_KEY: &str = "psc-guide-dismissed";
+
+/// Local-storage key: present while the guide is unfolded (what the paper found at each step).
+const UNFOLDED_KEY: &str = "psc-guide-unfolded";
 
 /// One step of the guide.
 pub struct Step {
@@ -63,6 +67,8 @@ pub const STEPS: [Step; 3] = [
 #[derive(Clone, Copy)]
 pub struct Guide {
     shown: RwSignal<bool>,
+    /// Whether each step's text is shown, not only its link.
+    unfolded: RwSignal<bool>,
     /// How many steps were followed so far and the link of the last one.
     followed: RwSignal<(u32, &'static str)>,
 }
@@ -72,6 +78,7 @@ impl Guide {
     pub fn restored() -> Self {
         Self {
             shown: RwSignal::new(storage::load(DISMISSED_KEY).is_none()),
+            unfolded: RwSignal::new(storage::load(UNFOLDED_KEY).is_some()),
             followed: RwSignal::new((0, "")),
         }
     }
@@ -108,10 +115,26 @@ impl Guide {
     pub fn is_shown(self) -> bool {
         self.shown.get()
     }
+
+    /// Whether each step's text is shown (tracked).
+    pub fn is_unfolded(self) -> bool {
+        self.unfolded.get()
+    }
+
+    /// Folds or unfolds the steps' texts, also on later visits.
+    pub fn toggle_unfolded(self) {
+        let unfolded = !self.unfolded.get_untracked();
+        if unfolded {
+            storage::store(UNFOLDED_KEY, "1");
+        } else {
+            storage::forget(UNFOLDED_KEY);
+        }
+        self.unfolded.set(unfolded);
+    }
 }
 
-/// The panel: an ordered list of the steps, the one of the current page marked, and a button that
-/// dismisses it. Renders nothing without a [`Guide`] in the context or once dismissed.
+/// The panel: an ordered list of the steps, the one of the current page marked, a button that
+/// unfolds what each step found and one that dismisses it. Renders nothing without a [`Guide`] in the context or once dismissed.
 #[component]
 pub fn GuidedStart(
     /// The page shown, whose step is marked current.
@@ -130,20 +153,32 @@ pub fn GuidedStart(
                             on:click=move |_| guide.follow(href)>
                             {step.action}
                         </a>
-                        <p>{step.found}</p>
+                        <p hidden=move || !guide.is_unfolded()>{step.found}</p>
                     </li>
                 }
             })
             .collect_view();
         Some(view! {
-            <section class="card guide" id="guide" aria-labelledby="guide-title">
-                <h2 id="guide-title" tabindex="-1">"Start here: three steps through the paper"</h2>
-                <ol class="guide-steps">{steps}</ol>
-                <button class="btn secondary" id="guide-dismiss" on:click=move |_| {
-                    guide.dismiss();
-                    crate::focus_by_id("page-title");
-                }>"Hide the guide"</button>
-                <span class="hint">"You can show it again from About."</span>
+            <section class="card guide" id="guide" aria-labelledby="guide-title"
+                class:unfolded=move || guide.is_unfolded()>
+                <div class="guide-head">
+                    <h2 id="guide-title" tabindex="-1">"Start here: three steps through the paper"</h2>
+                    <button class="btn secondary" id="guide-unfold" type="button"
+                        aria-expanded=move || guide.is_unfolded().to_string()
+                        aria-controls="guide-steps"
+                        on:click=move |_| guide.toggle_unfolded()>
+                        {move || if guide.is_unfolded() { "Show less" } else { "What the paper found" }}
+                    </button>
+                    <button class="btn secondary" id="guide-dismiss" type="button"
+                        title="You can show it again from About." on:click=move |_| {
+                        guide.dismiss();
+                        crate::focus_by_id("page-title");
+                    }>"Hide the guide"</button>
+                </div>
+                <ol class="guide-steps" id="guide-steps">{steps}</ol>
+                <Show when=move || guide.is_unfolded()>
+                    <span class="hint">"You can show the guide again from About."</span>
+                </Show>
             </section>
         })
     }

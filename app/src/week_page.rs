@@ -25,7 +25,8 @@ const DEBOUNCE: Duration = Duration::from_millis(150);
 /// it (its arrival runs the week again).
 const MODEL_WAIT: Duration = Duration::from_millis(1500);
 
-/// Controls, status line, the pin's buttons, results table and the figure. Runs the week from the
+/// Controls, status line, results table (the week's result first, on the first screen), the pin's
+/// buttons and the figure. Runs the week from the
 /// URL at mount and again after every change of the settings, the custom parameters or the
 /// imported prices (debounced), keeping the URL in step so a copied link always shows what the
 /// page shows; the pinned run (from the URL too) runs with the same parameters and prices.
@@ -116,10 +117,10 @@ pub fn WeekPage() -> impl IntoView {
         );
     });
     let pinned_run = Signal::derive(move || pinned_result.get().and_then(|r| r.ok()));
-    let pin_this = move |_| {
     // What of the link was not used (its settings' notes while they are shown, a dropped pin).
     let linked = state.linked;
     let link_text = move || linked.with(|l| link_note(l, settings.get(), pin_note.get().as_ref()));
+    let pin_this = move |_| {
         pin.set(Some(settings.get_untracked()));
         pin_note.set(None);
     };
@@ -186,6 +187,7 @@ pub fn WeekPage() -> impl IntoView {
             </p>
         </Show>
         <p id="status" role="status" aria-live="polite">{status}</p>
+        <ResultsTable run=week_run/>
         <div class="pin-bar" role="group" aria-label="Compare runs">
             <button id="pin" class="btn secondary" type="button" on:click=pin_this>
                 {move || if pin.get().is_some() { "Pin this run instead" } else { "Pin this run" }}
@@ -205,7 +207,6 @@ pub fn WeekPage() -> impl IntoView {
         <Show when=move || pinned_error().is_some()>
             <p class="error" id="pin-error" role="alert">{pinned_error}</p>
         </Show>
-        <ResultsTable run=week_run/>
         <ComparisonTable run=week_run pinned=pinned_run/>
         <ShippedModelNote run=week_run settings=settings.into()/>
         <section class="figure" aria-label="Week figure">

@@ -68,3 +68,18 @@ fn invalid_building_parameters_are_refused_and_none_are_not_written() {
     let back = ExperimentConfig::from_json(&custom.to_json()).unwrap();
     assert_eq!(back, custom);
 }
+
+#[test]
+fn absurd_building_parameters_of_a_configuration_are_refused_with_their_range() {
+    let err =
+        ExperimentConfig::from_json(r#"{"building_params": {"storage_loss_w": 1e9}}"#).unwrap_err();
+    let ExperimentError::Invalid { field, message } = &err else {
+        panic!("{err}")
+    };
+    assert_eq!(*field, "building_params");
+    assert_eq!(
+        message,
+        "parameter `storage_loss_w` = 1000000000 W is out of range: it must be between 0 and \
+         100,000 W"
+    );
+}

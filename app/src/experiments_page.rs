@@ -313,6 +313,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                     "Under each cost: the improvement over conventional control on the total cost, then on "
                     "the heat pump's cost alone (HP); 1 − cost ÷ cost of conventional control, positive: cheaper."
                 </p>
+                {crate::paper_comparison::run_fidelity_view(&o.config, &o.summary)}
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
                 <table class="results" id="exp-results" aria-describedby="exp-results-note">
                     <caption id="exp-results-caption">{format!("{}: mean weekly results, {scenario} ({}, {} with {})", o.config.name, count(o.records.len(), "record", "records"), format_seconds(o.seconds), count(o.workers, "worker", "workers"))}</caption>

@@ -3,24 +3,21 @@
 //! paper's numbers, joined by `cargo xtask data --experiments DIR` into `paper_comparison.json`
 //! (the paper's Table 2 as its text has it, and the one sentence that gives Figure 1's PSC-ANN edge;
 //! the figure's bars are an image). Where the paper gives no number for a cell, it says so; the 50
-//! kWh cluster's Figure 1 savings follow from the paper's Table 2 averages.
+//! kWh cluster's Figure 1 savings follow from the paper's Table 2 averages. Above the side-by-side
+//! Table 2, and under the user's own Table 2 run, the core's week-by-week fidelity figures
+//! ([`psc_core::experiment::fidelity`], docs/fidelity.md), computed from the run's summary.
 
 use std::sync::OnceLock;
 
 use leptos::prelude::*;
-use psc_core::experiment::{MethodSummary, Summary};
+use psc_core::experiment::{Fidelity, FidelityError, MethodFidelity, MethodSummary, Summary};
 use psc_core::{Cluster, Method};
 use serde::Deserialize;
 
 const JSON: &str = include_str!("../paper_comparison.json");
 
 /// The methods of the paper's Table 2, in its column order (also the file's `methods`).
-pub const TABLE2_METHODS: [Method; 4] = [
-    Method::Optimal,
-    Method::Conventional,
-    Method::Psc,
-    Method::PSC_ANN,
-];
+pub use psc_core::experiment::TABLE2_METHODS;
 
 /// The methods whose saving over conventional control Figure 1 shows.
 pub const FIGURE1_METHODS: [Method; 3] = [Method::Optimal, Method::Psc, Method::PSC_ANN];
@@ -254,6 +251,132 @@ pub fn figure1_lines(c: &Comparison) -> Vec<Figure1Line> {
         .collect()
 }
 
+/// What makes our single weeks differ from the paper's while the averages agree.
+pub const FIDELITY_CAUSE: &str = "Most of the remaining difference comes from the prices: we scale \
+    the 2021 day-ahead series by one annual factor, which makes October–November 2021 about three \
+    times as dear as January, so our autumn weeks cost 2–3 × the paper's while the paper's autumn \
+    weeks are its cheapest; and the household's electricity (169 € a week on average, the same load \
+    under every method) carries that price path into every method.";
+
+/// The fidelity of our shipped full-scale Table 2 run, computed by the core from its summary.
+pub fn shipped_fidelity(c: &Comparison) -> Option<Result<Fidelity, FidelityError>> {
+    c.ours("table2")
+        .map(|r| psc_core::experiment::fidelity(&r.summary))
+}
+
+/// A signed correlation with two decimals, `–` where there is none.
+fn correlation(v: Option<f64>) -> String {
+    v.map(|v| format!("{v:+.2}")).unwrap_or_else(|| "–".into())
+}
+
+/// One row of the fidelity table: method, weeks compared, r and MAPE of the weekly costs, r of
+/// the weekly savings over conventional control, our average and the paper's (€).
+pub fn fidelity_cells(m: &MethodFidelity) -> [String; 7] {
+    [
+        m.method.label().to_string(),
+        m.weeks.len().to_string(),
+        correlation(m.cost_r),
+        m.cost_mape
+            .map(|v| format!("{:.1} %", 100.0 * v))
+            .unwrap_or_else(|| "–".into()),
+        correlation(m.saving_r),
+        euros(m.our_average_eur),
+        euros(m.paper_average_eur),
+    ]
+}
+
+/// The weeks a fidelity leaves out, in words (empty when none is).
+pub fn fidelity_gaps(f: &Fidelity) -> String {
+    let list = |w: &[u32]| w.iter().map(u32::to_string).collect::<Vec<_>>().join(", ");
+    let mut parts: Vec<String> = f
+        .methods
+        .iter()
+        .filter(|m| !m.missing_weeks.is_empty())
+        .map(|m| {
+            format!(
+                "{}: not run in week(s) {}",
+                m.method.label(),
+                list(&m.missing_weeks)
+            )
+        })
+        .collect();
+    if !f.weeks_not_in_paper.is_empty() {
+        parts.push(format!(
+            "week(s) {} are not in the paper's Table 2",
+            list(&f.weeks_not_in_paper)
+        ));
+    }
+    parts.join("; ")
+}
+
+/// The fidelity figures of a run as a table with the id `id`.
+#[component]
+pub fn FidelityTable(
+    /// The figures.
+    fidelity: Fidelity,
+    /// The table's id (its caption and note derive theirs from it).
+    id: &'static str,
+    /// What run the figures are of, for the caption.
+    of: String,
+) -> impl IntoView {
+    let (caption_id, note_id) = (format!("{id}-caption"), format!("{id}-note"));
+    let (labelled_by, described_by) = (caption_id.clone(), note_id.clone());
+    let head = [
+        "Method",
+        "Weeks",
+        "r (cost)",
+        "MAPE (cost)",
+        "r (saving vs. conventional)",
+        "Average, ours (€)",
+        "Average, paper (€)",
+    ]
+    .into_iter()
+    .map(|h| view! { <th scope="col">{h}</th> })
+    .collect_view();
+    let body = fidelity
+        .methods
+        .iter()
+        .map(|m| {
+            let [name, rest @ ..] = fidelity_cells(m);
+            let tds = rest
+                .into_iter()
+                .map(|t| view! { <td>{t}</td> })
+                .collect_view();
+            view! { <tr data-method=m.method.name()><th scope="row">{name}</th>{tds}</tr> }
+        })
+        .collect_view();
+    let gaps = fidelity_gaps(&fidelity);
+    view! {
+        <div class="table-scroll" role="region" tabindex="0" aria-labelledby=labelled_by>
+        <table class="results" id=id aria-describedby=described_by>
+            <caption id=caption_id>{format!("Week by week against the paper's Table 2: {of}")}</caption>
+            <thead><tr>{head}</tr></thead>
+            <tbody>{body}</tbody>
+        </table>
+        </div>
+        <p class="hint" id=note_id>
+            "r: Pearson correlation of the weekly mean costs (1: the same ups and downs), MAPE: mean of "
+            "|ours − paper's| ÷ paper's, saving: 1 − cost ÷ conventional control's cost in the week; "
+            "averages over the weeks compared. "
+            {(!gaps.is_empty()).then(|| format!("Left out: {gaps}."))}
+        </p>
+    }
+}
+
+/// The fidelity of the user's own run, when it is a Table 2 run with weeks of the paper's table
+/// (`None` otherwise: nothing to compare).
+pub fn run_fidelity_view(
+    config: &psc_core::experiment::ExperimentConfig,
+    summary: &Summary,
+) -> Option<AnyView> {
+    if !psc_core::experiment::is_table2_config(config) {
+        return None;
+    }
+    let f = psc_core::experiment::fidelity(summary).ok()?;
+    let of = format!("this {} run", config.name);
+    Some(view! { <FidelityTable fidelity=f id="exp-fidelity" of=of/> }.into_any())
+}
+
 fn euros(v: Option<f64>) -> String {
     v.map(|v| format!("{v:.2}")).unwrap_or_else(|| "–".into())
 }
@@ -297,6 +420,19 @@ pub fn PaperComparisonSection(
     };
     let t2 = table2_lines(c);
     let (ours_wins, paper_wins, weeks) = ann_beats_psc_weeks(&t2);
+    let fidelity = shipped_fidelity(c).map(|f| match f {
+        Ok(f) => {
+            let of = "our precomputed table2 run, computed from its summary".to_string();
+            view! {
+                <FidelityTable fidelity=f id="paper-fidelity" of=of/>
+                <p id="paper-fidelity-cause">{FIDELITY_CAUSE}</p>
+            }
+            .into_any()
+        }
+        Err(e) => {
+            view! { <p class="error" id="paper-fidelity-error">{e.to_string()}</p> }.into_any()
+        }
+    });
     let head = TABLE2_METHODS
         .iter()
         .map(|m| view! { <th scope="colgroup" colspan="2">{m.label()}</th> })
@@ -368,6 +504,7 @@ pub fn PaperComparisonSection(
                 "profile BDEW's, not 2021's, so single weeks differ from the paper's; the comparison is in "
                 "the ordering and the size of the savings."
             </p>
+            {fidelity}
             <div class="table-scroll" role="region" tabindex="0" aria-labelledby="paper-table2-caption">
             <table class="results" id="paper-table2" aria-describedby="paper-table2-note">
                 <caption id="paper-table2-caption">"Table 2: mean weekly cost (€) per test week, 50 kWh/(m²·a) cluster, 20 buildings × 3 runs — ours and the paper's"</caption>
@@ -435,6 +572,74 @@ mod tests {
         assert!(
             f1.iter()
                 .all(|l| l.vs_conventional.iter().all(|s| s.0.is_some()))
+        );
+    }
+
+    #[test]
+    fn the_embedded_paper_table_is_the_cores() {
+        let c = comparison().unwrap();
+        let rows = &c.paper.table2.rows;
+        for (row, core) in rows.iter().zip(psc_core::experiment::PAPER_TABLE2) {
+            assert_eq!(row.week, Some(core.week));
+            assert_eq!(row.cost_eur, core.cost_eur);
+        }
+        assert_eq!(
+            rows[20].cost_eur,
+            psc_core::experiment::PAPER_TABLE2_AVERAGE
+        );
+    }
+
+    #[test]
+    fn the_shipped_run_gets_its_fidelity_from_the_core() {
+        let c = comparison().unwrap();
+        let f = shipped_fidelity(c)
+            .expect("a table2 run")
+            .expect("its fidelity");
+        assert_eq!(
+            f.methods.iter().map(|m| m.method).collect::<Vec<_>>(),
+            TABLE2_METHODS
+        );
+        let summary = &c.ours("table2").unwrap().summary;
+        for m in &f.methods {
+            assert_eq!(m.weeks.len(), 20, "{}", m.method);
+            let r = m.cost_r.unwrap();
+            assert!((-1.0..=1.0).contains(&r), "{}: {r}", m.method);
+            assert!(m.cost_mape.unwrap() > 0.0);
+            // Every week has the same 60 records, so the mean of the weeks is the run's mean.
+            let whole = method_summary(summary, Cluster::C50, m.method).unwrap();
+            assert!((m.our_average_eur.unwrap() - whole.mean_cost_eur).abs() < 1e-9);
+            let paper = c.paper_cost(None, m.method).unwrap();
+            assert!((m.paper_average_eur.unwrap() - paper).abs() <= 0.005 + 1e-9);
+        }
+        assert!(fidelity_gaps(&f).is_empty());
+        assert!(FIDELITY_CAUSE.contains("annual factor") && FIDELITY_CAUSE.contains("household"));
+    }
+
+    #[test]
+    fn fidelity_cells_are_written_with_their_units() {
+        let m = MethodFidelity {
+            method: Method::Psc,
+            weeks: vec![1, 2, 3],
+            missing_weeks: vec![4],
+            cost_r: Some(-0.2449),
+            cost_mape: Some(0.5612),
+            saving_r: None,
+            saving_weeks: 0,
+            our_average_eur: Some(228.054),
+            paper_average_eur: Some(225.3),
+        };
+        assert_eq!(
+            fidelity_cells(&m),
+            ["PSC", "3", "-0.24", "56.1 %", "–", "228.05", "225.30"].map(String::from)
+        );
+        let f = Fidelity {
+            name: "t".into(),
+            methods: vec![m],
+            weeks_not_in_paper: vec![47, 48],
+        };
+        assert_eq!(
+            fidelity_gaps(&f),
+            "PSC: not run in week(s) 4; week(s) 47, 48 are not in the paper's Table 2"
         );
     }
 

@@ -112,20 +112,31 @@ struct MpcArgs {
     /// the end of the week with all prices known (week).
     #[arg(long, default_value = "day-ahead", value_parser = kebab::<Horizon>)]
     mpc_horizon: Horizon,
-    /// mpc: re-plan every-slot, hourly or new-prices (when tomorrow's prices arrive).
-    #[arg(long, default_value = "every-slot", value_parser = kebab::<Replan>)]
+    /// mpc: when to solve the horizon again (docs/model.md §9.5). The default acts on the plan's
+    /// value functions until new prices and forecasts arrive: the decisions of every-slot at a few
+    /// solves a week.
+    #[arg(long, default_value_t = Replan::default(), value_parser = replan_parser())]
     mpc_replan: Replan,
 }
 
 impl MpcArgs {
-    fn settings(&self) -> MpcSettings {
-        MpcSettings {
+    fn settings(&self) -> Result<MpcSettings> {
+        let settings = MpcSettings {
             forecast: self.mpc_forecast,
             horizon: self.mpc_horizon,
             replan: self.mpc_replan,
             ..MpcSettings::default()
-        }
+        };
+        settings.validate()?;
+        Ok(settings)
     }
+}
+
+/// The re-planning policies by name, listed in the help from [`Replan::ALL`].
+fn replan_parser() -> impl clap::builder::TypedValueParser<Value = Replan> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(Replan::ALL.map(Replan::name))
+        .try_map(|name| kebab::<Replan>(&name))
 }
 
 /// A value of one of the core's kebab-case serde enums, from the command line.
@@ -226,7 +237,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             let mut results = Vec::new();
             for method in methods.iter().filter(|m| !m.is_learned()) {
-                results.push(run_method(*method, &week, &params, &mpc.settings())?);
+                results.push(run_method(*method, &week, &params, &mpc.settings()?)?);
             }
             if let Some(path) = &model {
                 let run = run_model(path, &week, &params)?;

@@ -2,8 +2,8 @@
 //! from the explained fields (and the state the trajectory records) gives the decided modulation.
 
 use psc_core::controller::{
-    Mpc, MpcSettings, Observation, OptimalControl, OverruleCounts, Psc, PscMl, Rule, overrule,
-    psc_modulation,
+    Forecast, Mpc, MpcSettings, Observation, OptimalControl, OverruleCounts, Psc, PscMl, Rule,
+    overrule, psc_modulation,
 };
 use psc_core::learning::{Features, Regressor};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
@@ -124,7 +124,9 @@ fn mpc_explains_its_plan() {
 /// Optimal control and model-predictive control heat above the minimum modulation only where the
 /// heat costs (price ÷ COP) no more than the value functions say it is worth, except where the
 /// slot ends at a threshold (heating just enough to save a later start or minimum-modulation run);
-/// the value at the end of the week is what the end of the week pays for heat.
+/// the value at the end of the week is what the end of the week pays for heat. mpc with perfect
+/// forecasts: a forecast issued hours before prices the plan's heat at the forecast's COP and
+/// aims at the forecast's temperatures, not the real ones compared here.
 #[test]
 fn value_functions_explain_when_heating_pays() {
     let (week, base) = week();
@@ -137,8 +139,11 @@ fn value_functions_explain_when_heating_pays() {
             };
             let optimal =
                 simulate_explained(&week, &params, &mut OptimalControl::default()).unwrap();
-            let mpc =
-                simulate_explained(&week, &params, &mut Mpc::new(MpcSettings::default())).unwrap();
+            let perfect = MpcSettings {
+                forecast: Forecast::Perfect,
+                ..MpcSettings::default()
+            };
+            let mpc = simulate_explained(&week, &params, &mut Mpc::new(perfect)).unwrap();
             for traj in [&optimal, &mpc] {
                 let mut marginal = 0;
                 for (t, e) in traj.explanations.iter().enumerate() {

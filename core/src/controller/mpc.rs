@@ -1,16 +1,22 @@
 //! Model-predictive control with day-ahead knowledge (docs/model.md §9.5): a controller that knows
 //! only what a real one knows. Day-ahead prices for day D+1 are published at 13:00 on day D, so at
 //! any slot the controller knows the prices to the end of today or, from 13:00 on, of tomorrow.
-//! Over that horizon it forecasts the outside temperature and the heat demand, solves the horizon
-//! exactly with the week's dynamic program (from the storage temperature and on/off state it is
-//! in), applies the first decision and re-plans.
+//! Each publication is an information update: the controller issues its forecasts of the outside
+//! temperature and the heat demand over the new horizon, fixes the horizon's share of the start
+//! budget and the value of the heat left at its end, and solves the horizon exactly with the
+//! week's dynamic program (from the storage temperature and on/off state it is in).
+//!
+//! Between two updates nothing the plan knows changes, so the plan's value functions are the
+//! optimal policy for every state: by default ([`Replan::OnNewInformation`]) the controller acts
+//! on them at the measured state and solves again only when new information arrives or the state
+//! leaves what the plan covers; the same decisions as solving every slot, at a fraction of the
+//! solves.
 //!
 //! The end of each horizon is valued like the `valued` end of the week: the heat left in the
 //! storage is worth the horizon's mean price divided by its mean COP, or the plan would empty the
 //! storage every evening. The horizon that reaches the end of the week ends as the week does
-//! (free, valued or as started). The week's start budget is shared pro rata over what is left of
-//! the week. Forecasts can be wrong, so every decision passes PSC-ML's safety rules
-//! ([`super::psc_ml::overrule`]): comfort first, then the start budget.
+//! (free, valued or as started). Forecasts can be wrong, so every decision passes PSC-ML's safety
+//! rules ([`super::psc_ml::overrule`]): comfort first, then the start budget.
 
 use super::psc_ml::{OverruleCounts, overrule, overrule_explained};
 use super::{Controller, Diagnostics, Explanation, Observation, Rule};
@@ -21,6 +27,8 @@ use crate::milp::week::{WeekCoefficients, WeekOptions};
 use crate::milp::week_dp::{self, ValueFunctions};
 use crate::week::{SLOTS_PER_DAY, Week};
 use serde::{Deserialize, Serialize};
+use std::fmt;
+use thiserror::Error;
 
 /// How far a planned temperature may lie outside the band by the solver's rounding, K.
 const BAND_TOL_K: f64 = 1e-6;
@@ -31,9 +39,9 @@ const BAND_TOL_K: f64 = 1e-6;
 pub enum Forecast {
     /// The actual values: an upper bound on what forecasting can give.
     Perfect,
-    /// The same slot of the previous day (of two days before for slots more than a day ahead);
-    /// the current slot's values where the week has no earlier day. Needs no model, and is what
-    /// a forecast has to beat.
+    /// Issued at each information update (slot `τ`): a slot `u` gets the value of the same slot
+    /// of the previous day (of two days before for slots more than a day after `τ`); the value at
+    /// `τ` where the week has no earlier day. Needs no model, and is what a forecast has to beat.
     #[default]
     Persistence,
 }
@@ -50,17 +58,49 @@ pub enum Horizon {
     Week,
 }
 
-/// When the controller solves its horizon again.
+/// When the controller solves its horizon again. Every policy solves when information arrives
+/// (new prices and, with them, new forecasts); they differ in what they do in between.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Replan {
-    /// Every slot, from the state the storage is really in (forecast errors are corrected at once).
+    /// Acts on the last plan's value functions at the measured state, and solves again only when
+    /// the state leaves what they cover (no feasible decision from its temperature, a policy
+    /// that would not keep the plan's starts left, a plan with soft comfort or none): the
+    /// decisions of `every-slot` at a few solves a week.
     #[default]
+    OnNewInformation,
+    /// Every slot, from the state the storage is really in (forecast errors are corrected at once).
     EverySlot,
-    /// Every full hour (every other slot).
+    /// Every full hour (every other slot); the plan's schedule in between.
     Hourly,
-    /// Only when new prices arrive (13:00) or the plan runs out.
+    /// Only when new prices arrive (13:00) or the plan runs out; the plan's schedule in between.
     NewPrices,
+}
+
+impl Replan {
+    /// Every policy, in the order of help texts and tables.
+    pub const ALL: [Replan; 4] = [
+        Replan::OnNewInformation,
+        Replan::EverySlot,
+        Replan::Hourly,
+        Replan::NewPrices,
+    ];
+
+    /// The name in configs and on the command line (the serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Replan::OnNewInformation => "on-new-information",
+            Replan::EverySlot => "every-slot",
+            Replan::Hourly => "hourly",
+            Replan::NewPrices => "new-prices",
+        }
+    }
+}
+
+impl fmt::Display for Replan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
 }
 
 /// Model-predictive control's settings (docs/model.md §9.5), in experiment configs and on the
@@ -72,7 +112,7 @@ pub struct MpcSettings {
     pub forecast: Forecast,
     /// How far each plan reaches (to the last published day-ahead price).
     pub horizon: Horizon,
-    /// When a new plan is made (every slot).
+    /// When a new plan is made (on new information).
     pub replan: Replan,
     /// Slot of the day from which tomorrow's prices are known (26 = 13:00).
     pub prices_known_from_slot: usize,
@@ -92,6 +132,37 @@ impl Default for MpcSettings {
     }
 }
 
+/// An mpc setting no controller can run with, named as in configs.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum MpcSettingsError {
+    /// Tomorrow's prices must be published within the day.
+    #[error(
+        "mpc setting prices_known_from_slot = {0}: expected a slot of the day, 0–{max}",
+        max = SLOTS_PER_DAY - 1
+    )]
+    PricesKnownFromSlot(usize),
+    /// A negative or non-finite penalty would reward leaving the band or break the solver.
+    #[error("mpc setting soft_comfort_eur_per_kh = {0}: expected a finite penalty ≥ 0 € per K·h")]
+    SoftComfort(f64),
+}
+
+impl MpcSettings {
+    /// Rejects settings no controller can run with (every reader of settings calls it: the CLI,
+    /// experiment configs and [`Mpc`] itself at the start of a week).
+    pub fn validate(&self) -> Result<(), MpcSettingsError> {
+        if self.prices_known_from_slot >= SLOTS_PER_DAY {
+            return Err(MpcSettingsError::PricesKnownFromSlot(
+                self.prices_known_from_slot,
+            ));
+        }
+        let k = self.soft_comfort_eur_per_kh;
+        if !k.is_finite() || k < 0.0 {
+            return Err(MpcSettingsError::SoftComfort(k));
+        }
+        Ok(())
+    }
+}
+
 /// What the planner did in the last week.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PlannerReport {
@@ -103,22 +174,49 @@ pub struct PlannerReport {
     pub failed_solves: u32,
 }
 
+/// What the controller knew at its last information update, fixed until the next one: every
+/// plan until then solves (a tail of) the same horizon, so they all share one policy.
+#[derive(Clone, Debug)]
+struct Information {
+    /// The slot of the update.
+    issued: usize,
+    /// Prices and the forecasts issued at the update for slots `issued..issued + slots`.
+    horizon: Week,
+    /// The horizon's share of the week's start budget.
+    budget: u32,
+    /// The week's starts before the update.
+    starts_before: u32,
+    /// The value of heat left at the horizon's end, € per K.
+    end_charge_eur_per_k: f64,
+    /// The horizon ends the week `as-started`: the lowest end temperature.
+    end_min_c: Option<f64>,
+}
+
+impl Information {
+    fn end(&self) -> usize {
+        self.issued + self.horizon.slots()
+    }
+}
+
 /// Model-predictive control: plans the horizon of known prices with forecasts, applies the
 /// plan's decision through PSC-ML's safety rules and re-plans.
 #[derive(Clone, Debug, Default)]
 pub struct Mpc {
     /// Forecast, horizon and re-planning.
     pub settings: MpcSettings,
-    /// The last plan and the slot it starts at.
+    /// What the last information update fixed (`None` before the week's first slot).
+    info: Option<Information>,
+    /// The last plan's schedule and the slot it starts at.
     plan: Vec<f64>,
     plan_start: usize,
-    /// The last slot (exclusive) whose price the last plan knew.
-    known_end: usize,
-    /// The value functions of the last plan's horizon, its start budget and the week's starts
-    /// when it was made (for the explanations).
+    /// The value functions of the last plan (`None` without a plan), whether it needed soft
+    /// comfort, its start budget and the week's starts when it was made.
     plan_values: Option<ValueFunctions>,
+    plan_soft: bool,
     plan_budget: u32,
     plan_starts_before: u32,
+    /// The slot and proposal of the last decision (for the explanations).
+    proposed: Option<(usize, f64)>,
     counts: OverruleCounts,
     report: PlannerReport,
 }
@@ -145,7 +243,7 @@ impl Mpc {
         }
     }
 
-    /// The forecast of slot `u` made at slot `t` (`u ≥ t`) from a series of the week.
+    /// The forecast of slot `u` issued at slot `t` (`u ≥ t`) from a series of the week.
     fn forecast(&self, series: &[f64], t: usize, u: usize) -> f64 {
         match self.settings.forecast {
             Forecast::Perfect => series[u],
@@ -157,18 +255,9 @@ impl Mpc {
         }
     }
 
-    fn needs_plan(&self, t: usize, known_end: usize) -> bool {
-        let ran_out = t < self.plan_start || t >= self.plan_start + self.plan.len();
-        ran_out
-            || match self.settings.replan {
-                Replan::EverySlot => true,
-                Replan::Hourly => t.is_multiple_of(2),
-                Replan::NewPrices => known_end != self.known_end,
-            }
-    }
-
-    /// Solves the horizon `t..end` from the observed state.
-    fn plan(&mut self, obs: &Observation<'_>, end: usize) {
+    /// The information update at slot `t`: prices to `end`, the forecasts, the horizon's share of
+    /// the start budget and the value of its end.
+    fn inform(&mut self, obs: &Observation<'_>, end: usize) {
         let (week, params, t) = (obs.week, obs.params, obs.slot);
         let n = week.slots();
         let horizon = Week {
@@ -184,38 +273,62 @@ impl Mpc {
         };
         let reaches_end = end == n;
         let left = params.max_starts.saturating_sub(obs.starts_so_far);
-        let budget = if reaches_end {
-            left
+        let (budget, end_charge_eur_per_k) = if reaches_end {
+            // The week's own end: T_end ≥ the week's start, or its charge per K.
+            (
+                left,
+                params.end_charge_eur_per_k(&week.price_ct_kwh, &week.t_out_c),
+            )
         } else {
-            // Pro rata of what is left of the week, rounded up (the last horizon gets the rest).
-            (u64::from(left) * (end - t) as u64).div_ceil((n - t) as u64) as u32
+            let valued = BuildingParams {
+                end_of_week: EndOfWeek::Valued,
+                ..params.clone()
+            };
+            (
+                // Pro rata of what is left of the week, rounded up (the last horizon gets the rest).
+                (u64::from(left) * (end - t) as u64).div_ceil((n - t) as u64) as u32,
+                valued.end_charge_eur_per_k(&horizon.price_ct_kwh, &horizon.t_out_c),
+            )
         };
+        let as_started = reaches_end && params.end_of_week == EndOfWeek::AsStarted;
+        self.info = Some(Information {
+            issued: t,
+            horizon,
+            budget: budget.min(left),
+            starts_before: obs.starts_so_far,
+            end_charge_eur_per_k,
+            end_min_c: as_started.then_some(params.t_start_c),
+        });
+    }
+
+    /// Solves what is left of the informed horizon from the observed state, with what is left of
+    /// its start budget.
+    fn plan(&mut self, obs: &Observation<'_>) {
+        let Some(info) = &self.info else { return };
+        let (params, t) = (obs.params, obs.slot);
+        let from = t - info.issued;
+        let h = &info.horizon;
+        let rest = Week {
+            price_ct_kwh: h.price_ct_kwh[from..].to_vec(),
+            t_out_c: h.t_out_c[from..].to_vec(),
+            q_heat_w: h.q_heat_w[from..].to_vec(),
+            p_el_w: h.p_el_w[from..].to_vec(),
+        };
+        let used = obs.starts_so_far.saturating_sub(info.starts_before);
+        let left = params.max_starts.saturating_sub(obs.starts_so_far);
         let local = BuildingParams {
             t_start_c: obs.t_prev_c,
-            max_starts: budget.min(left),
-            end_of_week: if reaches_end {
-                params.end_of_week
-            } else {
-                EndOfWeek::Valued
-            },
+            max_starts: info.budget.saturating_sub(used).min(left),
             ..params.clone()
         };
-        let mut coef = WeekCoefficients::new(&horizon, &local);
+        let mut coef = WeekCoefficients::new(&rest, &local);
         coef.running_at_start = obs.running_prev;
-        if reaches_end {
-            // The week's own end: T_end ≥ the week's start, or its charge per K.
-            match params.end_of_week {
-                EndOfWeek::AsStarted => coef.end_min_c = Some(params.t_start_c),
-                EndOfWeek::Valued => {
-                    coef.end_charge_eur_per_k =
-                        params.end_charge_eur_per_k(&week.price_ct_kwh, &week.t_out_c)
-                }
-                EndOfWeek::Free => {}
-            }
-        }
+        coef.end_min_c = info.end_min_c;
+        coef.end_charge_eur_per_k = info.end_charge_eur_per_k;
         self.report.solves += 1;
         let (mut result, mut values) = week_dp::solve_with_values(&coef, &WeekOptions::default());
-        if result.status != Status::Optimal {
+        self.plan_soft = result.status != Status::Optimal;
+        if self.plan_soft {
             self.report.soft_solves += 1;
             let soft = WeekOptions {
                 soft_comfort_eur_per_kh: Some(self.settings.soft_comfort_eur_per_kh),
@@ -228,13 +341,46 @@ impl Mpc {
             self.plan_values = values;
         } else {
             self.report.failed_solves += 1;
-            self.plan = vec![0.0; end - t];
+            self.plan = vec![0.0; rest.slots()];
             self.plan_values = None;
         }
         self.plan_budget = local.max_starts;
         self.plan_starts_before = obs.starts_so_far;
         self.plan_start = t;
-        self.known_end = end;
+    }
+
+    /// The last plan's policy at the observed state: `None` where it does not cover the state (a
+    /// plan with soft comfort or none, a slot past it, a temperature from which it has no
+    /// feasible decision, or one whose policy is not optimal with the plan's starts left), and
+    /// the controller solves again.
+    fn follow(&self, obs: &Observation<'_>) -> Option<f64> {
+        let values = self.plan_values.as_ref().filter(|_| !self.plan_soft)?;
+        let slot = obs.slot.checked_sub(self.plan_start)?;
+        let used = obs.starts_so_far.checked_sub(self.plan_starts_before)?;
+        let left = self.plan_budget.checked_sub(used)?;
+        let x = values.decide(slot, obs.t_prev_c, left, obs.running_prev)?;
+        values
+            .optimal_with_starts_left(slot, obs.t_prev_c, left, obs.running_prev)
+            .then_some(x)
+    }
+
+    /// The last plan's schedule at slot `t` (off past its end).
+    fn scheduled(&self, t: usize) -> f64 {
+        t.checked_sub(self.plan_start)
+            .and_then(|i| self.plan.get(i))
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    /// Whether a schedule-following policy solves again at slot `t` of informed slots.
+    fn needs_plan(&self, t: usize) -> bool {
+        let ran_out = t < self.plan_start || t >= self.plan_start + self.plan.len();
+        ran_out
+            || match self.settings.replan {
+                Replan::EverySlot | Replan::OnNewInformation => true,
+                Replan::Hourly => t.is_multiple_of(2),
+                Replan::NewPrices => false,
+            }
     }
 
     /// What the planner did in the last week (also in [`Controller::diagnostics`]).
@@ -253,21 +399,46 @@ impl Controller for Mpc {
         _week: &Week,
         _params: &BuildingParams,
     ) -> Result<(), super::ControlError> {
+        self.settings
+            .validate()
+            .map_err(|e| super::ControlError::Other(e.to_string()))?;
+        self.info = None;
         self.plan.clear();
         self.plan_start = 0;
-        self.known_end = 0;
         self.plan_values = None;
+        self.plan_soft = false;
+        self.proposed = None;
         self.counts = OverruleCounts::default();
         self.report = PlannerReport::default();
         Ok(())
     }
 
     fn decide(&mut self, obs: &Observation<'_>) -> f64 {
-        let end = self.known_end(obs.slot, obs.week.slots());
-        if self.needs_plan(obs.slot, end) {
-            self.plan(obs, end);
+        let t = obs.slot;
+        let end = self.known_end(t, obs.week.slots());
+        let informed = self
+            .info
+            .as_ref()
+            .is_some_and(|i| i.issued <= t && i.end() == end);
+        if !informed {
+            self.inform(obs, end);
         }
-        let planned = self.plan[obs.slot - self.plan_start];
+        let planned = if self.settings.replan == Replan::OnNewInformation {
+            let kept = if informed { self.follow(obs) } else { None };
+            match kept {
+                Some(x) => x,
+                None => {
+                    self.plan(obs);
+                    self.follow(obs).unwrap_or_else(|| self.scheduled(t))
+                }
+            }
+        } else {
+            if !informed || self.needs_plan(t) {
+                self.plan(obs);
+            }
+            self.scheduled(t)
+        };
+        self.proposed = Some((t, planned));
         if plan_stands(obs, planned) {
             return planned;
         }
@@ -285,10 +456,13 @@ impl Controller for Mpc {
     /// The plan's proposal and the rule, and the marginal value of stored heat from the plan's
     /// own value functions (the horizon's, with its end valued) beside what heating costs.
     fn explain(&self, obs: &Observation<'_>, decided: f64) -> Explanation {
-        let planned = self
-            .plan
-            .get(obs.slot.wrapping_sub(self.plan_start))
-            .copied();
+        let planned = match self.proposed {
+            Some((slot, x)) if slot == obs.slot => Some(x),
+            _ => self
+                .plan
+                .get(obs.slot.wrapping_sub(self.plan_start))
+                .copied(),
+        };
         let rule = planned.map(|x| {
             if plan_stands(obs, x) {
                 Rule::Proposal
@@ -310,7 +484,6 @@ impl Controller for Mpc {
         }
     }
 }
-
 /// A plan that keeps the band (up to the solver's rounding) and the budget stands; the safety
 /// rules act only where a forecast error would break one of them.
 fn plan_stands(obs: &Observation<'_>, planned: f64) -> bool {
@@ -413,6 +586,7 @@ mod tests {
         for forecast in [Forecast::Perfect, Forecast::Persistence] {
             let mut mpc = Mpc::new(MpcSettings {
                 forecast,
+                replan: Replan::EverySlot,
                 ..MpcSettings::default()
             });
             let traj = simulate(&week, &params, &mut mpc).unwrap();
@@ -429,5 +603,151 @@ mod tests {
             assert!(traj.total_cost_eur >= optimal.total_cost_eur - 1e-9);
             assert_eq!(mpc.report().solves as usize, week.slots());
         }
+    }
+
+    /// The four days' information updates: the start of the week and 13:00 of the first three
+    /// days (on the last day the horizon already reaches the end).
+    const UPDATES: u32 = 4;
+
+    #[test]
+    fn acting_on_the_stored_policy_decides_as_solving_every_slot() {
+        let week = week();
+        for (max_starts, forecast) in [
+            (8, Forecast::Perfect),
+            (3, Forecast::Perfect),
+            (8, Forecast::Persistence),
+        ] {
+            let params = BuildingParams {
+                max_starts,
+                ..BuildingParams::default()
+            };
+            let run = |replan| {
+                let mut mpc = Mpc::new(MpcSettings {
+                    forecast,
+                    replan,
+                    ..MpcSettings::default()
+                });
+                (simulate(&week, &params, &mut mpc).unwrap(), mpc.report())
+            };
+            let (every, every_report) = run(Replan::EverySlot);
+            let (kept, kept_report) = run(Replan::OnNewInformation);
+            let label = format!("{max_starts} starts, {forecast:?}");
+            assert_eq!(every_report.solves as usize, week.slots(), "{label}");
+            assert!(
+                kept_report.solves >= UPDATES && kept_report.solves < every_report.solves / 4,
+                "{label}: {kept_report:?}"
+            );
+            let rel = (kept.total_cost_eur - every.total_cost_eur).abs() / every.total_cost_eur;
+            assert!(
+                rel < 1e-9,
+                "{label}: {} vs {}",
+                kept.total_cost_eur,
+                every.total_cost_eur
+            );
+            assert_eq!(kept.starts, every.starts, "{label}");
+            for (t, (a, b)) in kept.modulation.iter().zip(&every.modulation).enumerate() {
+                assert!((a - b).abs() <= 1e-9, "{label}: slot {t}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn with_perfect_forecasts_it_solves_once_per_update() {
+        let week = week();
+        let mut mpc = Mpc::new(MpcSettings {
+            forecast: Forecast::Perfect,
+            ..MpcSettings::default()
+        });
+        simulate(&week, &BuildingParams::default(), &mut mpc).unwrap();
+        assert_eq!(mpc.report().solves, UPDATES);
+    }
+
+    #[test]
+    fn a_persistence_forecast_is_fixed_until_the_next_update() {
+        let mut mpc = Mpc::default();
+        let week = week();
+        let params = BuildingParams::default();
+        let obs = |slot| Observation {
+            slot,
+            t_prev_c: params.t_start_c,
+            running_prev: false,
+            starts_so_far: 0,
+            week: &week,
+            params: &params,
+        };
+        // Issued at 16:00 of day 1, after tomorrow's prices: to the end of day 2.
+        mpc.inform(&obs(80), mpc.known_end(80, week.slots()));
+        let info = mpc.info.clone().unwrap();
+        assert_eq!((info.issued, info.end()), (80, 144));
+        // Slot 81 is forecast from slot 33 of the day before, slot 129 from two days before.
+        assert_eq!(info.horizon.t_out_c[0], week.t_out_c[80]);
+        assert_eq!(info.horizon.t_out_c[1], week.t_out_c[33]);
+        assert_eq!(info.horizon.q_heat_w[48], week.q_heat_w[80]);
+        assert_eq!(info.horizon.q_heat_w[49], week.q_heat_w[33]);
+        // The next slot acts on the same forecast (no update until 13:00 of day 2).
+        mpc.decide(&obs(81));
+        let now = mpc.info.as_ref().unwrap();
+        assert_eq!(now.issued, 80);
+        assert_eq!(now.horizon.t_out_c, info.horizon.t_out_c);
+        assert_eq!(mpc.report().solves, 1);
+    }
+
+    #[test]
+    fn the_start_budget_is_fixed_per_update_and_tracked_against_the_plan() {
+        let week = week();
+        let params = BuildingParams {
+            max_starts: 2,
+            ..BuildingParams::default()
+        };
+        for replan in Replan::ALL {
+            let mut mpc = Mpc::new(MpcSettings {
+                forecast: Forecast::Perfect,
+                replan,
+                ..MpcSettings::default()
+            });
+            let traj = simulate(&week, &params, &mut mpc).unwrap();
+            assert!(traj.starts <= 2, "{replan}: {} starts", traj.starts);
+            assert_eq!(mpc.counts, OverruleCounts::default(), "{replan}");
+        }
+    }
+
+    #[test]
+    fn replan_names_are_the_config_names() {
+        for replan in Replan::ALL {
+            let json = serde_json::to_value(replan).unwrap();
+            assert_eq!(json, serde_json::Value::from(replan.name()));
+            assert_eq!(replan.to_string(), replan.name());
+        }
+        assert_eq!(Replan::default(), Replan::OnNewInformation);
+    }
+
+    #[test]
+    fn impossible_settings_name_the_setting() {
+        assert_eq!(MpcSettings::default().validate(), Ok(()));
+        let bad_slot = MpcSettings {
+            prices_known_from_slot: SLOTS_PER_DAY,
+            ..MpcSettings::default()
+        };
+        let e = bad_slot.validate().unwrap_err();
+        assert_eq!(e, MpcSettingsError::PricesKnownFromSlot(48));
+        assert!(e.to_string().contains("prices_known_from_slot"), "{e}");
+        for k in [-1.0, f64::NAN, f64::INFINITY] {
+            let bad = MpcSettings {
+                soft_comfort_eur_per_kh: k,
+                ..MpcSettings::default()
+            };
+            let e = bad.validate().unwrap_err();
+            assert!(e.to_string().contains("soft_comfort_eur_per_kh"), "{e}");
+        }
+        let zero = MpcSettings {
+            soft_comfort_eur_per_kh: 0.0,
+            ..MpcSettings::default()
+        };
+        assert_eq!(zero.validate(), Ok(()));
+        // The controller refuses them at the start of a week.
+        let err = simulate(&week(), &BuildingParams::default(), &mut Mpc::new(bad_slot))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("prices_known_from_slot"), "{err}");
     }
 }

@@ -164,6 +164,9 @@ impl ExperimentConfig {
         if let Some(Err(e)) = self.building_params.as_ref().map(BuildingParams::validate) {
             return bad("building_params", e.to_string());
         }
+        if let Err(e) = self.mpc.validate() {
+            return bad("mpc", e.to_string());
+        }
         if has_duplicates(&self.clusters) {
             return bad("clusters", "a cluster is listed twice".into());
         }

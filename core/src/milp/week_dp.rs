@@ -509,6 +509,42 @@ impl ValueFunctions {
         value.is_finite().then_some(x)
     }
 
+    /// Whether acting on these value functions from the state before slot `slot` (as in
+    /// [`Self::decide`]) is optimal for the period with `starts_left` starts left, and not only
+    /// for the problem they were computed for: always for the full recursion over the starts
+    /// left; for the recursion without the budget when its policy keeps within `starts_left`; with
+    /// a price per start when its policy uses exactly `starts_left` (the duality argument of
+    /// [`solve`]). Replays the policy from that state to the end, as the forward pass does.
+    pub fn optimal_with_starts_left(
+        &self,
+        slot: usize,
+        temp_c: f64,
+        starts_left: u32,
+        running_prev: bool,
+    ) -> bool {
+        if slot >= self.slots() || !temp_c.is_finite() {
+            return false;
+        }
+        if !self.rec.free_starts {
+            return true;
+        }
+        let (mut temp, mut running, mut starts) = (temp_c, running_prev, 0u32);
+        for t in slot..self.slots() {
+            let (x, value) = self.rec.decide(&self.coef, t, temp, 0, running);
+            if !value.is_finite() {
+                return false;
+            }
+            starts += u32::from(x > 0.0 && !running);
+            running = x > 0.0;
+            temp += self.coef.gain_k[t] * x - self.coef.drop_k[t];
+        }
+        if self.rec.start_price == 0.0 {
+            starts <= starts_left
+        } else {
+            starts == starts_left
+        }
+    }
+
     /// The marginal value of stored heat at the end of slot `slot`: minus the slope of the
     /// optimal cost of slots `slot + 1 ..` in the storage temperature `temp_c` at the end of slot
     /// `slot`, with `starts_left` starts left and the heat pump `running` in slot `slot`. `None`

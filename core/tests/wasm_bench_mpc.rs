@@ -5,8 +5,7 @@
 //! The weeks come at compile time in `PSC_BENCH_MPC` (`clusters=25,50,80 weeks=2,6`), as for
 //! `wasm_bench_milp.rs`.
 
-use psc_core::controller::{Controller, Mpc, MpcSettings, OptimalControl};
-use psc_core::controller::{Forecast, Replan};
+use psc_core::controller::{Controller, Mpc, MpcSettings, OptimalControl, Replan};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
 use psc_core::{BuildingParams, Cluster, simulate};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test};
@@ -40,18 +39,16 @@ fn bench_mpc_weeks() {
         let params = BuildingParams::for_cluster(cluster);
         for &w in &weeks {
             let week = set.week(cluster, 0, w).unwrap();
-            let methods: [(&str, Box<dyn Controller>); 3] = [
-                ("optimal", Box::new(OptimalControl::default())),
-                ("mpc", Box::new(Mpc::default())),
-                (
-                    "mpc-new-prices",
-                    Box::new(Mpc::new(MpcSettings {
-                        forecast: Forecast::Persistence,
-                        replan: Replan::NewPrices,
-                        ..MpcSettings::default()
-                    })),
-                ),
-            ];
+            // Optimal control, then mpc under every re-planning policy, named as the native half.
+            let mut methods: Vec<(String, Box<dyn Controller>)> =
+                vec![("optimal".into(), Box::new(OptimalControl::default()))];
+            for replan in Replan::ALL {
+                let settings = MpcSettings {
+                    replan,
+                    ..MpcSettings::default()
+                };
+                methods.push((format!("mpc-{replan}"), Box::new(Mpc::new(settings))));
+            }
             for (name, mut controller) in methods {
                 let started = now_ms();
                 let t = simulate(&week, &params, controller.as_mut()).unwrap();

@@ -1,28 +1,28 @@
 //! `cargo xtask bench mpc`: the time per week of model-predictive control (day-ahead, persistence
-//! forecasts; re-planning every slot, the default, and when new prices arrive) natively and in
-//! headless Chromium, against optimal control's time measured in the same run, with each method's
-//! weekly cost (the wasm cost must equal the native one).
+//! forecasts) under each re-planning policy, natively and in headless Chromium, against optimal
+//! control's time measured in the same run (the ratio mpc ÷ optimal per week and on average), with
+//! each method's weekly cost (the wasm cost must equal the native one).
 
 use anyhow::{Result, bail};
-use psc_core::controller::{Controller, Mpc, MpcSettings, OptimalControl};
-use psc_core::controller::{Forecast, Replan};
+use psc_core::controller::{Controller, Mpc, MpcSettings, OptimalControl, Replan};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
 use psc_core::{BuildingParams, Cluster, simulate};
 use std::time::Instant;
 use xtask::cli::MpcArgs;
 
-const METHODS: [&str; 3] = ["optimal", "mpc", "mpc-new-prices"];
-
-fn controller(name: &str) -> Box<dyn Controller> {
-    match name {
-        "optimal" => Box::new(OptimalControl::default()),
-        "mpc" => Box::new(Mpc::default()),
-        _ => Box::new(Mpc::new(MpcSettings {
-            forecast: Forecast::Persistence,
-            replan: Replan::NewPrices,
+/// Optimal control, then mpc under every re-planning policy (`mpc-<policy>`), as the wasm half
+/// (core/tests/wasm_bench_mpc.rs) names them.
+fn methods() -> Vec<(String, Box<dyn Controller>)> {
+    let mut out: Vec<(String, Box<dyn Controller>)> =
+        vec![("optimal".into(), Box::new(OptimalControl::default()))];
+    for replan in Replan::ALL {
+        let settings = MpcSettings {
+            replan,
             ..MpcSettings::default()
-        })),
+        };
+        out.push((format!("mpc-{replan}"), Box::new(Mpc::new(settings))));
     }
+    out
 }
 
 pub fn run_bench(args: &MpcArgs) -> Result<()> {
@@ -46,9 +46,9 @@ pub fn run_bench(args: &MpcArgs) -> Result<()> {
         let params = BuildingParams::for_cluster(cluster);
         for &w in &weeks {
             let week = set.week(cluster, 0, w)?;
-            for name in METHODS {
+            for (name, mut controller) in methods() {
                 let started = Instant::now();
-                let t = simulate(&week, &params, controller(name).as_mut())?;
+                let t = simulate(&week, &params, controller.as_mut())?;
                 native.push((
                     format!("{name}_c{cluster}_w{w:02}"),
                     started.elapsed().as_secs_f64(),
@@ -80,7 +80,7 @@ pub fn run_bench(args: &MpcArgs) -> Result<()> {
         )?)
     };
     println!(
-        "{:<26} {:>10} {:>12} {:>10} {:>12} {:>12}",
+        "{:<32} {:>10} {:>12} {:>10} {:>12} {:>12}",
         "method / week", "cost €", "native s", "× optimal", "wasm s", "wasm cost ok"
     );
     let optimal_time = |key: &str| {
@@ -101,16 +101,20 @@ pub fn run_bench(args: &MpcArgs) -> Result<()> {
             }
             _ => ("-".to_string(), "-"),
         };
-        println!("{key:<26} {cost:>10.2} {seconds:>12.3} {ratio:>10.1} {wasm_s:>12} {ok:>12}");
+        println!("{key:<32} {cost:>10.2} {seconds:>12.3} {ratio:>10.1} {wasm_s:>12} {ok:>12}");
     }
-    for name in &METHODS[1..] {
-        let mine: Vec<f64> = native
-            .iter()
-            .filter(|(k, ..)| k.starts_with(&format!("{name}_c")))
-            .map(|(_, s, _)| *s)
-            .collect();
+    for (name, _) in methods().iter().skip(1) {
+        let of = |method: &str| -> Vec<f64> {
+            native
+                .iter()
+                .filter(|(k, ..)| k.starts_with(&format!("{method}_c")))
+                .map(|(_, s, _)| *s)
+                .collect()
+        };
+        let (mine, optimal) = (of(name), of("optimal"));
         let mean = mine.iter().sum::<f64>() / mine.len().max(1) as f64;
-        println!("{name}: mean {mean:.3} s per week natively");
+        let ratio = mine.iter().sum::<f64>() / optimal.iter().sum::<f64>();
+        println!("{name}: mean {mean:.3} s per week natively, {ratio:.2} × optimal control's time");
     }
     if mismatches > 0 {
         bail!("{mismatches} wasm costs differ from the native ones");

@@ -3,6 +3,7 @@
 // - no page wider than the screen (the Data page, and Train after "apply");
 // - a binary file's error quotes a short window of its first line and does not widen the page;
 // - an extra field is not blamed on a decimal comma; a week CSV in the price input names the other input;
+// - two swapped rows are told as rows out of order; a week in kW loads and runs with a warning beside it;
 // - a SMARD export of 2025 prices week 40 with its own days (1–7 October), said in words, not with
 //   January's, and no chart describes a price as "-0";
 // - the parameter form: 1e12 W stays 1e12, T min 24 is named as the form labels it and highlighted,
@@ -94,6 +95,16 @@ try {
   await page.waitForFunction(() => /^extra\.csv:6:/.test(document.querySelector('#import-error .import-error')?.textContent ?? ''), null, { timeout: 10_000 });
   const extra = await text('#import-error .import-error');
   check(!/decimal comma/.test(extra) && /more values than the header has columns/.test(extra), `an extra field is not blamed on a decimal comma (${extra})`);
+
+  // Two rows swapped: told as rows out of order at the first of them, not as missing data.
+  const swap = (rows) => { const r = [...rows]; [r[50], r[51]] = [r[51], r[50]]; return r; };
+  await choose('#import-week', 'swapped.csv', weekCsv(336, swap));
+  await page.waitForFunction(() => /^swapped\.csv:52:1:/.test(document.querySelector('#import-error .import-error')?.textContent ?? ''), null, { timeout: 10_000 });
+  const swapped = await text('#import-error .import-error');
+  check(
+    /rows out of order: line 52 \(2018-01-09T01:30\) comes before line 53 \(2018-01-09T01:00\); sort the file by time/.test(swapped) && !/missing data/.test(swapped),
+    `swapped rows are told as out of order (${swapped})`,
+  );
 
   // A week CSV chosen in the price input.
   await choose('#import-prices', 'week.csv', weekCsv());
@@ -218,6 +229,34 @@ try {
   await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
   await page.screenshot({ path: join(artifacts, 'data-390-imported-week.png'), fullPage: true });
   await fitsWidth('Data page with an imported week run');
+  check((await page.$$('#import-warnings')).length === 0, 'a plausible week shows no warning');
+
+  // The same kind of week with its demand and household load in kW: it loads and runs, with a
+  // warning beside it that names the columns and the fix.
+  const inKw = (rows) => rows.map((r) => {
+    const f = r.split(',');
+    f[3] = (Number(f[3]) / 1000).toFixed(1);
+    f[4] = (Number(f[4]) / 1000).toFixed(1);
+    return f.join(',');
+  });
+  await choose('#import-week', 'kw.csv', weekCsv(336, inKw));
+  await page.waitForSelector('#import-warnings', { timeout: 10_000 });
+  const warned = await text('#import-warnings');
+  const status = await text('#import-status');
+  check(
+    /^Loaded kw\.csv: 336 slots/.test(status) &&
+      /space-heating demand is implausibly small for this building/.test(warned) &&
+      /`q_heat_w` is in W \(kW instead of W\? multiply by 1000\)/.test(warned) &&
+      /`p_el_w` is in W \(kW instead of W\? multiply by 1000\)/.test(warned),
+    `a week in kW is loaded with a warning beside it (${status} ${warned})`,
+  );
+  const styled = await page.$eval('#import-warnings', (e) => e.classList.contains('note') && getComputedStyle(e).borderLeftStyle === 'solid');
+  check(styled, 'the warning is styled as a warning');
+  await page.click('#run-imported');
+  await page.waitForSelector('#results tbody tr', { timeout: 60_000 });
+  check((await page.$$('#import-warnings')).length === 1, 'the warning stays beside the result of the run');
+  await page.screenshot({ path: join(artifacts, 'data-390-kw-week.png'), fullPage: true });
+  await fitsWidth('Data page with a warned week');
 } catch (e) {
   await failedWith(check, e, page, join(artifacts, 'data-390-failure.png'));
 } finally {

@@ -19,7 +19,10 @@ pub fn doi_url() -> String {
 
 /// The preprint's address.
 pub fn arxiv_url() -> String {
-    format!("https://arxiv.org/abs/{}", ARXIV.trim_start_matches("arXiv:"))
+    format!(
+        "https://arxiv.org/abs/{}",
+        ARXIV.trim_start_matches("arXiv:")
+    )
 }
 
 /// The full reference in one line, for result files: authors, title, journal, doi and preprint.

@@ -592,6 +592,7 @@ async fn a_bad_week_csv_shows_where_the_problem_is() {
     let handle = mount_to(root.clone(), || {
         provide_context(AppState {
             settings: RwSignal::new(Settings::default()),
+            linked: RwSignal::new((Settings::default(), Vec::new())),
             params: RwSignal::new(None),
             prices: RwSignal::new(None),
         });
@@ -772,6 +773,7 @@ async fn the_train_page_takes_the_price_year_and_the_end_of_the_week_from_its_li
     let handle = mount_to(root.clone(), || {
         provide_context(AppState {
             settings: RwSignal::new(Settings::default()),
+            linked: RwSignal::new((Settings::default(), Vec::new())),
             params: RwSignal::new(None),
             prices: RwSignal::new(None),
         });
@@ -885,6 +887,7 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     };
     let summary = Summary {
         name: "smoke".into(),
+        reference: psc_core::paper::citation(),
         methods: vec![
             method(Method::Conventional, 30.0, Some(0.0), Some(0.0)),
             method(Method::Psc, 29.0, Some(0.0333), Some(0.1)),
@@ -913,6 +916,7 @@ async fn the_experiments_page_shows_both_savings_and_the_end_of_the_week() {
     let handle = mount_to(root.clone(), || {
         provide_context(AppState {
             settings: RwSignal::new(Settings::default()),
+            linked: RwSignal::new((Settings::default(), Vec::new())),
             params: RwSignal::new(None),
             prices: RwSignal::new(None),
         });

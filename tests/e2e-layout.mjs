@@ -59,14 +59,20 @@ for (const { width, height, touch } of SCREENS) {
         firstRow: document.querySelector('#results tbody tr')?.getBoundingClientRect().bottom ?? Infinity,
         chart: top('#chart-price'),
         guide: document.querySelector('#guide')?.getBoundingClientRect().height ?? 0,
+        captionRight: document.querySelector('#results caption')?.getBoundingClientRect().right ?? Infinity,
+        clientWidth: document.documentElement.clientWidth,
       };
     });
     check(first.scrollY === 0, `${at}: the page opens at its top`);
-    // On a phone the header, the guide and the controls still come first: only measured.
     if (width >= 820) {
       check(first.table < height, `${at}: the results table starts on the first screen (top ${Math.round(first.table)} < ${height})`);
       check(first.firstRow <= height, `${at}: its first row is on the first screen (${Math.round(first.firstRow)})`);
+    } else {
+      // On a phone the controls sit two columns wide and the header is shorter, so the results'
+      // heading (at least its first three lines) is on the first screen; the rows follow on scrolling.
+      check(first.table + 60 < height, `${at}: the results table's heading starts on the first screen (top ${Math.round(first.table)}, viewport ${height})`);
     }
+    check(first.captionRight <= first.clientWidth + 0.5, `${at}: the results' heading wraps within the screen (right ${Math.round(first.captionRight)} ≤ ${first.clientWidth})`);
     console.log(`     ${at}: results table at ${Math.round(first.table)} px, first chart at ${Math.round(first.chart)} px (viewport ${height})`);
     const links = await page.$$eval('#guide-steps a', (as) => as.filter((a) => a.getBoundingClientRect().height > 0).length);
     check(links === 3, `${at}: the folded guide keeps its three links (${links}, ${Math.round(first.guide)} px high)`);

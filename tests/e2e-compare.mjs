@@ -1,4 +1,4 @@
-// Browser test of "compare runs" in the week explorer (issue 11): node tests/e2e-compare.mjs URL [ARTIFACT_DIR]
+// Browser test of "compare runs" in the week explorer: node tests/e2e-compare.mjs URL [ARTIFACT_DIR]
 // Pins the default run, changes the cluster, and checks that the comparison table shows the pinned
 // and the current numbers (the table's before and after), that they differ and that the change
 // shown is current − pinned; that the charts draw the pinned run (descriptions, readout); that the

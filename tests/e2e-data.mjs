@@ -1,5 +1,5 @@
 // Browser test of the Data and Train pages on a phone (390 px): node tests/e2e-data.mjs URL [ARTIFACT_DIR]
-// Imports generated files through the file inputs and checks what issue 11 found wrong there:
+// Imports generated files through the file inputs and checks what a user can get wrong there:
 // - no page wider than the screen (the Data page, and Train after "apply");
 // - a binary file's error quotes a short window of its first line and does not widen the page;
 // - an extra field is not blamed on a decimal comma; a week CSV in the price input names the other input;

@@ -1,4 +1,4 @@
-// The small teaching-tool items of issue 11: node tests/e2e-teaching.mjs URL [ARTIFACT_DIR]
+// The small teaching-tool items: node tests/e2e-teaching.mjs URL [ARTIFACT_DIR]
 // - The guided start's "Reproduce Table 2" switches the Experiments page to the table2 preset when
 //   that page is already open with another preset (from another link, and with the preset chosen in
 //   the form while the link is the page's own).

@@ -1,4 +1,4 @@
-//! PSC-ML Lab in the browser (issue 5). One component per page: [`week_page::WeekPage`],
+//! PSC-ML Lab in the browser. One component per page: [`week_page::WeekPage`],
 //! [`train_page::TrainPage`], [`experiments_page::ExperimentsPage`], [`data_page::DataPage`],
 //! [`about_page::AboutPage`], chosen by the URL hash ([`route`]). Parts:
 //! [`controls::Controls`], [`chart::WeekChart`], [`results::ResultsTable`]. The pages hold no

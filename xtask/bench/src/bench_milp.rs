@@ -23,7 +23,7 @@ use std::time::Instant;
 use xtask::cli::MilpArgs;
 use xtask::cmd::root;
 
-/// The wasm target per week (issue 3).
+/// The wasm target per week.
 const WASM_TARGET_MS: f64 = 100.0;
 /// How far the browser's objective may be from the native one (relative).
 const WASM_REL_TOL: f64 = 1e-6;

@@ -52,7 +52,14 @@ pub fn write_table(out: &mut impl Write, f: &Fidelity) -> std::io::Result<()> {
     )?;
     let r = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:+.2}"));
     let eur = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}"));
-    for m in &f.methods {
+    // A method the run did not include at all gets one line below instead of a row of dashes.
+    let absent: Vec<&str> = f
+        .methods
+        .iter()
+        .filter(|m| m.weeks.is_empty())
+        .map(|m| m.method.name())
+        .collect();
+    for m in f.methods.iter().filter(|m| !m.weeks.is_empty()) {
         writeln!(
             out,
             "{:<13} {:>6} {:>7} {:>8} {:>9} {:>9} {:>10}",
@@ -75,7 +82,14 @@ pub fn write_table(out: &mut impl Write, f: &Fidelity) -> std::io::Result<()> {
     };
     // Methods that miss the same weeks share a line (usually all of them, in a small run).
     let mut gaps: Vec<(Vec<&str>, &[u32])> = Vec::new();
-    for m in f.methods.iter().filter(|m| !m.missing_weeks.is_empty()) {
+    if !absent.is_empty() {
+        writeln!(out, "not in the run: {}", absent.join(", "))?;
+    }
+    for m in f
+        .methods
+        .iter()
+        .filter(|m| !m.weeks.is_empty() && !m.missing_weeks.is_empty())
+    {
         match gaps.iter_mut().find(|g| g.1 == m.missing_weeks.as_slice()) {
             Some(g) => g.0.push(m.method.name()),
             None => gaps.push((vec![m.method.name()], &m.missing_weeks)),
@@ -97,4 +111,59 @@ pub fn write_table(out: &mut impl Write, f: &Fidelity) -> std::io::Result<()> {
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use psc_core::experiment::WeekRow;
+    use psc_core::{Cluster, Method};
+
+    /// A run of conventional control and PSC alone on weeks 1 and 2 of the paper's Table 2.
+    fn two_methods() -> Summary {
+        let row = |method, week, cost| WeekRow {
+            cluster: Cluster::C50,
+            week,
+            method,
+            variant: String::new(),
+            weeks: 1,
+            mean_cost_eur: cost,
+            mean_hp_cost_eur: cost / 2.0,
+            mean_comfort_kh: 0.0,
+            mean_stored_heat_change_kwh: 0.0,
+            improvement_vs_conventional: None,
+            hp_improvement_vs_conventional: None,
+        };
+        let mut summary: Summary = serde_json::from_str(
+            r#"{"name":"t","methods":[],"table2":[],"loss_curves":[],"notes":[]}"#,
+        )
+        .unwrap();
+        summary.table2 = vec![
+            row(Method::Conventional, 1, 320.0),
+            row(Method::Conventional, 2, 200.0),
+            row(Method::Psc, 1, 310.0),
+            row(Method::Psc, 2, 190.0),
+        ];
+        summary
+    }
+
+    #[test]
+    fn methods_the_run_lacks_get_one_line_not_a_row_of_dashes() {
+        let f = fidelity(&two_methods()).unwrap();
+        let mut out = Vec::new();
+        write_table(&mut out, &f).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let rows: Vec<&str> = text.lines().skip(2).collect();
+        assert!(rows[0].starts_with("conventional "), "{text}");
+        assert!(rows[1].starts_with("psc "), "{text}");
+        assert!(
+            text.contains("not in the run: optimal, psc-ann\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("conventional, psc: not in the run: week(s) 3,"),
+            "{text}"
+        );
+        assert!(!text.contains("psc-ann       "), "{text}");
+    }
 }

@@ -321,7 +321,7 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
     let status = text(&find(&root, "#status"));
     assert!(
         status.starts_with("Simulated ")
-            && status.ends_with(&format!("with {} method(s).", first_methods.len())),
+            && status.ends_with(&format!("with {} methods.", first_methods.len())),
         "{status}"
     );
     let note = text(&find(&root, "#shipped-model-note"));

@@ -317,10 +317,7 @@ mod tests {
         Summary {
             table2,
             methods,
-            ..serde_json::from_str(
-                "{\"name\":\"t\",\"methods\":[],\"table2\":[],\"loss_curves\":[],\"notes\":[]}",
-            )
-            .unwrap()
+            ..psc_core::experiment::summarise("t", &[], &[], &[])
         }
     }
 

@@ -134,10 +134,7 @@ mod tests {
             improvement_vs_conventional: None,
             hp_improvement_vs_conventional: None,
         };
-        let mut summary: Summary = serde_json::from_str(
-            r#"{"name":"t","methods":[],"table2":[],"loss_curves":[],"notes":[]}"#,
-        )
-        .unwrap();
+        let mut summary = psc_core::experiment::summarise("t", &[], &[], &[]);
         summary.table2 = vec![
             row(Method::Conventional, 1, 320.0),
             row(Method::Conventional, 2, 200.0),

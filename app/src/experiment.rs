@@ -17,7 +17,7 @@ use crate::form::{
 };
 use crate::protocol::Request;
 use crate::route::{compact_list, scenario_query};
-use crate::settings::expected;
+use crate::settings::{SettingKey, expected};
 
 /// Local-storage key of the last finished experiment ([`Outcome`]).
 pub const STORE_KEY: &str = "psc-ml-lab.experiment";
@@ -107,9 +107,17 @@ impl ExperimentForm {
                 *form.text_mut(field) = v;
             }
         }
-        form.price_year = link.value("prices", &expected("prices"), form.price_year);
-        form.end_of_week = link.value("end", &expected("end"), form.end_of_week);
-        if let Some(c) = link.list("clusters", &expected("cluster")) {
+        form.price_year = link.value(
+            SettingKey::Prices.key(),
+            &expected(SettingKey::Prices),
+            form.price_year,
+        );
+        form.end_of_week = link.value(
+            SettingKey::End.key(),
+            &expected(SettingKey::End),
+            form.end_of_week,
+        );
+        if let Some(c) = link.list("clusters", &expected(SettingKey::Cluster)) {
             form.clusters = c;
         }
         (form, link.finish("the Experiments page"))

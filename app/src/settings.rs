@@ -164,43 +164,84 @@ impl Refused {
     }
 }
 
-/// What a setting of the URL is and the values it takes (`("a cluster", "25, 50 or 80")`); `None`
-/// for a key that is no setting. The Train and Experiments pages read the same keys in the same
-/// words ([`expected`]).
-pub fn setting_choices(key: &str) -> Option<(&'static str, String)> {
-    let strings = |items: Vec<String>| one_of(&items);
-    Some(match key {
-        "cluster" => (
-            "a cluster",
-            strings(Cluster::ALL.map(|c| c.to_string()).to_vec()),
-        ),
-        "building" => ("a building", format!("0–{}", evaluation_buildings())),
-        "week" => ("a heating week", week_ranges(heating_weeks())),
-        "tariff" => (
-            "a tariff",
-            strings(TARIFFS.map(|t| tariff_key(t).to_string()).to_vec()),
-        ),
-        "prices" => (
-            "a price year",
-            strings(PriceYear::ALL.map(|y| y.to_string()).to_vec()),
-        ),
-        "weather" => (
-            "a weather year",
-            strings(WEATHERS.map(|w| weather_key(w).to_string()).to_vec()),
-        ),
-        "end" => (
-            "an end of the week",
-            strings(EndOfWeek::ALL.map(|e| e.name().to_string()).to_vec()),
-        ),
-        _ => return None,
-    })
+/// A setting of the week explorer as the URL names it: the one spelling of its key, which
+/// [`Settings::set`] reads, [`Settings::pairs`] writes and the link notes name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SettingKey {
+    Cluster,
+    Building,
+    Week,
+    Tariff,
+    Prices,
+    Weather,
+    End,
+}
+
+impl SettingKey {
+    /// Every setting, in the order of the form.
+    pub const ALL: [SettingKey; 7] = [
+        SettingKey::Cluster,
+        SettingKey::Building,
+        SettingKey::Week,
+        SettingKey::Tariff,
+        SettingKey::Prices,
+        SettingKey::Weather,
+        SettingKey::End,
+    ];
+
+    /// The key in the URL.
+    pub fn key(self) -> &'static str {
+        match self {
+            SettingKey::Cluster => "cluster",
+            SettingKey::Building => "building",
+            SettingKey::Week => "week",
+            SettingKey::Tariff => "tariff",
+            SettingKey::Prices => "prices",
+            SettingKey::Weather => "weather",
+            SettingKey::End => "end",
+        }
+    }
+
+    /// The setting of a URL key, `None` for a key that is no setting.
+    pub fn from_key(key: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.key() == key)
+    }
+
+    /// What the setting is and the values it takes (`("a cluster", "25, 50 or 80")`). The Train
+    /// and Experiments pages read the same keys in the same words ([`expected`]).
+    pub fn choices(self) -> (&'static str, String) {
+        let strings = |items: Vec<String>| one_of(&items);
+        match self {
+            SettingKey::Cluster => (
+                "a cluster",
+                strings(Cluster::ALL.map(|c| c.to_string()).to_vec()),
+            ),
+            SettingKey::Building => ("a building", format!("0–{}", evaluation_buildings())),
+            SettingKey::Week => ("a heating week", week_ranges(heating_weeks())),
+            SettingKey::Tariff => (
+                "a tariff",
+                strings(TARIFFS.map(|t| tariff_key(t).to_string()).to_vec()),
+            ),
+            SettingKey::Prices => (
+                "a price year",
+                strings(PriceYear::ALL.map(|y| y.to_string()).to_vec()),
+            ),
+            SettingKey::Weather => (
+                "a weather year",
+                strings(WEATHERS.map(|w| weather_key(w).to_string()).to_vec()),
+            ),
+            SettingKey::End => (
+                "an end of the week",
+                strings(EndOfWeek::ALL.map(|e| e.name().to_string()).to_vec()),
+            ),
+        }
+    }
 }
 
 /// What a setting's key takes, for the notes on a link: `a cluster (25, 50 or 80)`.
-pub fn expected(key: &str) -> String {
-    setting_choices(key)
-        .map(|(what, choices)| format!("{what} ({choices})"))
-        .unwrap_or_else(|| format!("a value of {key}"))
+pub fn expected(key: SettingKey) -> String {
+    let (what, choices) = key.choices();
+    format!("{what} ({choices})")
 }
 
 /// The page of the week explorer in the notes on its link.
@@ -266,58 +307,63 @@ impl Settings {
     /// Sets the setting named by its URL key (those of [`Self::pairs`]) from its URL value; an
     /// unknown key or an invalid value is refused, saying why (the setting keeps its value).
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), Refused> {
-        let ok = match key {
-            "cluster" => value.parse::<Cluster>().map(|c| self.cluster = c).is_ok(),
-            "building" => value
+        let setting = SettingKey::from_key(key).ok_or(Refused::NotASetting)?;
+        let ok = match setting {
+            SettingKey::Cluster => value.parse::<Cluster>().map(|c| self.cluster = c).is_ok(),
+            SettingKey::Building => value
                 .parse()
                 .ok()
                 .filter(|b| *b <= evaluation_buildings())
                 .map(|b| self.building = b)
                 .is_some(),
-            "week" => value
+            SettingKey::Week => value
                 .parse()
                 .ok()
                 .filter(|w| heating_weeks().contains(w))
                 .map(|w| self.week = w)
                 .is_some(),
-            "tariff" => TARIFFS
+            SettingKey::Tariff => TARIFFS
                 .into_iter()
                 .find(|t| tariff_key(*t) == value)
                 .map(|t| self.tariff = t)
                 .is_some(),
-            "prices" => value
+            SettingKey::Prices => value
                 .parse::<PriceYear>()
                 .map(|y| self.price_year = y)
                 .is_ok(),
-            "weather" => WEATHERS
+            SettingKey::Weather => WEATHERS
                 .into_iter()
                 .find(|w| weather_key(*w) == value)
                 .map(|w| self.weather = w)
                 .is_some(),
-            "end" => value
+            SettingKey::End => value
                 .parse::<EndOfWeek>()
                 .map(|e| self.end_of_week = e)
                 .is_ok(),
-            _ => return Err(Refused::NotASetting),
         };
-        match setting_choices(key) {
-            Some((what, choices)) if !ok => Err(Refused::NotOne { what, choices }),
-            _ => Ok(()),
+        if ok {
+            Ok(())
+        } else {
+            let (what, choices) = setting.choices();
+            Err(Refused::NotOne { what, choices })
         }
     }
 
     /// Every setting as its URL key and value, in the order of the form ([`Self::set`] reads
     /// them back): the one spelling of the settings that the URL and a pinned run share.
     pub fn pairs(self) -> [(&'static str, String); 7] {
-        [
-            ("cluster", self.cluster.to_string()),
-            ("building", self.building.to_string()),
-            ("week", self.week.to_string()),
-            ("tariff", tariff_key(self.tariff).to_string()),
-            ("prices", self.price_year.year().to_string()),
-            ("weather", weather_key(self.weather).to_string()),
-            ("end", self.end_of_week.name().to_string()),
-        ]
+        SettingKey::ALL.map(|k| {
+            let value = match k {
+                SettingKey::Cluster => self.cluster.to_string(),
+                SettingKey::Building => self.building.to_string(),
+                SettingKey::Week => self.week.to_string(),
+                SettingKey::Tariff => tariff_key(self.tariff).to_string(),
+                SettingKey::Prices => self.price_year.year().to_string(),
+                SettingKey::Weather => weather_key(self.weather).to_string(),
+                SettingKey::End => self.end_of_week.name().to_string(),
+            };
+            (k.key(), value)
+        })
     }
 
     /// What of these settings differs from `other`, in words, in the order of the form

@@ -18,7 +18,7 @@ use crate::form::{
 };
 use crate::protocol::TrainJob;
 use crate::route::{compact_list, scenario_query};
-use crate::settings::{Settings, building_label, evaluation_buildings, expected};
+use crate::settings::{SettingKey, Settings, building_label, evaluation_buildings, expected};
 
 /// Local-storage key of the last trained (or loaded) model.
 pub const STORE_KEY: &str = "psc-ml-lab.train";
@@ -53,10 +53,14 @@ impl TrainForm {
         let whole = "a whole number";
         let kinds = ModelKind::ALL.map(ModelKind::name);
         let form = Self {
-            cluster: link.value("cluster", &expected("cluster"), start.cluster),
+            cluster: link.value(
+                SettingKey::Cluster.key(),
+                &expected(SettingKey::Cluster),
+                start.cluster,
+            ),
             building: link.value_if(
-                "building",
-                &expected("building"),
+                SettingKey::Building.key(),
+                &expected(SettingKey::Building),
                 |b| *b <= evaluation_buildings(),
                 0usize,
             ),
@@ -76,8 +80,16 @@ impl TrainForm {
             trees: link.value("trees", whole, 50),
             depth: link.value("depth", whole, 6),
             seed: link.value("seed", whole, 1),
-            price_year: link.value("prices", &expected("prices"), start.price_year),
-            end_of_week: link.value("end", &expected("end"), start.end_of_week),
+            price_year: link.value(
+                SettingKey::Prices.key(),
+                &expected(SettingKey::Prices),
+                start.price_year,
+            ),
+            end_of_week: link.value(
+                SettingKey::End.key(),
+                &expected(SettingKey::End),
+                start.end_of_week,
+            ),
         };
         (form, link.finish("the Train page"))
     }

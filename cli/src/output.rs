@@ -1,6 +1,6 @@
 //! Tables, CSV and JSON the CLI prints.
 
-use crate::MethodRun;
+use crate::args::MethodRun;
 use anyhow::{Context, Result};
 use psc_core::controller::{Diagnostics, Explanation};
 use serde::Serialize;

@@ -2,6 +2,7 @@
 //! optimally, trains a model on the expert's schedules and writes the same model JSON the app
 //! downloads (`psc_core::learning::TrainedModel`), which `psclab run --model` and the app both load.
 
+use crate::args::{DataArgs, building_params, read_json, scenarios};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use psc_core::controller::OptimalControl;
@@ -55,13 +56,13 @@ pub struct TrainArgs {
     #[arg(long)]
     pub out: PathBuf,
     #[command(flatten)]
-    pub data: crate::DataArgs,
+    pub data: DataArgs,
 }
 
 /// The model configuration from the kind, the optional JSON and the flags.
 fn model_config(args: &TrainArgs) -> Result<ModelConfig> {
     let mut config = match &args.model_config {
-        Some(path) => crate::read_json(path)?,
+        Some(path) => read_json(path)?,
         None => ModelConfig::default_for(args.model),
     };
     let mlp_flags = [
@@ -101,8 +102,8 @@ pub fn run(args: TrainArgs) -> Result<()> {
     let started = Instant::now();
     let config = model_config(&args)?;
     let cluster = args.cluster;
-    let set = crate::scenarios(&args.data)?;
-    let params: BuildingParams = crate::building_params(&args.data, Some(cluster))?;
+    let set = scenarios(&args.data)?;
+    let params: BuildingParams = building_params(&args.data, Some(cluster))?;
     let weeks: Vec<Week> = args
         .weeks
         .iter()

@@ -1,81 +1,36 @@
-//! PSC-ML Lab in the browser. One component per page: [`week_page::WeekPage`],
-//! [`train_page::TrainPage`], [`experiments_page::ExperimentsPage`], [`data_page::DataPage`],
-//! [`about_page::AboutPage`], chosen by the URL hash ([`route`]). Parts:
-//! [`controls::Controls`], [`chart::WeekChart`], [`results::ResultsTable`]. The pages hold no
-//! domain logic: their state is plain Rust, tested natively — the week explorer's URL state in
-//! [`settings`], the data and runs in [`data`], what the Data page shows and imports in [`data_view`]
-//! and its parameter form in [`params_form`], the Train form and model in [`train`], the
-//! Experiments form, worker pool and outcome in [`experiment`] and what its tables show in
-//! [`experiment_results`], the state the pages share in [`state`]. The browser's services have
-//! modules of their own: [`storage`] (local storage), [`files`] (downloads, reading a chosen
-//! file), [`workers`] (Web Workers, speaking [`protocol`]).
+//! PSC-ML Lab in the browser, in four rooms whose imports run one way:
 //!
-//! Imports run one way: pages → parts → plain modules → browser services, and no page imports
-//! another.
+//! - [`pages`]: one component per page, chosen by the URL hash, each beside its plain state
+//!   (tested natively, without a DOM);
+//! - [`widgets`]: parts that several pages show: the week chart, the results tables, the
+//!   controls, the guide, the parameter form;
+//! - [`session`]: what the pages share: the week explorer's settings and pinned run, the imported
+//!   data and the runs;
+//! - [`platform`]: the browser's services: URL hash, local storage, files, focus, Web Workers and
+//!   their protocol, the shipped models and the scenario cache.
+//!
+//! pages → widgets → session → platform → `psc_core`; no module imports one that imports it.
 
-// Pages (components only; each one uses the plain modules below, never another page).
-pub mod about_page;
-pub mod data_page;
-pub mod experiments_page;
-pub mod train_page;
-pub mod week_page;
-
-// Parts of pages (components).
-pub mod chart;
-pub mod controls;
-pub mod guide;
-pub mod paper_comparison;
-pub mod price_years;
-pub mod results;
-pub mod shipped_note;
-
-// Page state and domain logic as plain Rust (tested natively, without a DOM).
-pub mod data;
-pub mod data_view;
-pub mod experiment;
-pub mod experiment_results;
-pub mod form;
-pub mod params_form;
-pub mod pin;
-pub mod protocol;
-pub mod settings;
-pub mod shipped_models;
-pub mod state;
-pub mod train;
-
-// The browser: URL hash, local storage, files, Web Workers.
-pub mod files;
-pub mod route;
-pub mod storage;
-pub mod workers;
+pub mod pages;
+pub mod platform;
+pub mod session;
+pub mod widgets;
 
 use leptos::prelude::*;
 
-use crate::about_page::AboutPage;
-use crate::data_page::DataPage;
-use crate::experiments_page::ExperimentsPage;
-use crate::guide::{Guide, GuidedStart};
-use crate::pin::week_hash;
-use crate::route::{Nav, Page, location_hash};
-use crate::state::{AppState, PinnedRun};
-use crate::train_page::TrainPage;
-use crate::week_page::WeekPage;
+use crate::pages::about::AboutPage;
+use crate::pages::data::DataPage;
+use crate::pages::experiments::ExperimentsPage;
+use crate::pages::train::TrainPage;
+use crate::pages::week::WeekPage;
+use crate::platform::route::{Nav, Page, location_hash};
+use crate::session::pin::week_hash;
+use crate::session::{AppState, PinnedRun};
+use crate::widgets::guide::{Guide, GuidedStart};
 
 /// Moves the keyboard focus to the new page's heading, so screen readers announce the page.
 fn focus_page_title() {
-    focus_by_id("page-title");
-}
-
-/// Moves the keyboard focus to the element with that id (a heading with `tabindex="-1"`), if any.
-pub(crate) fn focus_by_id(id: &str) {
-    use wasm_bindgen::JsCast;
-    if let Some(el) = web_sys::window()
-        .and_then(|w| w.document())
-        .and_then(|d| d.get_element_by_id(id))
-        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
-    {
-        let _ = el.focus();
-    }
+    crate::platform::focus::focus_by_id("page-title");
 }
 
 /// The app: header, navigation and the page the hash names.

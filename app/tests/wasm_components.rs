@@ -11,24 +11,29 @@ use std::sync::Arc;
 
 use leptos::mount::mount_to;
 use leptos::prelude::*;
-use psc_app::chart::{WeekChart, css_color, describe_with, method_color, panels, week_extras};
-use psc_app::controls::Controls;
-use psc_app::data::{WeekRun, load_week, run_week};
-use psc_app::data_page::DataPage;
-use psc_app::data_view::{ImportKind, Imported, error_context, import_text};
-use psc_app::experiment::{Outcome, STORE_KEY as EXPERIMENT_STORE_KEY};
-use psc_app::experiment_results::method_headers;
-use psc_app::experiments_page::ExperimentsPage;
-use psc_app::price_years::{PriceYearsSection, describe as describe_price_years, study};
-use psc_app::results::ResultsTable;
-use psc_app::route::Page;
-use psc_app::settings::{
+use psc_app::App;
+use psc_app::pages::data::DataPage;
+use psc_app::pages::data::state::{ImportKind, Imported, error_context, import_text};
+use psc_app::pages::experiments::ExperimentsPage;
+use psc_app::pages::experiments::price_years::{
+    PriceYearsSection, describe as describe_price_years, study,
+};
+use psc_app::pages::experiments::results::method_headers;
+use psc_app::pages::experiments::state::{Outcome, STORE_KEY as EXPERIMENT_STORE_KEY};
+use psc_app::pages::train::TrainPage;
+use psc_app::pages::train::state::{STORE_KEY as TRAIN_STORE_KEY, Trained, apply_model};
+use psc_app::platform::route::Page;
+use psc_app::platform::storage;
+use psc_app::session::runs::{WeekRun, load_week, run_week};
+use psc_app::session::settings::{
     Settings, TARIFFS, end_of_week_note, evaluation_buildings, heating_weeks, tariff_key,
 };
-use psc_app::state::{AppState, PARAMS_KEY, PRICES_KEY};
-use psc_app::train::{STORE_KEY as TRAIN_STORE_KEY, Trained, apply_model};
-use psc_app::train_page::TrainPage;
-use psc_app::{App, storage};
+use psc_app::session::{AppState, PARAMS_KEY, PRICES_KEY};
+use psc_app::widgets::chart::{
+    WeekChart, css_color, describe_with, method_color, panels, week_extras,
+};
+use psc_app::widgets::controls::Controls;
+use psc_app::widgets::results::ResultsTable;
 use psc_core::experiment::saving;
 use psc_core::import::week_to_csv;
 use psc_core::scenario::{PriceYear, TariffKind};
@@ -141,7 +146,7 @@ thread_local! {
 /// The default week with every method, run once for all tests of this file. PSC-ANN's model is
 /// fetched from `models/` beside the page first (the test runner serves app/).
 async fn week_run() -> Arc<WeekRun> {
-    psc_app::shipped_models::fetched(Settings::default().cluster)
+    psc_app::platform::shipped_models::fetched(Settings::default().cluster)
         .await
         .expect("the shipped model is fetched");
     RUN.with(|r| {
@@ -721,7 +726,7 @@ async fn a_link_sets_the_end_of_the_week_and_the_run_keeps_it_in_the_url() {
 
 /// A small model trained as the Train page's worker does (a few trees on one week).
 fn small_model() -> Trained {
-    use psc_app::protocol::{Request, Response, TrainJob, handle};
+    use psc_app::platform::protocol::{Request, Response, TrainJob, handle};
     use psc_core::learning::{ForestConfig, ModelConfig};
     let job = TrainJob {
         cluster: Cluster::C25,

@@ -6,9 +6,9 @@
 //! (`WASM_BINDGEN_USE_DEDICATED_WORKER=1`), where the real worker runs too.
 #![cfg(target_arch = "wasm32")]
 
-use psc_app::data::scenarios_for;
-use psc_app::experiment::finish;
-use psc_app::protocol::{Request, Response, TrainJob, handle};
+use psc_app::pages::experiments::state::finish;
+use psc_app::platform::protocol::{Request, Response, TrainJob, handle};
+use psc_app::platform::scenarios::scenarios_for;
 use psc_core::experiment::{Experiment, ExperimentConfig, Task, TaskOutput, preset};
 use psc_core::learning::{ForestConfig, ModelConfig, Regressor, TrainedModel};
 use psc_core::scenario::ScenarioConfig;

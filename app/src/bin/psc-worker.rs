@@ -1,7 +1,7 @@
 //! The Web Worker trunk builds (`data-type="worker"`, started by public/psc-worker_loader.js):
-//! passes each message to [`psc_app::protocol::handle`] and posts the responses back as JSON strings.
+//! passes each message to [`psc_app::platform::protocol::handle`] and posts the responses back as JSON strings.
 
-use psc_app::protocol::{Response, handle};
+use psc_app::platform::protocol::{Response, handle};
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};

@@ -11,7 +11,7 @@ use psc_core::controller::{Explanation, Rule};
 use psc_core::scenario::CalendarDate;
 use psc_core::{Method, ModelKind};
 
-use crate::data::{ScenarioDays, WeekRun};
+use crate::session::runs::{ScenarioDays, WeekRun};
 
 const INPUT_COLOR: RGBColor = RGBColor(60, 60, 60);
 const BAND_COLOR: RGBColor = RGBColor(0, 128, 0);
@@ -93,7 +93,7 @@ pub struct Extras {
     /// Rows of coloured cells drawn under the plot on its x scale (the rule that decided each
     /// slot).
     pub strips: Vec<Strip>,
-    /// The pinned run's lines ([`crate::pin`]), drawn dashed and lighter in their own colours
+    /// The pinned run's lines ([`crate::session::pin`]), drawn dashed and lighter in their own colours
     /// under the current run's, slot by slot of the pinned run's own week.
     pub pinned: Vec<Series>,
     /// Each line in a row of its own on the same axes (small multiples), named in its row: step
@@ -1321,7 +1321,7 @@ pub fn ChartFooter(
     let button_id = format!("{canvas_id}-png");
     view! {
         <button type="button" class="png" id=button_id aria-label=label
-            on:click=move |_| set_error.set(crate::files::download_canvas(&canvas_id, &file).err())>
+            on:click=move |_| set_error.set(crate::platform::files::download_canvas(&canvas_id, &file).err())>
             "PNG"
         </button>
         <Show when=move || error.get().is_some()>
@@ -1553,7 +1553,7 @@ pub fn Readout(
     point: RwSignal<Option<(f64, f64)>>,
     /// The positioned box the card is placed in.
     anchor: NodeRef<html::Div>,
-    /// The pinned run, if any ([`crate::pin`]).
+    /// The pinned run, if any ([`crate::session::pin`]).
     #[prop(optional)]
     pinned: Option<Signal<Option<std::sync::Arc<WeekRun>>>>,
 ) -> impl IntoView {
@@ -1664,7 +1664,7 @@ const LEADS: [&str; 5] = [
 #[component]
 pub fn WeekChart(
     run: Signal<Option<std::sync::Arc<WeekRun>>>,
-    /// A pinned run to draw beside this one, dashed and lighter ([`crate::pin`]).
+    /// A pinned run to draw beside this one, dashed and lighter ([`crate::session::pin`]).
     #[prop(optional)]
     pinned: Option<Signal<Option<std::sync::Arc<WeekRun>>>>,
 ) -> impl IntoView {
@@ -1758,8 +1758,8 @@ pub fn RuleLegend(run: Signal<Option<std::sync::Arc<WeekRun>>>) -> impl IntoView
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::run_week;
-    use crate::settings::Settings;
+    use crate::session::runs::run_week;
+    use crate::session::settings::Settings;
 
     #[test]
     fn panels_cover_inputs_and_every_method() {
@@ -1925,7 +1925,7 @@ mod tests {
     /// weather and demand are the scenario's week 2 on its 2021 calendar (from Friday 8 January).
     #[test]
     fn imported_prices_date_ticks_readout_and_descriptions() {
-        use crate::data::{ImportedPrices, run_week_with};
+        use crate::session::runs::{ImportedPrices, run_week_with};
         use psc_core::import::PriceSeries;
         let prices = ImportedPrices {
             file: "smard-2025.csv".into(),

@@ -6,7 +6,7 @@ use leptos::prelude::*;
 use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
 
-use crate::settings::{
+use crate::session::settings::{
     Settings, TARIFFS, WEATHERS, building_label, end_of_week_label, end_of_week_note,
     evaluation_buildings, heating_weeks, tariff_key, tariff_label, weather_key, weather_label,
 };

@@ -8,10 +8,10 @@ use std::sync::Arc;
 use leptos::prelude::*;
 use psc_core::{Cluster, Method, ModelKind};
 
-use crate::data::WeekRun;
-use crate::settings::Settings;
-use crate::shipped_models::{ShippedUse, fetched, model_url, run_shipped_model, shipped};
-use crate::train::TrainForm;
+use crate::pages::train::state::TrainForm;
+use crate::platform::shipped_models::{ShippedUse, fetched, model_url, run_shipped_model, shipped};
+use crate::session::runs::WeekRun;
+use crate::session::settings::Settings;
 
 /// A Train page link set up to train `kind` on the shipped model's building and weeks.
 pub fn train_link(used: &ShippedUse, settings: &Settings, kind: ModelKind) -> String {
@@ -180,7 +180,7 @@ pub fn ShippedModelNote(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::{run_methods, run_week};
+    use crate::session::runs::{run_methods, run_week};
 
     #[test]
     fn the_note_says_whether_the_model_ran_is_on_its_way_or_failed() {
@@ -274,7 +274,7 @@ mod tests {
                 (form.cluster, form.building, form.kind),
                 (s.cluster, entry.training_building, kind)
             );
-            let weeks = crate::form::parse_weeks(&form.weeks).unwrap();
+            let weeks = crate::session::form::parse_weeks(&form.weeks).unwrap();
             assert_eq!(weeks, entry.training_weeks);
         }
     }

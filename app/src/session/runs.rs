@@ -2,44 +2,21 @@
 //! method on them.
 
 use std::cell::RefCell;
-use std::rc::Rc;
 use std::sync::Arc;
 
 use psc_core::controller::reference_controller;
 use psc_core::import::{PriceSeries, PriceWeek};
 use psc_core::scenario::CalendarDate;
 use psc_core::scenario::imported_week_prices;
-use psc_core::scenario::{ScenarioConfig, ScenarioSet, TariffKind};
+use psc_core::scenario::{ScenarioConfig, TariffKind};
 use psc_core::{BuildingParams, Method, Trajectory, Week, simulate_explained};
 use serde::{Deserialize, Serialize};
 
-use crate::settings::{
+use crate::platform::scenarios::scenarios_for;
+use crate::platform::shipped_models::{ShippedUse, run_shipped_model};
+use crate::session::settings::{
     Settings, building_label, heating_weeks, tariff_label, weather_label, week_ranges,
 };
-use crate::shipped_models::{ShippedUse, run_shipped_model};
-
-thread_local! {
-    /// Building a set parses the embedded assets and calibrates the clusters: do it once per
-    /// scenario configuration and page (at most 2 × 2 × 2 of them).
-    static SCENARIOS: RefCell<Vec<(ScenarioConfig, Rc<ScenarioSet>)>> = const { RefCell::new(Vec::new()) };
-}
-
-/// The scenario set of a configuration, built on first use.
-pub fn scenarios_for(config: &ScenarioConfig) -> Result<Rc<ScenarioSet>, String> {
-    if let Some(set) =
-        SCENARIOS.with_borrow(|v| v.iter().find(|(c, _)| c == config).map(|(_, s)| s.clone()))
-    {
-        return Ok(set);
-    }
-    let set = Rc::new(ScenarioSet::new(config).map_err(|e| e.to_string())?);
-    SCENARIOS.with_borrow_mut(|v| v.push((config.clone(), set.clone())));
-    Ok(set)
-}
-
-/// The scenario set of the core's default configuration.
-pub fn scenarios() -> Result<Rc<ScenarioSet>, String> {
-    scenarios_for(&ScenarioConfig::default())
-}
 
 /// The week the settings name.
 pub fn load_week(settings: &Settings) -> Result<Week, String> {
@@ -275,7 +252,7 @@ pub fn run_week_kept(
     custom: Option<&BuildingParams>,
     prices: Option<&Arc<ImportedPrices>>,
 ) -> Result<Arc<WeekRun>, String> {
-    let model = crate::shipped_models::shipped_model(settings.cluster).map(|m| m.is_ok());
+    let model = crate::platform::shipped_models::shipped_model(settings.cluster).map(|m| m.is_ok());
     // The page's prices are shared (a year of hours): the key keeps a handle, not a copy.
     let key: RunKey = (*settings, custom.cloned(), prices.cloned(), model);
     let kept = RECENT_RUNS.with_borrow(|runs| {
@@ -298,7 +275,7 @@ pub fn run_week_kept(
 
 /// [`run_week`], with the week priced by the imported `prices` when given. After the methods
 /// without a model, PSC-ANN runs with the app's shipped model of the settings' cluster
-/// ([`crate::shipped_models`]), so the week explorer shows the paper's method from the first visit.
+/// ([`crate::platform::shipped_models`]), so the week explorer shows the paper's method from the first visit.
 pub fn run_week_with(
     settings: &Settings,
     custom: Option<&BuildingParams>,
@@ -404,7 +381,7 @@ mod tests {
         );
         let s1 = scenarios_for(&b.scenario_config()).unwrap();
         let s2 = scenarios_for(&b.scenario_config()).unwrap();
-        assert!(Rc::ptr_eq(&s1, &s2));
+        assert!(std::rc::Rc::ptr_eq(&s1, &s2));
     }
 
     fn imported(hours: usize) -> ImportedPrices {

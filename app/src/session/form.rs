@@ -5,8 +5,8 @@
 use std::fmt::Display;
 use std::str::FromStr;
 
-use crate::route::{hash_pairs, hash_value};
-use crate::settings::heating_weeks;
+use crate::platform::route::{hash_pairs, hash_value};
+use psc_core::scenario::HEATING_WEEKS;
 
 /// Why a page did not use a value of its link.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -191,7 +191,7 @@ pub fn parse_weeks(text: &str) -> Result<Vec<u32>, String> {
             .trim()
             .parse()
             .map_err(|_| format!("`{}` is not a week number", part.trim()))?;
-        if !heating_weeks().contains(&w) {
+        if !HEATING_WEEKS.contains(&w) {
             return Err(format!("week {w} is not a heating week (1–12, 39–52)"));
         }
         if !weeks.contains(&w) {

@@ -12,9 +12,9 @@ use psc_core::import::{
 use psc_core::scenario::{CalendarDate, YearSeries};
 use psc_core::{BuildingParams, Cluster};
 
-use crate::chart::{Panel, SLOT_DAYS, Series};
-use crate::data::{ImportedPrices, ScenarioDays};
-use crate::settings::{Settings, heating_weeks, week_ranges};
+use crate::session::runs::{ImportedPrices, ScenarioDays};
+use crate::session::settings::{Settings, heating_weeks, week_ranges};
+use crate::widgets::chart::{Panel, SLOT_DAYS, Series};
 
 const INK: plotters::style::RGBColor = plotters::style::RGBColor(60, 60, 60);
 
@@ -349,7 +349,7 @@ mod tests {
 
     #[test]
     fn good_and_bad_week_csv() {
-        let week = crate::data::load_week(&Settings::default()).unwrap();
+        let week = crate::session::runs::load_week(&Settings::default()).unwrap();
         let text = week_to_csv(&week, Some("2018-01-08T00:00"));
         match import_text(ImportKind::WeekCsv, "good.csv", Some(text.clone())) {
             Imported::Week { week: w, .. } => assert_eq!(w.slots, week.slots()),
@@ -392,7 +392,7 @@ mod tests {
 
     #[test]
     fn an_imported_week_in_kilowatts_is_warned_about_beside_it() {
-        let week = crate::data::load_week(&Settings::default()).unwrap();
+        let week = crate::session::runs::load_week(&Settings::default()).unwrap();
         let text = week_to_csv(&week, Some("2018-01-08T00:00"));
         let settings = Settings::default();
         let warnings =
@@ -452,7 +452,7 @@ mod tests {
 
     #[test]
     fn an_imported_week_is_dated_by_its_time_column_or_says_why_not() {
-        let week = crate::data::load_week(&Settings::default()).unwrap();
+        let week = crate::session::runs::load_week(&Settings::default()).unwrap();
         let load = |start: Option<&str>| match import_text(
             ImportKind::WeekCsv,
             "w.csv",
@@ -513,7 +513,7 @@ mod tests {
 
     #[test]
     fn a_price_that_rounds_to_zero_is_described_without_a_sign() {
-        use crate::chart::{describe, fixed};
+        use crate::widgets::chart::{describe, fixed};
         assert_eq!(
             (fixed(-0.3, 0), fixed(-0.004, 2), fixed(-0.6, 0)),
             ("0".into(), "0.00".into(), "-1".into())

@@ -8,9 +8,12 @@ use psc_core::scenario::{
 };
 use psc_core::{BuildingParams, Cluster, EndOfWeek};
 
-use crate::form::{NotUsed, Unused, one_of};
-use crate::pin::PIN_KEY;
-use crate::route::{Page, hash_pairs};
+use crate::platform::route::{Page, hash_pairs};
+use crate::session::form::{NotUsed, Unused, one_of};
+
+/// The URL key of the pinned run ([`crate::session::pin`]), which the week explorer's link carries
+/// beside its settings.
+pub const PIN_KEY: &str = "pin";
 
 /// The paper's heating weeks, in calendar order.
 pub fn heating_weeks() -> &'static [u32] {
@@ -257,7 +260,7 @@ impl Settings {
     /// The settings a link gives, and what of it the week explorer did not use: unknown keys,
     /// values that are no choice of their setting (the setting keeps its default, which the note
     /// names) and a `page` that is no page. So an edited link never breaks the page, and the page
-    /// says what it shows instead. `pin` is read by [`crate::pin::pin_in`].
+    /// says what it shows instead. `pin` is read by [`crate::session::pin::pin_in`].
     pub fn from_link(text: &str) -> (Self, Vec<NotUsed>) {
         let mut settings = Self::default();
         let mut refused = Vec::new();

@@ -5,12 +5,9 @@
 //! — so a copied link reproduces the comparison. One pin at a time: the charts tell the pinned
 //! run from the current one by its dashes, which a second pin could not have.
 
-use crate::form::{NotUsed, Unused, ignored_note};
-use crate::route::hash_value;
-use crate::settings::Settings;
-
-/// The URL key of the pin.
-pub const PIN_KEY: &str = "pin";
+use crate::platform::route::hash_value;
+use crate::session::form::{NotUsed, Unused, ignored_note};
+use crate::session::settings::{PIN_KEY, Settings};
 
 /// What a link says about a pin.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,5 +1,5 @@
 //! The week explorer: one week of one building under one tariff, every method on it, the paper's
-//! appendix figure and the weekly table; and, with a pinned run ([`crate::pin`]), that run beside
+//! appendix figure and the weekly table; and, with a pinned run ([`crate::session::pin`]), that run beside
 //! it: its numbers in a comparison table, its lines dashed in the charts.
 
 use std::sync::Arc;
@@ -7,15 +7,15 @@ use std::time::Duration;
 
 use leptos::prelude::*;
 
-use crate::chart::WeekChart;
-use crate::controls::Controls;
-use crate::data::{WeekRun, run_week_kept};
-use crate::form::count;
-use crate::pin::{link_note, pin_differences, pin_summary, week_hash};
-use crate::results::{ComparisonTable, ResultsTable};
-use crate::route::replace_hash;
-use crate::shipped_note::ShippedModelNote;
-use crate::state::{AppState, PinnedRun};
+use crate::pages::shipped_note::ShippedModelNote;
+use crate::platform::route::replace_hash;
+use crate::session::form::count;
+use crate::session::pin::{link_note, pin_differences, pin_summary, week_hash};
+use crate::session::runs::{WeekRun, run_week_kept};
+use crate::session::{AppState, PinnedRun};
+use crate::widgets::chart::WeekChart;
+use crate::widgets::controls::Controls;
+use crate::widgets::results::{ComparisonTable, ResultsTable};
 
 /// How long the controls must rest before the week runs again: a burst of changes (arrow keys
 /// through a select) runs once, and a single change still shows at once (a week takes ~10 ms).
@@ -50,7 +50,7 @@ pub fn WeekPage() -> impl IntoView {
         state.params.track();
         state.prices.track();
         // The shipped model, fetched on first use, arriving (shipped_models).
-        crate::shipped_models::track_arrivals();
+        crate::platform::shipped_models::track_arrivals();
         busy.set(true);
         generation.update_value(|g| *g += 1);
         let mine = generation.get_value();
@@ -58,7 +58,7 @@ pub fn WeekPage() -> impl IntoView {
         // (this starts it): the week waits for it, so that it shows its five methods at once, and
         // runs when it arrives (this effect tracks the arrivals) or, if it takes long, without it.
         let cluster = settings.get_untracked().cluster;
-        let model_pending = crate::shipped_models::shipped_model(cluster).is_none();
+        let model_pending = crate::platform::shipped_models::shipped_model(cluster).is_none();
         // The first run, and the one the model's arrival starts, yield to the browser just long
         // enough for the status line to show; changes are debounced.
         let delay = if previous.is_none_or(|waited| waited) {
@@ -79,7 +79,7 @@ pub fn WeekPage() -> impl IntoView {
             ) else {
                 return;
             };
-            if may_wait && crate::shipped_models::shipped_model(s.cluster).is_none() {
+            if may_wait && crate::platform::shipped_models::shipped_model(s.cluster).is_none() {
                 return;
             }
             let run = run_week_kept(&s, custom.as_ref(), prices.as_ref());
@@ -102,7 +102,7 @@ pub fn WeekPage() -> impl IntoView {
         };
         let custom = state.params.get();
         let prices = state.prices.get();
-        crate::shipped_models::track_arrivals();
+        crate::platform::shipped_models::track_arrivals();
         // After the current run's first paint (it waits 15 ms).
         set_timeout(
             move || {
@@ -126,7 +126,7 @@ pub fn WeekPage() -> impl IntoView {
     };
     let unpin = move |_| {
         pin.set(None);
-        crate::focus_by_id("pin");
+        crate::platform::focus::focus_by_id("pin");
     };
     let swap = move |_| {
         if let Some(p) = pin.get_untracked() {

@@ -1,14 +1,14 @@
 //! The About page: the paper's full reference, the method in short with its equations typeset in
 //! MathML (which browsers render natively, no fonts or scripts to load; the equations are those of
 //! docs/model.md), the data sources with links and their licences (from NOTICE and
-//! core/assets/README.md), and the way back to the guided start ([`crate::guide`]).
+//! core/assets/README.md), and the way back to the guided start ([`crate::widgets::guide`]).
 
 use leptos::prelude::*;
 
 use psc_core::{BuildingParams, paper};
 
-use crate::guide::Guide;
-use crate::params_form::capacity_kwh_per_k;
+use crate::widgets::guide::Guide;
+use crate::widgets::params_form::capacity_kwh_per_k;
 
 /// Static text; nothing runs here but the button that shows the guided start again.
 #[component]
@@ -32,7 +32,7 @@ pub fn AboutPage() -> impl IntoView {
                 <p>
                     <button class="btn secondary" id="guide-show" on:click=move |_| {
                         g.show();
-                        request_animation_frame(|| crate::focus_by_id("guide-title"));
+                        request_animation_frame(|| crate::platform::focus::focus_by_id("guide-title"));
                     }>"Show the guided start"</button>
                     <span class="hint">" Three steps through the paper: a week, a model, Table 2."</span>
                 </p>

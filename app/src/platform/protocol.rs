@@ -20,7 +20,7 @@ use psc_core::{BuildingParams, Cluster};
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
 
-use crate::data::scenarios_for;
+use crate::platform::scenarios::scenarios_for;
 
 /// Train one model on the optimal schedules of some weeks of one building.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -3,10 +3,15 @@
 //! progress bar, the step in words, a time-left estimate and cancel; results as the paper's table
 //! and a bar chart (savings on the total and on the heat pump's cost), downloadable as CSV and JSON,
 //! and kept in local storage until cleared. Before anything is run, the paper's Table 2 and
-//! Figure 1 beside our precomputed full-scale runs ([`crate::paper_comparison`]), each preset one
+//! Figure 1 beside our precomputed full-scale runs ([`crate::pages::experiments::paper_comparison`]), each preset one
 //! click from running live. The state and its logic are plain Rust in
-//! [`crate::experiment`] (form, worker pool, outcome) and [`crate::experiment_results`] (what the
+//! [`crate::pages::experiments::state`] (form, worker pool, outcome) and [`crate::pages::experiments::results`] (what the
 //! tables and the chart show); this component only binds them to the DOM and the workers.
+
+pub mod paper_comparison;
+pub mod price_years;
+pub mod results;
+pub mod state;
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -19,25 +24,25 @@ use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
 use web_sys::Worker;
 
-use crate::chart::Figure;
-use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
-use crate::experiment::{
-    ExperimentForm, Outcome, STORE_KEY, TextField, WorkerPool, finish, format_seconds, plan,
-};
-use crate::experiment_results::{
+use crate::pages::experiments::paper_comparison::PaperComparisonSection;
+use crate::pages::experiments::price_years::PriceYearsSection;
+use crate::pages::experiments::results::{
     bars, describe_bars, download_csv, draw_bars, loss_figure, method_cells, method_headers,
     method_name, scenario_words, table2, table2_cell,
 };
-use crate::files;
-use crate::form::{count, ignored_note};
-use crate::guide::Guide;
-use crate::paper_comparison::PaperComparisonSection;
-use crate::price_years::PriceYearsSection;
-use crate::protocol::Response;
-use crate::route::{Page, location_hash, replace_hash};
-use crate::storage;
-use crate::train::LOSS_UNIT;
-use crate::workers;
+use crate::pages::experiments::state::{
+    ExperimentForm, Outcome, STORE_KEY, TextField, WorkerPool, finish, format_seconds, plan,
+};
+use crate::pages::train::state::LOSS_UNIT;
+use crate::platform::files;
+use crate::platform::protocol::Response;
+use crate::platform::route::{Page, location_hash, replace_hash};
+use crate::platform::storage;
+use crate::platform::workers;
+use crate::session::form::{count, ignored_note};
+use crate::widgets::chart::Figure;
+use crate::widgets::controls::{end_of_week_hint, end_of_week_options, price_year_options};
+use crate::widgets::guide::Guide;
 
 /// A running experiment: its schedule and the workers that run it.
 struct Running {
@@ -58,7 +63,7 @@ impl Running {
 #[component]
 pub fn ExperimentsPage() -> impl IntoView {
     // The form from the link (a preset, overridden by what the link fills in).
-    let state = expect_context::<crate::state::AppState>();
+    let state = expect_context::<crate::session::AppState>();
     let (initial, ignored) = ExperimentForm::from_query(&location_hash());
     let form = RwSignal::new(initial);
     let price_year = Signal::derive(move || form.with(|f| f.price_year));
@@ -313,7 +318,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                     "Under each cost: the improvement over conventional control on the total cost, then on "
                     "the heat pump's cost alone (HP); 1 − cost ÷ cost of conventional control, positive: cheaper."
                 </p>
-                {crate::paper_comparison::run_fidelity_view(&o.config, &o.summary)}
+                {crate::pages::experiments::paper_comparison::run_fidelity_view(&o.config, &o.summary)}
                 <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
                 <table class="results" id="exp-results" aria-describedby="exp-results-note">
                     <caption id="exp-results-caption">{format!("{}: mean weekly results, {scenario} ({}, {} with {})", o.config.name, count(o.records.len(), "record", "records"), format_seconds(o.seconds), count(o.workers, "worker", "workers"))}</caption>
@@ -346,7 +351,7 @@ pub fn ExperimentsPage() -> impl IntoView {
     view! {
         <h2 id="page-title" tabindex="-1">"Experiments"</h2>
         <p>"The paper's protocol: tasks (reference methods per week, PSC-ML per week and run) run on a pool of Web Workers, one per core."</p>
-        <p class="note" id="exp-params-note">{move || crate::params_form::params_in_use_note(state.params.get().is_some())}</p>
+        <p class="note" id="exp-params-note">{move || crate::widgets::params_form::params_in_use_note(state.params.get().is_some())}</p>
         <form class="card" id="exp-form" on:submit=start>
             <div class="controls">
                 <label for="exp-preset">"Preset"</label>

@@ -11,7 +11,7 @@ use web_sys::{MessageEvent, Worker};
 
 use psc_core::scenario::AssetTexts;
 
-use crate::protocol::{Request, Response};
+use crate::platform::protocol::{Request, Response};
 
 /// The worker's entry script, public/psc-worker_loader.js (copied next to index.html): it loads the
 /// `psc-worker` bin that trunk builds unhashed and initialises it with the options object.

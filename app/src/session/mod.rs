@@ -2,17 +2,22 @@
 //! settings and pinned run, and the building parameters and imported prices chosen on the Data
 //! page, kept in local storage so a reload keeps them.
 
+pub mod form;
+pub mod pin;
+pub mod runs;
+pub mod settings;
+
 use std::sync::Arc;
 
 use leptos::prelude::*;
 use psc_core::BuildingParams;
 
-use crate::data::{ImportedPrices, params_from_stored};
-use crate::form::NotUsed;
-use crate::pin::{LinkedPin, pin_in};
-use crate::route::Page;
-use crate::settings::Settings;
-use crate::storage::{persist, restore};
+use crate::platform::route::Page;
+use crate::platform::storage::{persist, restore};
+use crate::session::form::NotUsed;
+use crate::session::pin::{LinkedPin, pin_in};
+use crate::session::runs::{ImportedPrices, params_from_stored};
+use crate::session::settings::Settings;
 
 /// Local-storage keys of what the Data page chose.
 pub const PARAMS_KEY: &str = "psc-ml-lab.params";
@@ -74,7 +79,7 @@ impl AppState {
     }
 }
 
-/// The week explorer's pinned run ([`crate::pin`]): the settings that made it, or `None`, and the
+/// The week explorer's pinned run ([`crate::session::pin`]): the settings that made it, or `None`, and the
 /// note on an invalid pin of the link. Shared like the settings (a context of its own, provided by
 /// [`crate::App`], which follows every link with [`PinnedRun::follow`]), so that the navigation's
 /// link to the week explorer keeps the pin as it keeps the settings.

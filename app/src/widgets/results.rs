@@ -6,8 +6,8 @@ use leptos::prelude::*;
 use psc_core::experiment::saving;
 use psc_core::{EndOfWeek, Method};
 
-use crate::chart::{css_color, fixed, method_color};
-use crate::data::WeekRun;
+use crate::session::runs::WeekRun;
+use crate::widgets::chart::{css_color, fixed, method_color};
 
 /// One row of the table, computed from a trajectory.
 #[derive(Clone, Debug, PartialEq)]
@@ -416,8 +416,8 @@ pub fn ComparisonTable(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::run_week;
-    use crate::settings::Settings;
+    use crate::session::runs::run_week;
+    use crate::session::settings::Settings;
 
     #[test]
     fn rows_compare_with_conventional() {

@@ -11,13 +11,13 @@ use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
 use serde::{Deserialize, Serialize};
 
-use crate::data::scenarios_for;
-use crate::form::{
+use crate::platform::protocol::Request;
+use crate::platform::route::{compact_list, scenario_query};
+use crate::platform::scenarios::scenarios_for;
+use crate::session::form::{
     Link, NotUsed, count, join_list, one_of, parse_buildings, parse_weeks, parse_whole,
 };
-use crate::protocol::Request;
-use crate::route::{compact_list, scenario_query};
-use crate::settings::{SettingKey, expected};
+use crate::session::settings::{SettingKey, expected};
 
 /// Local-storage key of the last finished experiment ([`Outcome`]).
 pub const STORE_KEY: &str = "psc-ml-lab.experiment";
@@ -568,5 +568,12 @@ mod tests {
         let form = ExperimentForm::for_preset("nope");
         assert_eq!(form.preset, "nope");
         assert_eq!(form.runs, ExperimentConfig::default().runs.to_string());
+    }
+
+    #[test]
+    fn the_guides_third_step_selects_table2_and_uses_all_of_its_link() {
+        let (form, ignored) = ExperimentForm::from_query(crate::widgets::guide::STEPS[2].href);
+        assert_eq!(form, ExperimentForm::for_preset("table2"));
+        assert!(ignored.is_empty(), "{ignored:?}");
     }
 }

@@ -2,7 +2,9 @@
 //! training runs in a Web Worker with the loss per epoch live (the paper's Figure 4); then the model
 //! controls a chosen week (PSC-ML) beside the other methods, with a chosen end of the week. The form
 //! is kept in the URL (`#page=train&cluster=50&…&prices=2021&end=free`). The state and its logic are
-//! plain Rust in [`crate::train`]; this component only binds them to the DOM and the worker.
+//! plain Rust in [`crate::pages::train::state`]; this component only binds them to the DOM and the worker.
+
+pub mod state;
 
 use std::sync::Arc;
 
@@ -12,22 +14,22 @@ use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek, Method, ModelKind};
 use web_sys::Worker;
 
-use crate::chart::{Figure, WeekChart};
-use crate::controls::{end_of_week_hint, end_of_week_options, price_year_options};
-use crate::data::WeekRun;
-use crate::files::{download_text, read_chosen_file};
-use crate::form::{FieldProblem, ignored_note};
-use crate::protocol::{Request, Response};
-use crate::results::ResultsTable;
-use crate::route::{location_hash, replace_hash};
-use crate::settings::{building_label, evaluation_buildings, heating_weeks};
-use crate::state::AppState;
-use crate::storage;
-use crate::train::{
+use crate::pages::train::state::{
     LOSS_UNIT, MLP_FIELDS, NumberField, SEED_FIELD, STORE_KEY, TREE_FIELDS, TrainForm, Trained,
     apply_model, epoch_fraction, epoch_status, job_title, loss_panel,
 };
-use crate::workers;
+use crate::platform::files::{download_text, read_chosen_file};
+use crate::platform::protocol::{Request, Response};
+use crate::platform::route::{location_hash, replace_hash};
+use crate::platform::storage;
+use crate::platform::workers;
+use crate::session::AppState;
+use crate::session::form::{FieldProblem, ignored_note};
+use crate::session::runs::WeekRun;
+use crate::session::settings::{building_label, evaluation_buildings, heating_weeks};
+use crate::widgets::chart::{Figure, WeekChart};
+use crate::widgets::controls::{end_of_week_hint, end_of_week_options, price_year_options};
+use crate::widgets::results::ResultsTable;
 
 /// A number field of the form ([`NumberField`]): text that the field refuses is kept in
 /// `problems` (the field is highlighted and the form will not start) until it is corrected.
@@ -69,7 +71,7 @@ fn refocus_next_frame(from: &'static str, to: &'static str) {
             .active_element()
             .is_none_or(|e| e.id() == from || e.tag_name() == "BODY");
         if lost {
-            crate::focus_by_id(to);
+            crate::platform::focus::focus_by_id(to);
         }
     });
 }
@@ -135,7 +137,7 @@ pub fn TrainPage() -> impl IntoView {
             Ok(j) => j,
             Err(problem) => {
                 status.set(format!("Not started: {}", problem.message));
-                crate::focus_by_id(problem.field);
+                crate::platform::focus::focus_by_id(problem.field);
                 problems.update(|p| {
                     if !p.contains(&problem) {
                         p.push(problem)

@@ -20,7 +20,7 @@ use psc_core::learning::{Regressor, TrainedModel};
 use psc_core::{BuildingParams, Cluster, Method, Trajectory, Week, simulate_explained};
 use serde::Deserialize;
 
-const MANIFEST: &str = include_str!("../models/manifest.json");
+const MANIFEST: &str = include_str!("../../models/manifest.json");
 
 /// Where the model files are, relative to the page (so the build works under any base path).
 pub const MODELS_DIR: &str = "models";
@@ -325,8 +325,8 @@ impl ShippedUse {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::run_week;
-    use crate::settings::Settings;
+    use crate::session::runs::run_week;
+    use crate::session::settings::Settings;
 
     #[test]
     fn every_cluster_has_a_model_that_runs() {

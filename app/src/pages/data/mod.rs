@@ -1,27 +1,32 @@
 //! The Data page: the embedded year of prices, weather and demand per cluster; import of the
 //! project's week CSV and of SMARD / ENTSO-E price exports with the core's errors shown at the
 //! line and column; the methods on an imported week; the building and heat-pump parameters.
-//! Components only: what they show and check is plain Rust in [`crate::data_view`] (the year,
-//! imports) and [`crate::params_form`] (the parameter form).
+//! Components only: what they show and check is plain Rust in [`crate::pages::data::state`] (the year,
+//! imports) and [`crate::widgets::params_form`] (the parameter form).
+
+pub mod state;
 
 use std::sync::Arc;
 
 use leptos::prelude::*;
 use psc_core::{BuildingParams, Cluster};
 
-use crate::chart::{Figure, WeekChart};
-use crate::data::{ImportedPrices, WeekRun, run_methods, scenarios_for};
-use crate::data_view::{
+use crate::pages::data::state::{
     ImportKind, Imported, describe_prices, error_context, import_text, imported_price_panel,
     imported_week_params, imported_week_start, imported_week_warnings, other_input_hint, stats,
     week_note, year_panels,
 };
-use crate::files::read_chosen_file;
-use crate::params_form::{FieldError, PARAM_FIELDS, ParamsForm, STARTS_NOTE, params_in_use_note};
-use crate::results::ResultsTable;
-use crate::settings::{Settings, building_label, evaluation_buildings};
-use crate::shipped_note::ImportedModelNote;
-use crate::state::AppState;
+use crate::pages::shipped_note::ImportedModelNote;
+use crate::platform::files::read_chosen_file;
+use crate::platform::scenarios::scenarios_for;
+use crate::session::AppState;
+use crate::session::runs::{ImportedPrices, WeekRun, run_methods};
+use crate::session::settings::{Settings, building_label, evaluation_buildings};
+use crate::widgets::chart::{Figure, WeekChart};
+use crate::widgets::params_form::{
+    FieldError, PARAM_FIELDS, ParamsForm, STARTS_NOTE, params_in_use_note,
+};
+use crate::widgets::results::ResultsTable;
 
 /// The whole page.
 #[component]
@@ -377,7 +382,7 @@ fn ParamsEditor() -> impl IntoView {
                 ))));
                 errors.set(e);
                 if let Some(id) = first {
-                    crate::focus_by_id(id);
+                    crate::platform::focus::focus_by_id(id);
                 }
             }
         }

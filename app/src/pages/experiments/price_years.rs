@@ -13,11 +13,11 @@ use plotters::prelude::*;
 use psc_core::Method;
 use serde::Deserialize;
 
-use crate::chart::{BarAxes, ChartFooter, grouped_bars, method_color, shade};
+use crate::widgets::chart::{BarAxes, ChartFooter, grouped_bars, method_color, shade};
 
 /// The embedded results (`psc_core::experiment::MethodSummary` does not fit: the rows carry only
 /// the costs and savings, without variant, weeks, comfort …).
-const JSON: &str = include_str!("../price_years.json");
+const JSON: &str = include_str!("../../../price_years.json");
 
 /// The clusters of the study, in the order of the bars.
 pub const CLUSTERS: [&str; 3] = ["25", "50", "80"];

@@ -6,8 +6,8 @@
 
 use leptos::prelude::*;
 
-use crate::route::Page;
-use crate::storage;
+use crate::platform::route::Page;
+use crate::platform::storage;
 
 /// Local-storage key: present once the guide was dismissed.
 const DISMISSED_KEY: &str = "psc-guide-dismissed";
@@ -172,7 +172,7 @@ pub fn GuidedStart(
                     <button class="btn secondary" id="guide-dismiss" type="button"
                         title="You can show it again from About." on:click=move |_| {
                         guide.dismiss();
-                        crate::focus_by_id("page-title");
+                        crate::platform::focus::focus_by_id("page-title");
                     }>"Hide the guide"</button>
                 </div>
                 <ol class="guide-steps" id="guide-steps">{steps}</ol>
@@ -187,8 +187,7 @@ pub fn GuidedStart(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::ExperimentForm;
-    use crate::settings::Settings;
+    use crate::session::settings::Settings;
     use psc_core::Cluster;
 
     #[test]
@@ -206,9 +205,5 @@ mod tests {
         let week = Settings::from_query(STEPS[0].href);
         assert_eq!(week, Settings::default());
         assert_eq!((week.cluster, week.week), (Cluster::C50, 2));
-        // The third step selects the table2 preset, and nothing of its link is ignored.
-        let (form, ignored) = ExperimentForm::from_query(STEPS[2].href);
-        assert_eq!(form, ExperimentForm::for_preset("table2"));
-        assert!(ignored.is_empty(), "{ignored:?}");
     }
 }

@@ -11,14 +11,16 @@ use psc_core::scenario::PriceYear;
 use psc_core::{BuildingParams, Cluster, EndOfWeek, Method, ModelKind, simulate_explained};
 use serde::{Deserialize, Serialize};
 
-use crate::chart::{Panel, Series, method_color, shade};
-use crate::data::{WeekRun, load_week, run_methods, run_title, week_start};
-use crate::form::{
+use crate::platform::protocol::TrainJob;
+use crate::platform::route::{compact_list, scenario_query};
+use crate::session::form::{
     FieldProblem, Link, NotUsed, one_of, parse_at_least, parse_positive, parse_weeks,
 };
-use crate::protocol::TrainJob;
-use crate::route::{compact_list, scenario_query};
-use crate::settings::{SettingKey, Settings, building_label, evaluation_buildings, expected};
+use crate::session::runs::{WeekRun, load_week, run_methods, run_title, week_start};
+use crate::session::settings::{
+    SettingKey, Settings, building_label, evaluation_buildings, expected,
+};
+use crate::widgets::chart::{Panel, Series, method_color, shade};
 
 /// Local-storage key of the last trained (or loaded) model.
 pub const STORE_KEY: &str = "psc-ml-lab.train";
@@ -626,7 +628,7 @@ mod tests {
             "{err}"
         );
         // Every number is checked: a scaler dividing by 0 is refused by its field, as an error.
-        let shipped = include_str!("../models/psc-ann-c50.json");
+        let shipped = include_str!("../../../models/psc-ann-c50.json");
         let zero = shipped.replacen("\"std\":", "\"std\":0,\"was\":", 1);
         assert_ne!(zero, shipped);
         let err = Trained::loaded("zero.json".into(), zero).unwrap_err();
@@ -646,7 +648,7 @@ mod tests {
     fn an_applied_model_runs_on_a_dated_week() {
         let (trained, kind) = Trained::loaded(
             "psc-ann-c50.json".into(),
-            include_str!("../models/psc-ann-c50.json").into(),
+            include_str!("../../../models/psc-ann-c50.json").into(),
         )
         .unwrap();
         let (form, _) = TrainForm::from_query("#prices=2018", &start());

@@ -14,7 +14,7 @@ use psc_core::experiment::{Fidelity, FidelityError, MethodFidelity, MethodSummar
 use psc_core::{Cluster, Method};
 use serde::Deserialize;
 
-const JSON: &str = include_str!("../paper_comparison.json");
+const JSON: &str = include_str!("../../../paper_comparison.json");
 
 /// The methods of the paper's Table 2, in its column order (also the file's `methods`).
 pub use psc_core::experiment::TABLE2_METHODS;

@@ -1,16 +1,14 @@
 //! `psclab`: the PSC-ML Lab core on the command line, for batch work and benchmarks.
 
 mod args;
-mod experiment;
-mod fidelity;
-mod milp;
+mod commands;
 mod output;
 mod pool;
-mod train;
 
 use anyhow::{Context, Result, bail};
 use args::{DataArgs, MethodRun, building_params, scenarios};
 use clap::{Args, Parser, Subcommand};
+use commands::{experiment, fidelity, milp, train};
 use psc_core::Method;
 use psc_core::controller::{Forecast, Horizon, Replan};
 use psc_core::controller::{MpcSettings, PscMl, model_free_controller};

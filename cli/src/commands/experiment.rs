@@ -321,7 +321,7 @@ fn write_results(
     }
     if is_table2_config(config) {
         match fidelity(&summary) {
-            Ok(f) => crate::fidelity::write_table(&mut stdout, &f)?,
+            Ok(f) => super::fidelity::write_table(&mut stdout, &f)?,
             Err(e) => writeln!(stdout, "fidelity: {e}")?,
         }
     }

@@ -81,7 +81,12 @@ impl MlpConfig {
     }
 }
 
-/// One epoch's losses (MSE of the standardised label), reported to the progress callback.
+/// What an epoch's losses measure, in the words every report uses: the MSE of the standardised
+/// label (the modulation less its mean, over its standard deviation), so not a model's validation
+/// MSE in modulation².
+pub const LOSS_UNIT: &str = "standardised MSE";
+
+/// One epoch's losses (in [`LOSS_UNIT`]), reported to the progress callback.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpochReport {
     /// 1-based epoch number.

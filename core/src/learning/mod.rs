@@ -16,7 +16,7 @@ use thiserror::Error;
 
 pub use dataset::{Dataset, Scale, Standardizer};
 pub use features::{FEATURE_NAMES, Features, N_FEATURES};
-pub use mlp::{BACKEND, EpochReport, MlpConfig, MlpModel};
+pub use mlp::{BACKEND, EpochReport, LOSS_UNIT, MlpConfig, MlpModel};
 pub use trees::{BoostingConfig, BoostingModel, ForestConfig, ForestModel};
 
 /// Why a model could not be trained, saved or loaded.

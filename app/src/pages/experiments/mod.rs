@@ -33,7 +33,6 @@ use crate::pages::experiments::results::{
 use crate::pages::experiments::state::{
     ExperimentForm, Outcome, STORE_KEY, TextField, WorkerPool, finish, format_seconds, plan,
 };
-use crate::pages::train::state::LOSS_UNIT;
 use crate::platform::files;
 use crate::platform::protocol::Response;
 use crate::platform::route::{Page, location_hash, replace_hash};
@@ -43,6 +42,7 @@ use crate::session::form::{count, ignored_note};
 use crate::widgets::chart::Figure;
 use crate::widgets::controls::{end_of_week_hint, end_of_week_options, price_year_options};
 use crate::widgets::guide::Guide;
+use psc_core::learning::LOSS_UNIT;
 
 /// A running experiment: its schedule and the workers that run it.
 struct Running {

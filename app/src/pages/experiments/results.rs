@@ -8,9 +8,9 @@ use psc_core::Method;
 use psc_core::experiment::{ExperimentConfig, MethodSummary, Summary, WeekRow, to_csv};
 use serde::Serialize;
 
-use crate::pages::train::state::LOSS_UNIT;
 use crate::platform::files;
 use crate::widgets::chart::{BarAxes, Panel, Series, grouped_bars, method_color, shade};
+use psc_core::learning::LOSS_UNIT;
 
 /// A CSV download of the results, with the columns the CLI writes (the core's [`to_csv`]):
 /// `records.csv` (one row per [`Record`]) and `table2.csv` (one per [`WeekRow`]).

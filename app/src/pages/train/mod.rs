@@ -9,14 +9,14 @@ pub mod state;
 use std::sync::Arc;
 
 use leptos::prelude::*;
-use psc_core::learning::EpochReport;
+use psc_core::learning::{EpochReport, LOSS_UNIT};
 use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek, Method, ModelKind};
 use web_sys::Worker;
 
 use crate::pages::train::state::{
-    LOSS_UNIT, MLP_FIELDS, NumberField, SEED_FIELD, STORE_KEY, TREE_FIELDS, TrainForm, Trained,
-    apply_model, epoch_fraction, epoch_status, job_title, loss_panel,
+    MLP_FIELDS, NumberField, SEED_FIELD, STORE_KEY, TREE_FIELDS, TrainForm, Trained, apply_model,
+    epoch_fraction, epoch_status, job_title, loss_panel,
 };
 use crate::platform::files::{download_text, read_chosen_file};
 use crate::platform::protocol::{Request, Response};

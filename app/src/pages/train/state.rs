@@ -4,6 +4,7 @@
 //! model on a week.
 
 use psc_core::controller::PscMl;
+use psc_core::learning::LOSS_UNIT;
 use psc_core::learning::{
     BoostingConfig, EpochReport, ForestConfig, MlpConfig, ModelConfig, Regressor, TrainedModel,
 };
@@ -320,11 +321,6 @@ pub fn epoch_fraction(model: &ModelConfig, epoch: usize) -> Option<f64> {
         _ => None,
     }
 }
-
-/// The loss per epoch is the MSE of the network's standardised label (the modulation less its
-/// mean, over its standard deviation), so it is not the model's validation MSE in modulation²
-/// ([`validation_mse_text`]): both say their unit wherever they are shown.
-pub const LOSS_UNIT: &str = "standardised MSE";
 
 /// The status line of an epoch: its losses in [`LOSS_UNIT`].
 pub fn epoch_status(e: &EpochReport) -> String {

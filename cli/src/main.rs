@@ -8,7 +8,7 @@ mod pool;
 use anyhow::{Context, Result, bail};
 use args::{DataArgs, MethodRun, building_params, scenarios};
 use clap::{Args, Parser, Subcommand};
-use commands::{experiment, fidelity, milp, train};
+use commands::{experiment, fidelity, merge, milp, train};
 use psc_core::Method;
 use psc_core::controller::{Forecast, Horizon, Replan};
 use psc_core::controller::{MpcSettings, PscMl, model_free_controller};
@@ -94,7 +94,7 @@ enum Command {
     /// Train a PSC-ML model on optimal schedules and write it as JSON (what the app's Train page does).
     Train(train::TrainArgs),
     /// Join the output directories of `experiment --shard K/N` into one experiment's outputs.
-    Merge(experiment::MergeArgs),
+    Merge(merge::MergeArgs),
     /// How closely an experiment's run follows the paper's Table 2 week by week: r and MAPE of
     /// the weekly costs, r of the weekly savings, both averages (reads DIR/summary.json).
     Fidelity(fidelity::FidelityArgs),
@@ -255,7 +255,7 @@ fn run(cli: Cli) -> Result<()> {
         } => sweep(cluster, methods, &out, threads, quiet, &data),
         Command::Milp(cmd) => milp::run(cmd),
         Command::Experiment(args) => experiment::run(args),
-        Command::Merge(args) => experiment::merge(args),
+        Command::Merge(args) => merge::run(args),
         Command::Train(args) => train::run(args),
         Command::Fidelity(args) => fidelity::run(args),
     }

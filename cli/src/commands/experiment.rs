@@ -1,5 +1,6 @@
 //! `psclab experiment`: runs an experiment preset or config natively and writes `records.csv`,
-//! `table2.csv` (mean weekly cost per week and method) and JSON summaries into a directory.
+//! `table2.csv` (mean weekly cost per week and method) and JSON summaries into a directory, or with
+//! `--shard K/N` one slice's outputs as `shard.json`, which `psclab merge` joins with the same writer.
 
 use crate::pool::{Slice, run_tasks};
 use anyhow::{Context, Result, bail};
@@ -163,73 +164,15 @@ impl WeekSource for WithParams {
     }
 }
 
-/// `psclab merge`: joins the shards of one experiment into the outputs an unsharded run writes.
-#[derive(Args, Debug, Clone)]
-pub struct MergeArgs {
-    /// The output directories of `psclab experiment --shard K/N`, one per shard, in any order.
-    #[arg(required = true)]
-    pub shards: Vec<PathBuf>,
-    /// Where to write records.csv, table2.csv, summary.json, loss_curves.json and config.json.
-    #[arg(long)]
-    pub out: PathBuf,
-}
-
-pub fn merge(args: MergeArgs) -> Result<()> {
-    let started = Instant::now();
-    let mut config: Option<ExperimentConfig> = None;
-    let mut outputs = BTreeMap::new();
-    let mut counts = Vec::new();
-    for dir in &args.shards {
-        let path = dir.join(SHARD_FILE);
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("reading {} (is it a shard directory?)", path.display()))?;
-        let shard: Shard =
-            serde_json::from_str(&text).with_context(|| format!("{}", path.display()))?;
-        match &config {
-            None => config = Some(shard.config.clone()),
-            Some(c) if *c != shard.config => bail!(
-                "{}: the shard belongs to another experiment (its config differs from the first shard's)",
-                path.display()
-            ),
-            Some(_) => {}
-        }
-        let slice: Slice = shard
-            .shard
-            .parse()
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        counts.push(slice.count);
-        for (index, output) in shard.outputs {
-            if !slice.contains(index) || outputs.insert(index, output).is_some() {
-                bail!("{}: task {index} is in more than one shard", path.display());
-            }
-        }
-    }
-    let Some(config) = config else {
-        bail!("no shards given");
-    };
-    let scenarios = ScenarioSet::new(&config.scenario).context("building the scenario data")?;
-    let tasks = Experiment::new(config.clone(), &scenarios)?.tasks().len();
-    if let Some(missing) = (0..tasks).find(|i| !outputs.contains_key(i)) {
-        let count = counts.first().copied().unwrap_or(1);
-        bail!(
-            "task {missing} is missing: give all {count} shards ({} given)",
-            args.shards.len()
-        );
-    }
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
-    write_results(&config, &scenarios, outputs, &args.out, started)
-}
-
 /// What a shard writes: its tasks' outputs by task index, and the experiment they belong to.
 #[derive(serde::Serialize, serde::Deserialize)]
-struct Shard {
-    config: ExperimentConfig,
-    shard: String,
-    outputs: Vec<(usize, TaskOutput)>,
+pub struct Shard {
+    pub config: ExperimentConfig,
+    pub shard: String,
+    pub outputs: Vec<(usize, TaskOutput)>,
 }
 
-const SHARD_FILE: &str = "shard.json";
+pub const SHARD_FILE: &str = "shard.json";
 
 /// All cores by default (the tasks are independent; the records do not depend on the count).
 fn default_threads() -> usize {
@@ -237,7 +180,7 @@ fn default_threads() -> usize {
 }
 
 /// Absorbs the task outputs in task order and writes the files and the summary table.
-fn write_results(
+pub fn write_results(
     config: &ExperimentConfig,
     scenarios: &dyn WeekSource,
     outputs: BTreeMap<usize, TaskOutput>,

@@ -1,8 +1,9 @@
 //! One module per `psclab` command, each with its arguments and its logic. Commands share what
 //! they need through `crate::args`, `crate::output` and `crate::pool`, and use each other only one
-//! way (experiment prints fidelity's table).
+//! way (merge joins experiment's shards, experiment prints fidelity's table).
 
 pub mod experiment;
 pub mod fidelity;
+pub mod merge;
 pub mod milp;
 pub mod train;

@@ -11,6 +11,7 @@
 //!
 //! pages → widgets → session → platform → `psc_core`; no module imports one that imports it.
 
+pub mod error;
 pub mod pages;
 pub mod platform;
 pub mod session;

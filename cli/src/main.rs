@@ -8,7 +8,7 @@ mod pool;
 use anyhow::{Context, Result, bail};
 use args::{DataArgs, MethodRun, building_params, scenarios};
 use clap::{Args, Parser, Subcommand};
-use commands::{experiment, fidelity, merge, milp, train};
+use commands::{experiment, fidelity, merge, milp, scenario, train};
 use psc_core::Method;
 use psc_core::controller::{Forecast, Horizon, Replan};
 use psc_core::controller::{MpcSettings, PscMl, model_free_controller};
@@ -32,15 +32,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Write one week of a scenario as the project's week CSV.
-    Scenario {
-        #[command(flatten)]
-        pick: WeekPick,
-        /// Output file (default: standard output).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        #[command(flatten)]
-        data: DataArgs,
-    },
+    Scenario(scenario::ScenarioArgs),
     /// Run controllers on one week and print the results.
     Run {
         /// Comma-separated methods: conventional, psc, ….
@@ -144,19 +136,6 @@ fn kebab<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
         .map_err(|e| e.to_string())
 }
 
-#[derive(Args, Clone)]
-struct WeekPick {
-    /// Cluster by specific demand: 25, 50 or 80 kWh/(m²·a).
-    #[arg(long)]
-    cluster: Cluster,
-    /// 0 = training building, 1–20 = evaluation buildings.
-    #[arg(long, default_value_t = 0)]
-    building: usize,
-    /// Heating week in the paper's numbering: 1–12, 39–52.
-    #[arg(long)]
-    week: u32,
-}
-
 #[derive(Args)]
 struct WeekSource {
     /// Cluster 25, 50 or 80: with --building and --week picks a scenario week; with --csv it picks the
@@ -188,16 +167,7 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Scenario { pick, out, data } => {
-            let set = scenarios(&data)?;
-            let cluster = pick.cluster;
-            let week = set.week(cluster, pick.building, pick.week)?;
-            let start = week_start_iso(set.config().price_year.year(), pick.week);
-            output::write_text(
-                out.as_deref(),
-                &psc_core::import::week_to_csv(&week, Some(&start)),
-            )
-        }
+        Command::Scenario(args) => scenario::run(args),
         Command::Run {
             methods,
             source,
@@ -318,12 +288,6 @@ fn load_week(source: &WeekSource, data: &DataArgs) -> Result<(Week, Option<Clust
     Ok((week, Some(cluster), label))
 }
 
-/// Local start of a week of the scenario year (week 1 starts on 1 January).
-fn week_start_iso(year: i32, week: u32) -> String {
-    let (month, day) = psc_core::scenario::calendar::month_day(year, (week - 1) * 7);
-    format!("{year}-{month:02}-{day:02}T00:00")
-}
-
 /// The `sweep` preset with the clusters, methods, scenario and parameters of the command line. With
 /// --params the clusters' building parameters come from the file (as in `run`).
 fn sweep(
@@ -358,18 +322,6 @@ mod tests {
     use psc_core::scenario::PriceYear;
 
     #[test]
-    fn week_starts_follow_the_calendar() {
-        assert_eq!(week_start_iso(2018, 1), "2018-01-01T00:00");
-        assert_eq!(week_start_iso(2018, 2), "2018-01-08T00:00");
-        assert_eq!(week_start_iso(2018, 9), "2018-02-26T00:00");
-        assert_eq!(week_start_iso(2018, 52), "2018-12-24T00:00");
-        assert_eq!(week_start_iso(2021, 1), "2021-01-01T00:00");
-        // 2024 is a leap year: week 10 starts on Monday 4 March, week 52 on 23 December.
-        assert_eq!(week_start_iso(2024, 10), "2024-03-04T00:00");
-        assert_eq!(week_start_iso(2024, 52), "2024-12-23T00:00");
-    }
-
-    #[test]
     fn the_price_year_is_an_option() {
         let args = |year: &str| {
             let a = ["psclab", "scenario", "--cluster", "50", "--week", "2"];
@@ -379,14 +331,17 @@ mod tests {
             }
             Cli::try_parse_from(a)
         };
-        let Command::Scenario { data, .. } = args("2024").unwrap().command else {
+        let Command::Scenario(scenario) = args("2024").unwrap().command else {
             panic!("expected the scenario command");
         };
-        assert_eq!(data.price_year, Some(PriceYear::Y2024));
-        let Command::Scenario { data, .. } = args("").unwrap().command else {
+        assert_eq!(scenario.data.price_year, Some(PriceYear::Y2024));
+        let Command::Scenario(scenario) = args("").unwrap().command else {
             panic!("expected the scenario command");
         };
-        assert_eq!(data.price_year, None, "the scenario's (default 2021)");
+        assert_eq!(
+            scenario.data.price_year, None,
+            "the scenario's (default 2021)"
+        );
         let err = args("2019")
             .err()
             .expect("2019 is no price year")

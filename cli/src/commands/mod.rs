@@ -6,4 +6,5 @@ pub mod experiment;
 pub mod fidelity;
 pub mod merge;
 pub mod milp;
+pub mod scenario;
 pub mod train;

@@ -6,5 +6,6 @@ pub mod experiment;
 pub mod fidelity;
 pub mod merge;
 pub mod milp;
+pub mod run;
 pub mod scenario;
 pub mod train;

@@ -1,8 +1,9 @@
 //! The guided start: on the first visit, three steps a teacher can follow — look at a week, train a
 //! model, reproduce Table 2 — each one link, each with what the paper found there (the numbers are
-//! the README's). Dismissed, it stays hidden across visits (local storage) until About shows it
-//! again ([`Guide::show`]). It starts folded to one line of links, so that the week's result is
-//! on the first screen; unfolded, each step says what the paper found there (remembered too).
+//! those of Table 2 in docs/results.md). Dismissed, it stays hidden across visits (local storage)
+//! until About shows it again ([`Guide::show`]). It starts folded to one line of links, so that the
+//! week's result is on the first screen; unfolded, each step says what the paper found there
+//! (remembered too).
 
 use leptos::prelude::*;
 

@@ -1,4 +1,8 @@
 //! `psclab`: the PSC-ML Lab core on the command line, for batch work and benchmarks.
+//!
+//! This file only defines the command line and dispatches: each command's arguments and logic live
+//! in `commands/`, what several commands share in `args.rs`, printing in `output.rs` and the
+//! experiment's threads in `pool.rs`. None of them imports from here.
 
 mod args;
 mod commands;
@@ -6,11 +10,8 @@ mod output;
 mod pool;
 
 use anyhow::Result;
-use args::{DataArgs, building_params, scenarios};
 use clap::{Parser, Subcommand};
-use commands::{experiment, fidelity, merge, milp, run, scenario, train};
-use psc_core::{Cluster, Method};
-use std::path::PathBuf;
+use commands::{experiment, fidelity, merge, milp, run, scenario, sweep, train};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -32,25 +33,7 @@ enum Command {
     Run(run::RunArgs),
     /// Every evaluation building × heating week of some clusters: the `sweep` experiment preset with
     /// these clusters and methods, written like `psclab experiment` (records.csv, table2.csv, …).
-    Sweep {
-        /// Cluster(s): 25, 50, 80, comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "50")]
-        cluster: Vec<Cluster>,
-        /// Methods, comma-separated; PSC-ML methods are trained as in `psclab experiment`.
-        #[arg(long, default_value = "conventional,psc", value_delimiter = ',')]
-        methods: Vec<Method>,
-        /// Output directory for records.csv, table2.csv, summary.json, loss_curves.json, config.json.
-        #[arg(long)]
-        out: PathBuf,
-        /// Threads (default: all cores).
-        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
-        threads: Option<u16>,
-        /// No progress lines on standard error.
-        #[arg(long, short)]
-        quiet: bool,
-        #[command(flatten)]
-        data: DataArgs,
-    },
+    Sweep(sweep::SweepArgs),
     /// Export week MILPs as MPS and solve MPS files.
     #[command(subcommand)]
     Milp(milp::MilpCommand),
@@ -66,7 +49,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    match dispatch(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
@@ -75,18 +58,12 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(cli: Cli) -> Result<()> {
+/// One function per command, each in its module under `commands/`.
+fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Scenario(args) => scenario::run(args),
         Command::Run(args) => run::run(args),
-        Command::Sweep {
-            cluster,
-            methods,
-            out,
-            threads,
-            quiet,
-            data,
-        } => sweep(cluster, methods, &out, threads, quiet, &data),
+        Command::Sweep(args) => sweep::run(args),
         Command::Milp(cmd) => milp::run(cmd),
         Command::Experiment(args) => experiment::run(args),
         Command::Merge(args) => merge::run(args),
@@ -95,37 +72,10 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// The `sweep` preset with the clusters, methods, scenario and parameters of the command line. With
-/// --params the clusters' building parameters come from the file (as in `run`).
-fn sweep(
-    clusters: Vec<Cluster>,
-    methods: Vec<Method>,
-    out: &std::path::Path,
-    threads: Option<u16>,
-    quiet: bool,
-    data: &DataArgs,
-) -> Result<()> {
-    let mut config = psc_core::experiment::preset_or_error("sweep")?;
-    config.clusters = clusters;
-    config.methods = methods;
-    let set = scenarios(data)?;
-    config.scenario = set.config().clone();
-    let params = config
-        .clusters
-        .iter()
-        .map(|&c| Ok((c, building_params(data, Some(c))?)))
-        .collect::<Result<std::collections::BTreeMap<_, _>>>()?;
-    if let Some(p) = params.values().next() {
-        config.end_of_week = p.end_of_week;
-    }
-    config.validate()?;
-    let source = experiment::WithParams { set, params };
-    experiment::run_config(&config, &source, out, threads, quiet)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use psc_core::Method;
     use psc_core::scenario::PriceYear;
 
     #[test]

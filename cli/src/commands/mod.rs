@@ -1,6 +1,7 @@
 //! One module per `psclab` command, each with its arguments and its logic. Commands share what
 //! they need through `crate::args`, `crate::output` and `crate::pool`, and use each other only one
-//! way (merge joins experiment's shards, experiment prints fidelity's table).
+//! way: sweep runs and merge writes through experiment's runner and writer, experiment prints
+//! fidelity's table.
 
 pub mod experiment;
 pub mod fidelity;
@@ -8,4 +9,5 @@ pub mod merge;
 pub mod milp;
 pub mod run;
 pub mod scenario;
+pub mod sweep;
 pub mod train;

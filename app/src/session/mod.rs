@@ -3,6 +3,7 @@
 //! page, kept in local storage so a reload keeps them.
 
 pub mod form;
+pub mod labels;
 pub mod pin;
 pub mod runs;
 pub mod settings;

@@ -3,46 +3,19 @@
 //! (`#page=week&cluster=50&building=3&week=2&tariff=scaled&prices=2021&weather=average&end=free`)
 //! so that a link reproduces a run on any static host.
 
-use psc_core::scenario::{
-    EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear, ScenarioConfig, TariffKind, WeatherYear,
-};
+use psc_core::scenario::{PriceYear, ScenarioConfig, TariffKind, WeatherYear};
 use psc_core::{BuildingParams, Cluster, EndOfWeek};
 
 use crate::platform::route::{Page, hash_pairs};
 use crate::session::form::{NotUsed, Unused, one_of};
+pub use crate::session::labels::{
+    TARIFFS, WEATHERS, building_label, end_of_week_label, end_of_week_note, evaluation_buildings,
+    heating_weeks, tariff_key, tariff_label, weather_key, weather_label, week_ranges,
+};
 
 /// The URL key of the pinned run ([`crate::session::pin`]), which the week explorer's link carries
 /// beside its settings.
 pub const PIN_KEY: &str = "pin";
-
-/// The paper's heating weeks, in calendar order.
-pub fn heating_weeks() -> &'static [u32] {
-    &HEATING_WEEKS
-}
-
-/// Week numbers as ranges, for messages: `1–12, 39`.
-pub fn week_ranges(weeks: &[u32]) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    let mut i = 0;
-    while i < weeks.len() {
-        let mut j = i;
-        while j + 1 < weeks.len() && weeks[j + 1] == weeks[j] + 1 {
-            j += 1;
-        }
-        parts.push(if j > i {
-            format!("{}–{}", weeks[i], weeks[j])
-        } else {
-            weeks[i].to_string()
-        });
-        i = j + 1;
-    }
-    parts.join(", ")
-}
-
-/// Number of evaluation buildings per cluster (building 0 is the training building).
-pub fn evaluation_buildings() -> usize {
-    EVALUATION_BUILDINGS
-}
 
 /// The user's choice of scenario.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,74 +48,6 @@ impl Default for Settings {
             weather: c.weather,
             end_of_week: EndOfWeek::default(),
         }
-    }
-}
-
-/// URL value of a tariff.
-pub fn tariff_key(t: TariffKind) -> &'static str {
-    match t {
-        TariffKind::ScaledDayAhead => "scaled",
-        TariffKind::DayAheadPlusSurcharges => "surcharges",
-    }
-}
-
-/// Readable name of a tariff.
-pub fn tariff_label(t: TariffKind) -> &'static str {
-    match t {
-        TariffKind::ScaledDayAhead => "day-ahead scaled to 32 ct/kWh mean",
-        TariffKind::DayAheadPlusSurcharges => "day-ahead plus surcharges and VAT",
-    }
-}
-
-/// Every tariff, in the order of the form.
-pub const TARIFFS: [TariffKind; 2] = [
-    TariffKind::ScaledDayAhead,
-    TariffKind::DayAheadPlusSurcharges,
-];
-
-/// What an end-of-week mode means, in one line (shown under its select).
-pub fn end_of_week_note(e: EndOfWeek) -> &'static str {
-    match e {
-        EndOfWeek::Free => {
-            "Free (the paper): heat left in the storage at the end of the week costs nothing."
-        }
-        EndOfWeek::Valued => {
-            "Valued: every method pays for heat taken from the storage (and is credited for heat \
-             added) at the week's mean price ÷ mean COP; optimal control minimises that cost."
-        }
-        EndOfWeek::AsStarted => {
-            "As started: optimal control must end the week at least as warm as it started \
-             (T_end ≥ T_start); nobody is charged."
-        }
-    }
-}
-
-/// The option text of an end-of-week mode: its URL name and what it is in a few words.
-pub fn end_of_week_label(e: EndOfWeek) -> String {
-    let what = match e {
-        EndOfWeek::Free => "stored heat is free (the paper)",
-        EndOfWeek::Valued => "stored heat is paid for",
-        EndOfWeek::AsStarted => "optimal ends ≥ start temperature",
-    };
-    format!("{}: {what}", e.name())
-}
-
-/// Every weather year, in the order of the form.
-pub const WEATHERS: [WeatherYear; 2] = [WeatherYear::Average, WeatherYear::ExtremeWinter];
-
-/// URL value of a weather year.
-pub fn weather_key(w: WeatherYear) -> &'static str {
-    match w {
-        WeatherYear::Average => "average",
-        WeatherYear::ExtremeWinter => "extreme-winter",
-    }
-}
-
-/// Readable name of a weather year.
-pub fn weather_label(w: WeatherYear) -> &'static str {
-    match w {
-        WeatherYear::Average => "average year",
-        WeatherYear::ExtremeWinter => "extreme winter",
     }
 }
 
@@ -437,15 +342,6 @@ impl Settings {
             weather_label(self.weather),
             self.end_of_week.name()
         )
-    }
-}
-
-/// "training building" or "building 3".
-pub fn building_label(building: usize) -> String {
-    if building == 0 {
-        "training building".to_string()
-    } else {
-        format!("building {building}")
     }
 }
 

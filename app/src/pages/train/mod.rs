@@ -2,8 +2,9 @@
 //! training runs in a Web Worker with the loss per epoch live (the paper's Figure 4); then the model
 //! controls a chosen week (PSC-ML) beside the other methods, with a chosen end of the week. The form
 //! is kept in the URL (`#page=train&cluster=50&…&prices=2021&end=free`). The state and its logic are
-//! plain Rust in [`crate::pages::train::state`]; this component only binds them to the DOM and the worker.
+//! plain Rust in [`crate::pages::train::form`] and [`crate::pages::train::state`]; this component only binds them to the DOM and the worker.
 
+pub mod form;
 pub mod state;
 
 use std::sync::Arc;
@@ -14,9 +15,9 @@ use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek, Method, ModelKind};
 use web_sys::Worker;
 
+use crate::pages::train::form::{MLP_FIELDS, NumberField, SEED_FIELD, TREE_FIELDS, TrainForm};
 use crate::pages::train::state::{
-    MLP_FIELDS, NumberField, SEED_FIELD, STORE_KEY, TREE_FIELDS, TrainForm, Trained, apply_model,
-    epoch_fraction, epoch_status, job_title, loss_panel,
+    STORE_KEY, Trained, apply_model, epoch_fraction, epoch_status, job_title, loss_panel,
 };
 use crate::platform::files::{download_text, read_chosen_file};
 use crate::platform::protocol::{Request, Response};

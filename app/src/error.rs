@@ -38,6 +38,13 @@ pub enum AppError {
     Browser(String),
 }
 
+impl AppError {
+    /// The core refused a run: any of its errors, in its words.
+    pub fn run(e: impl std::fmt::Display) -> Self {
+        AppError::Run(e.to_string())
+    }
+}
+
 impl From<psc_core::scenario::ScenarioError> for AppError {
     fn from(e: psc_core::scenario::ScenarioError) -> Self {
         AppError::Run(e.to_string())

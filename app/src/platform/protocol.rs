@@ -20,6 +20,7 @@ use psc_core::{BuildingParams, Cluster};
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
 
+use crate::error::AppError;
 use crate::platform::scenarios::scenarios_for;
 
 /// Train one model on the optimal schedules of some weeks of one building.
@@ -94,18 +95,19 @@ impl Response {
         serde_json::to_string(self).unwrap_or_default()
     }
 
-    pub fn from_json(text: &str) -> Result<Self, String> {
-        serde_json::from_str(text).map_err(|e| format!("bad message from the worker: {e}"))
+    pub fn from_json(text: &str) -> Result<Self, AppError> {
+        serde_json::from_str(text)
+            .map_err(|e| AppError::Worker(format!("bad message from the worker: {e}")))
     }
 }
 
 /// Handles one request (JSON) and reports through `send`; the last message is the result.
 pub fn handle(text: &str, send: &mut dyn FnMut(Response)) {
     let outcome = match serde_json::from_str::<Request>(text) {
-        Err(e) => Err(format!("bad request: {e}")),
+        Err(e) => Err(AppError::Worker(format!("bad request: {e}"))),
         Ok(Request::Assets { files }) => match files.provide() {
             Ok(()) => return,
-            Err(e) => Err(format!("the page's scenario data: {e}")),
+            Err(e) => Err(AppError::Worker(format!("the page's scenario data: {e}"))),
         },
         Ok(Request::Train(job)) => train_job(&job, send),
         Ok(Request::Task {
@@ -114,12 +116,14 @@ pub fn handle(text: &str, send: &mut dyn FnMut(Response)) {
             task,
         }) => run_task(*config, index, &task, send),
     };
-    send(outcome.unwrap_or_else(|message| Response::Failed { message }));
+    send(outcome.unwrap_or_else(|e| Response::Failed {
+        message: e.to_string(),
+    }));
 }
 
-fn train_job(job: &TrainJob, send: &mut dyn FnMut(Response)) -> Result<Response, String> {
+fn train_job(job: &TrainJob, send: &mut dyn FnMut(Response)) -> Result<Response, AppError> {
     if job.weeks.is_empty() {
-        return Err("choose at least one training week".into());
+        return Err(AppError::Input("choose at least one training week".into()));
     }
     let set = scenarios_for(&job.scenario)?;
     let params = job
@@ -135,9 +139,9 @@ fn train_job(job: &TrainJob, send: &mut dyn FnMut(Response)) -> Result<Response,
         });
         let week = set
             .week(job.cluster, job.building, w)
-            .map_err(|e| e.to_string())?;
-        let (rows, _) = expert_week(&week, &params, &mut OptimalControl::default())
-            .map_err(|e| e.to_string())?;
+            .map_err(AppError::run)?;
+        let (rows, _) =
+            expert_week(&week, &params, &mut OptimalControl::default()).map_err(AppError::run)?;
         data.extend(rows);
     }
     send(Response::Progress {
@@ -148,9 +152,9 @@ fn train_job(job: &TrainJob, send: &mut dyn FnMut(Response)) -> Result<Response,
         send(Response::Epoch(e.clone()));
         ControlFlow::Continue(())
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(AppError::run)?;
     Ok(Response::Trained {
-        model_json: outcome.model.to_json().map_err(|e| e.to_string())?,
+        model_json: outcome.model.to_json().map_err(AppError::run)?,
         validation_mse: outcome.validation_mse,
         best_epoch: outcome.best_epoch,
         rows: data.len(),
@@ -179,14 +183,14 @@ fn run_task(
     index: usize,
     task: &Task,
     send: &mut dyn FnMut(Response),
-) -> Result<Response, String> {
+) -> Result<Response, AppError> {
     let set = scenarios_for(&config.scenario)?;
     // Expert weeks this worker solved for earlier tasks of the same experiment: solve each once.
     let known = EXPERT_CACHE.with_borrow(|c| match c {
         Some((cached_for, solved)) if *cached_for == config => solved.clone(),
         _ => Vec::new(),
     });
-    let experiment = Experiment::new(config.clone(), &*set).map_err(|e| e.to_string())?;
+    let experiment = Experiment::new(config.clone(), &*set).map_err(AppError::run)?;
     // Training times in the records and the split of the task's time: the browser's clock (the
     // core reads none).
     #[cfg(target_arch = "wasm32")]
@@ -207,7 +211,7 @@ fn run_task(
             });
             ControlFlow::Continue(())
         })
-        .map_err(|e| e.to_string())?;
+        .map_err(AppError::run)?;
     // The weeks stay in this worker: the page needs only the records, and sending the schedules
     // (336 numbers a week) would double the size of the message.
     let solved = std::mem::take(&mut output.solved);

@@ -6,6 +6,8 @@ use std::rc::Rc;
 
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
 
+use crate::error::AppError;
+
 thread_local! {
     /// Building a set parses the embedded assets and calibrates the clusters: do it once per
     /// scenario configuration and page (at most 2 × 2 × 2 of them).
@@ -13,18 +15,18 @@ thread_local! {
 }
 
 /// The scenario set of a configuration, built on first use.
-pub fn scenarios_for(config: &ScenarioConfig) -> Result<Rc<ScenarioSet>, String> {
+pub fn scenarios_for(config: &ScenarioConfig) -> Result<Rc<ScenarioSet>, AppError> {
     if let Some(set) =
         SCENARIOS.with_borrow(|v| v.iter().find(|(c, _)| c == config).map(|(_, s)| s.clone()))
     {
         return Ok(set);
     }
-    let set = Rc::new(ScenarioSet::new(config).map_err(|e| e.to_string())?);
+    let set = Rc::new(ScenarioSet::new(config)?);
     SCENARIOS.with_borrow_mut(|v| v.push((config.clone(), set.clone())));
     Ok(set)
 }
 
 /// The scenario set of the core's default configuration.
-pub fn scenarios() -> Result<Rc<ScenarioSet>, String> {
+pub fn scenarios() -> Result<Rc<ScenarioSet>, AppError> {
     scenarios_for(&ScenarioConfig::default())
 }

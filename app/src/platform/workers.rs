@@ -45,8 +45,9 @@ pub fn spawn(on_message: impl Fn(Response) + 'static) -> Result<Worker, String> 
     let to_worker = worker.clone();
     let cb = Closure::<dyn Fn(MessageEvent)>::new(move |e: MessageEvent| {
         let text = e.data().as_string().unwrap_or_default();
-        let response =
-            Response::from_json(&text).unwrap_or_else(|message| Response::Failed { message });
+        let response = Response::from_json(&text).unwrap_or_else(|e| Response::Failed {
+            message: e.to_string(),
+        });
         if response == Response::Ready
             && let Err(e) = to_worker.post_message(&assets)
         {

@@ -184,7 +184,7 @@ pub fn ExperimentsPage() -> impl IntoView {
         let tasks = match plan(&config) {
             Ok(t) => t,
             Err(e) => {
-                status.set(e);
+                status.set(e.to_string());
                 return;
             }
         };
@@ -199,7 +199,7 @@ pub fn ExperimentsPage() -> impl IntoView {
             match workers::spawn(move |r| on_response(i, r)) {
                 Ok(w) => spawned.push(w),
                 Err(e) => {
-                    status.set(e);
+                    status.set(e.to_string());
                     cancel();
                     return;
                 }
@@ -335,14 +335,14 @@ pub fn ExperimentsPage() -> impl IntoView {
                 </p>
                 <p>
                     <button id="exp-csv" class="btn" type="button" on:click=move |_| {
-                        if let Err(e) = download_csv("records.csv", &for_csv) { status.set(e) }
+                        if let Err(e) = download_csv("records.csv", &for_csv) { status.set(e.to_string()) }
                     }>"Download records.csv"</button>
                     <button id="exp-table2-csv" class="btn" type="button" on:click=move |_| {
-                        if let Err(e) = download_csv("table2.csv", &for_table2) { status.set(e) }
+                        if let Err(e) = download_csv("table2.csv", &for_table2) { status.set(e.to_string()) }
                     }>"Download table2.csv"</button>
                     <button id="exp-json" class="btn" type="button" on:click=move |_| {
                         let text = serde_json::to_string_pretty(&for_json).unwrap_or_default();
-                        if let Err(e) = files::download_text("experiment.json", "application/json", &text) { status.set(e) }
+                        if let Err(e) = files::download_text("experiment.json", "application/json", &text) { status.set(e.to_string()) }
                     }>"Download experiment.json"</button>
                 </p>
             }

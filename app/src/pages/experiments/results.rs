@@ -8,15 +8,16 @@ use psc_core::Method;
 use psc_core::experiment::{ExperimentConfig, MethodSummary, Summary, WeekRow, to_csv};
 use serde::Serialize;
 
+use crate::error::AppError;
 use crate::platform::files;
 use crate::widgets::chart::{BarAxes, Panel, Series, grouped_bars, method_color, shade};
 use psc_core::learning::LOSS_UNIT;
 
 /// A CSV download of the results, with the columns the CLI writes (the core's [`to_csv`]):
 /// `records.csv` (one row per [`Record`]) and `table2.csv` (one per [`WeekRow`]).
-pub fn download_csv<T: Serialize>(file: &str, rows: &[T]) -> Result<(), String> {
-    let text = to_csv(rows).map_err(|e| e.to_string())?;
-    files::download_text(file, "text/csv", &text)
+pub fn download_csv<T: Serialize>(file: &str, rows: &[T]) -> Result<(), AppError> {
+    let text = to_csv(rows).map_err(|e| AppError::Browser(e.to_string()))?;
+    files::download_text(file, "text/csv", &text).map_err(AppError::Browser)
 }
 
 /// One group of the bar chart: a method (variant) of a cluster and its improvement over
@@ -31,7 +32,8 @@ pub struct Bar {
 
 const LEGEND_INK: RGBColor = RGBColor(60, 60, 60);
 
-pub fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), String> {
+/// Draws the bar chart of [`bars`] on `canvas`.
+pub fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), AppError> {
     let err = |e: &dyn std::fmt::Debug| format!("bar chart: {e:?}");
     let labels: Vec<String> = bars.iter().map(|b| b.name.clone()).collect();
     let axes = BarAxes {
@@ -77,6 +79,7 @@ pub fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(),
             .map_err(|e| err(&e))?;
         Ok(())
     })
+    .map_err(|e| AppError::Browser(e.to_string()))
 }
 
 /// The name of a method (variant) in the tables and the chart, as people read it (the codes stay

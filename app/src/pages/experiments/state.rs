@@ -11,6 +11,7 @@ use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
 use serde::{Deserialize, Serialize};
 
+use crate::error::AppError;
 use crate::platform::protocol::Request;
 use crate::platform::route::{compact_list, scenario_query};
 use crate::platform::scenarios::scenarios_for;
@@ -144,17 +145,17 @@ impl ExperimentForm {
 
     /// The experiment: the preset with the form's values, validated by the core; an error names
     /// the first bad field.
-    pub fn to_config(&self) -> Result<ExperimentConfig, String> {
+    pub fn to_config(&self) -> Result<ExperimentConfig, AppError> {
         let mut c = preset(&self.preset).unwrap_or_default();
-        c.test_weeks = parse_weeks(&self.weeks)?;
-        c.evaluation_buildings = parse_buildings(&self.buildings)?;
-        c.training_weeks = parse_whole(&self.training_weeks, "training weeks")?;
-        c.runs = parse_whole(&self.runs, "runs")?;
-        c.mlp.epochs = parse_whole(&self.epochs, "epochs")?;
+        c.test_weeks = input(parse_weeks(&self.weeks))?;
+        c.evaluation_buildings = input(parse_buildings(&self.buildings))?;
+        c.training_weeks = input(parse_whole(&self.training_weeks, "training weeks"))?;
+        c.runs = input(parse_whole(&self.runs, "runs"))?;
+        c.mlp.epochs = input(parse_whole(&self.epochs, "epochs"))?;
         c.clusters = self.clusters.clone();
         c.scenario.price_year = self.price_year;
         c.end_of_week = self.end_of_week;
-        c.validate().map_err(|e| e.to_string())?;
+        input(c.validate())?;
         Ok(c)
     }
 
@@ -189,21 +190,26 @@ impl ExperimentForm {
     }
 }
 
+/// A form field that cannot be read, or a configuration the core refuses: the reader's input.
+fn input<T>(r: Result<T, impl std::fmt::Display>) -> Result<T, AppError> {
+    r.map_err(|e| AppError::Input(e.to_string()))
+}
+
 /// The tasks of an experiment, as the workers will plan them.
-pub fn plan(config: &ExperimentConfig) -> Result<Vec<Task>, String> {
+pub fn plan(config: &ExperimentConfig) -> Result<Vec<Task>, AppError> {
     let set = scenarios_for(&config.scenario)?;
     Experiment::new(config.clone(), &*set)
         .map(|e| e.tasks().to_vec())
-        .map_err(|e| format!("Not started: {e}"))
+        .map_err(|e| AppError::Run(format!("Not started: {e}")))
 }
 
 /// Merges the tasks' outputs in task order into the core's summary.
 pub fn finish(
     config: &ExperimentConfig,
     mut outputs: Vec<(usize, TaskOutput)>,
-) -> Result<(Summary, Vec<Record>), String> {
+) -> Result<(Summary, Vec<Record>), AppError> {
     let set = scenarios_for(&config.scenario)?;
-    let mut experiment = Experiment::new(config.clone(), &*set).map_err(|e| e.to_string())?;
+    let mut experiment = Experiment::new(config.clone(), &*set).map_err(AppError::run)?;
     outputs.sort_by_key(|(i, _)| *i);
     for (_, o) in outputs {
         experiment.absorb(o);
@@ -463,7 +469,11 @@ mod tests {
         ] {
             let (form, ignored) = ExperimentForm::from_query(&format!("#{field}={value}"));
             assert_eq!(ignored, [], "texts are checked later");
-            assert_eq!(form.to_config().unwrap_err(), error, "{field}={value}");
+            assert_eq!(
+                form.to_config().unwrap_err(),
+                AppError::Input(error.into()),
+                "{field}={value}"
+            );
         }
     }
 

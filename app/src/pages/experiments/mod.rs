@@ -5,10 +5,11 @@
 //! and kept in local storage until cleared. Before anything is run, the paper's Table 2 and
 //! Figure 1 beside our precomputed full-scale runs ([`crate::pages::experiments::paper_comparison`]), each preset one
 //! click from running live. The state and its logic are plain Rust in
-//! [`crate::pages::experiments::state`] (form, worker pool, outcome) and [`crate::pages::experiments::results`] (what the
+//! [`crate::pages::experiments::state`] (form, outcome), [`crate::pages::experiments::pool`] (the workers' tasks and messages) and [`crate::pages::experiments::results`] (what the
 //! tables and the chart show); this component only binds them to the DOM and the workers.
 
 pub mod paper_comparison;
+pub mod pool;
 pub mod price_years;
 pub mod results;
 pub mod state;
@@ -24,14 +25,16 @@ use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, EndOfWeek};
 use web_sys::Worker;
 
+use crate::error::AppError;
 use crate::pages::experiments::paper_comparison::PaperComparisonSection;
+use crate::pages::experiments::pool::{Reaction, WorkerPool};
 use crate::pages::experiments::price_years::PriceYearsSection;
 use crate::pages::experiments::results::{
     bars, describe_bars, download_csv, draw_bars, loss_figure, method_cells, method_headers,
     method_name, scenario_words, table2, table2_cell,
 };
 use crate::pages::experiments::state::{
-    ExperimentForm, Outcome, STORE_KEY, TextField, WorkerPool, finish, format_seconds, plan,
+    ExperimentForm, Outcome, STORE_KEY, TextField, format_seconds,
 };
 use crate::platform::files;
 use crate::platform::protocol::Response;
@@ -59,35 +62,21 @@ impl Running {
     }
 }
 
-/// The page.
+type RunningCell = StoredValue<Rc<RefCell<Option<Running>>>, LocalStorage>;
+
+/// The page: the form, the run's progress, its results and the precomputed comparisons.
 #[component]
 pub fn ExperimentsPage() -> impl IntoView {
     // The form from the link (a preset, overridden by what the link fills in).
     let state = expect_context::<crate::session::AppState>();
     let (initial, ignored) = ExperimentForm::from_query(&location_hash());
     let form = RwSignal::new(initial);
-    let price_year = Signal::derive(move || form.with(|f| f.price_year));
-    let end_of_week = Signal::derive(move || form.with(|f| f.end_of_week));
-
     let running = RwSignal::new(false);
     let fraction = RwSignal::new(0.0f64);
     let status = RwSignal::new(ignored_note(&ignored).unwrap_or_default());
-    // A guide step followed while this page is open ("Reproduce Table 2" with another preset in
-    // the form): its link's preset replaces the form, as opening the page by it would.
-    if let Some(guide) = use_context::<Guide>() {
-        Effect::new(move |seen: Option<u32>| {
-            let (count, href) = guide.followed();
-            if seen.is_some_and(|s| s != count) && Page::from_hash(href) == Page::Experiments {
-                let (linked, ignored) = ExperimentForm::from_query(href);
-                form.set(linked);
-                status.set(ignored_note(&ignored).unwrap_or_default());
-            }
-            count
-        });
-    }
+    follow_guide(form, status);
     let outcome = RwSignal::new(storage::load_json::<Outcome>(STORE_KEY));
-    let pool: Rc<RefCell<Option<Running>>> = Rc::new(RefCell::new(None));
-    let pool = StoredValue::new_local(pool);
+    let pool: RunningCell = StoredValue::new_local(Rc::new(RefCell::new(None)));
 
     let cancel = move || {
         if let Some(mut r) = pool.get_value().borrow_mut().take() {
@@ -97,72 +86,48 @@ pub fn ExperimentsPage() -> impl IntoView {
     };
     on_cleanup(cancel);
 
-    // Gives worker `i` the next task, or lets it go when none is left.
-    let dispatch = move |i: usize| {
-        let cell = pool.get_value();
-        let mut guard = cell.borrow_mut();
-        let Some(r) = guard.as_mut() else { return };
-        if let Some(request) = r.pool.next_request(i, workers::now_ms())
-            && let Some(w) = r.workers.get(i)
-        {
-            let _ = workers::post(w, &request);
-        }
-    };
-
-    let on_response = move |i: usize, response: Response| match response {
-        Response::Ready => dispatch(i),
-        Response::Progress {
-            fraction: f,
-            message,
-        } => {
+    // Carries out what the pool makes of worker `i`'s message.
+    let on_response = move |i: usize, response: Response| {
+        let reaction = {
             let cell = pool.get_value();
             let mut guard = cell.borrow_mut();
             let Some(r) = guard.as_mut() else { return };
-            let line = r.pool.progress(i, f, &message, workers::now_ms());
+            let reaction = r.pool.respond(i, response, workers::now_ms());
             fraction.set(r.pool.overall());
-            status.set(line);
-        }
-        Response::TaskDone { index, output } => {
-            let finished = {
-                let cell = pool.get_value();
-                let mut guard = cell.borrow_mut();
-                let Some(r) = guard.as_mut() else { return };
-                r.pool.done(i, index, *output, workers::now_ms());
-                fraction.set(r.pool.overall());
-                let finished = r.pool.take_finished(workers::now_ms());
-                if finished.is_some() {
-                    r.stop();
+            match reaction {
+                Reaction::Post(request) => {
+                    if let Some(w) = r.workers.get(i)
+                        && let Err(e) = workers::post(w, &request)
+                    {
+                        status.set(e.to_string());
+                    }
+                    return;
                 }
-                finished
-            };
-            let Some(f) = finished else {
-                dispatch(i);
-                return;
-            };
-            *pool.get_value().borrow_mut() = None;
-            running.set(false);
-            match finish(&f.config, f.outputs) {
-                Ok((summary, records)) => {
-                    let o = Outcome {
-                        config: f.config,
-                        summary,
-                        records,
-                        seconds: f.seconds,
-                        workers: f.workers,
-                        times: f.times,
-                    };
-                    storage::store_json(STORE_KEY, &o);
-                    status.set(o.status());
-                    outcome.set(Some(o));
+                Reaction::Done(_) => r.stop(),
+                _ => {}
+            }
+            reaction
+        };
+        match reaction {
+            Reaction::Post(_) | Reaction::Wait => {}
+            Reaction::Status(line) => status.set(line),
+            Reaction::Done(result) => {
+                *pool.get_value().borrow_mut() = None;
+                running.set(false);
+                match result {
+                    Ok(o) => {
+                        storage::store_json(STORE_KEY, &o);
+                        status.set(o.status());
+                        outcome.set(Some(o));
+                    }
+                    Err(e) => status.set(e.to_string()),
                 }
-                Err(e) => status.set(format!("The results could not be summarised: {e}")),
+            }
+            Reaction::Failed(message) => {
+                cancel();
+                status.set(message);
             }
         }
-        Response::Failed { message } => {
-            cancel();
-            status.set(format!("The experiment failed: {message}"));
-        }
-        Response::Epoch(_) | Response::Trained { .. } => {}
     };
 
     // Starts the experiment the form describes.
@@ -170,25 +135,13 @@ pub fn ExperimentsPage() -> impl IntoView {
         cancel();
         let f = form.get_untracked();
         replace_hash(&format!("#page=experiments&{}", f.to_query()));
-        let config = match f.to_config() {
-            // The Data page's building parameters apply here as on every page.
-            Ok(c) => psc_core::experiment::ExperimentConfig {
-                building_params: state.params.get_untracked(),
-                ..c
-            },
-            Err(e) => {
-                status.set(format!("Not started: {e}"));
-                return;
-            }
-        };
-        let tasks = match plan(&config) {
-            Ok(t) => t,
-            Err(e) => {
-                status.set(e.to_string());
-                return;
-            }
-        };
-        let schedule = WorkerPool::new(config, tasks, workers::pool_size(), workers::now_ms());
+        // The Data page's building parameters apply here as on every page.
+        let params = state.params.get_untracked();
+        let schedule =
+            match WorkerPool::for_form(&f, params, workers::pool_size(), workers::now_ms()) {
+                Ok(p) => p,
+                Err(e) => return status.set(e.to_string()),
+            };
         let n = schedule.size();
         *pool.get_value().borrow_mut() = Some(Running {
             pool: schedule,
@@ -212,22 +165,71 @@ pub fn ExperimentsPage() -> impl IntoView {
         running.set(true);
         status.set(format!("Starting {} …", count(n, "worker", "workers")));
     };
-    let start = move |ev: leptos::ev::SubmitEvent| {
-        ev.prevent_default();
-        launch();
-    };
     // "Run it live" beside the precomputed comparison: that preset in the form, started.
     let run_preset = Callback::new(move |name: String| {
         form.set(ExperimentForm::for_preset(&name));
         launch();
     });
+    let controls = FormActions {
+        start: Callback::new(move |()| launch()),
+        cancel: Callback::new(move |()| {
+            cancel();
+            status.set("Cancelled.".into());
+        }),
+        clear: Callback::new(move |()| {
+            storage::forget(STORE_KEY);
+            outcome.set(None);
+            status.set("Cleared the stored results.".into());
+        }),
+    };
+    view! {
+        <h2 id="page-title" tabindex="-1">"Experiments"</h2>
+        <p>"The paper's protocol: tasks (reference methods per week, PSC-ML per week and run) run on a pool of Web Workers, one per core."</p>
+        <p class="note" id="exp-params-note">{move || crate::widgets::params_form::params_in_use_note(state.params.get().is_some())}</p>
+        <ExperimentFormCard form running=running.into() actions=controls/>
+        <progress id="exp-progress" max="1" prop:value=move || fraction.get() aria-label="Experiment progress"></progress>
+        <p id="exp-status" role="status" aria-live="polite">{move || status.get()}</p>
+        <ResultTables outcome=outcome.into() status/>
+        <LossFigure outcome=outcome.into()/>
+        <ImprovementChart outcome=outcome.into()/>
+        <PaperComparisonSection on_run=run_preset running=running.into()/>
+        <PriceYearsSection/>
+    }
+}
 
-    let canvas = NodeRef::<html::Canvas>::new();
-    Effect::new(move |_| {
-        if let (Some(c), Some(o)) = (canvas.get(), outcome.get()) {
-            let _ = draw_bars(c, &bars(&o.summary));
-        }
-    });
+/// A guide step followed while this page is open ("Reproduce Table 2" with another preset in the
+/// form): its link's preset replaces the form, as opening the page by it would.
+fn follow_guide(form: RwSignal<ExperimentForm>, status: RwSignal<String>) {
+    if let Some(guide) = use_context::<Guide>() {
+        Effect::new(move |seen: Option<u32>| {
+            let (count, href) = guide.followed();
+            if seen.is_some_and(|s| s != count) && Page::from_hash(href) == Page::Experiments {
+                let (linked, ignored) = ExperimentForm::from_query(href);
+                form.set(linked);
+                status.set(ignored_note(&ignored).unwrap_or_default());
+            }
+            count
+        });
+    }
+}
+
+/// What the form's buttons do.
+#[derive(Clone, Copy)]
+struct FormActions {
+    start: Callback<()>,
+    cancel: Callback<()>,
+    clear: Callback<()>,
+}
+
+/// The preset, the scenario and the custom fields, with run, cancel and clear.
+#[component]
+fn ExperimentFormCard(
+    form: RwSignal<ExperimentForm>,
+    running: Signal<bool>,
+    actions: FormActions,
+) -> impl IntoView {
+    let price_year = Signal::derive(move || form.with(|f| f.price_year));
+    let end_of_week = Signal::derive(move || form.with(|f| f.end_of_week));
     let preset_options = PRESETS
         .iter()
         .map(|(name, what)| {
@@ -261,97 +263,11 @@ pub fn ExperimentsPage() -> impl IntoView {
             </label>
         }
     };
-    let table = move || {
-        outcome.get().map(|o| {
-            let valued = o.config.end_of_week == EndOfWeek::Valued;
-            let rows = o.summary.methods.iter().map(|m| {
-                let tds = method_cells(m, valued)
-                    .into_iter()
-                    .map(|(class, text)| view! { <td class=class>{text}</td> })
-                    .collect_view();
-                view! {
-                    <tr data-method=m.method.name()>
-                        <td>{m.cluster.to_string()}</td>
-                        <th scope="row">{method_name(m.method, &m.variant)}</th>
-                        {tds}
-                    </tr>
-                }
-            }).collect_view();
-            let method_head = method_headers(valued)
-                .into_iter()
-                .map(|h| view! { <th scope="col">{h}</th> })
-                .collect_view();
-            let scenario = scenario_words(&o.config);
-            let for_csv = o.records.clone();
-            let for_table2 = o.summary.table2.clone();
-            let for_json = o.clone();
-            let (columns, t2rows) = table2(&o.summary);
-            let head = columns.iter().map(|c| view! { <th scope="col">{c.clone()}</th> }).collect_view();
-            let body = t2rows
-                .into_iter()
-                .map(|(name, cells)| {
-                    let tds = cells
-                        .into_iter()
-                        .map(|v| {
-                            let (cost, savings) = v.as_ref().map(table2_cell).unwrap_or_default();
-                            view! {
-                                <td>
-                                    <span class="cost">{cost}</span>
-                                    {savings.map(|s| view! { <br/><span class="hint savings">{s}</span> })}
-                                </td>
-                            }
-                        })
-                        .collect_view();
-                    view! { <tr><th scope="row">{name}</th>{tds}</tr> }
-                })
-                .collect_view();
-            view! {
-                // Wide tables scroll sideways in a region that takes the focus (keyboard scrolling).
-                <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-table2-caption">
-                <table class="results" id="exp-table2" aria-describedby="exp-table2-note">
-                    <caption id="exp-table2-caption">{format!("Mean weekly cost per test week and method (€), as in the paper's Table 2 ({scenario})")}</caption>
-                    <thead><tr><th scope="col">"Week"</th>{head}</tr></thead>
-                    <tbody>{body}</tbody>
-                </table>
-                </div>
-                <p class="hint" id="exp-table2-note">
-                    "Under each cost: the improvement over conventional control on the total cost, then on "
-                    "the heat pump's cost alone (HP); 1 − cost ÷ cost of conventional control, positive: cheaper."
-                </p>
-                {crate::pages::experiments::paper_comparison::run_fidelity_view(&o.config, &o.summary)}
-                <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
-                <table class="results" id="exp-results" aria-describedby="exp-results-note">
-                    <caption id="exp-results-caption">{format!("{}: mean weekly results, {scenario} ({}, {} with {})", o.config.name, count(o.records.len(), "record", "records"), format_seconds(o.seconds), count(o.workers, "worker", "workers"))}</caption>
-                    <thead><tr>
-                        <th scope="col">"Cluster"</th><th scope="col">"Method"</th>{method_head}
-                    </tr></thead>
-                    <tbody>{rows}</tbody>
-                </table>
-                </div>
-                <p class="hint" id="exp-results-note">
-                    "“saving vs. conventional” and “saving vs. PSC” are 1 − mean cost ÷ the reference's (positive: cheaper); "
-                    "“HP saving” is the same on the heat pump's cost alone. T_end is the storage temperature at "
-                    "the end of the week, Δ stored heat the heat at the end minus at the start (negative: drained)."
-                </p>
-                <p>
-                    <button id="exp-csv" class="btn" type="button" on:click=move |_| {
-                        if let Err(e) = download_csv("records.csv", &for_csv) { status.set(e.to_string()) }
-                    }>"Download records.csv"</button>
-                    <button id="exp-table2-csv" class="btn" type="button" on:click=move |_| {
-                        if let Err(e) = download_csv("table2.csv", &for_table2) { status.set(e.to_string()) }
-                    }>"Download table2.csv"</button>
-                    <button id="exp-json" class="btn" type="button" on:click=move |_| {
-                        let text = serde_json::to_string_pretty(&for_json).unwrap_or_default();
-                        if let Err(e) = files::download_text("experiment.json", "application/json", &text) { status.set(e.to_string()) }
-                    }>"Download experiment.json"</button>
-                </p>
-            }
-        })
+    let start = move |ev: leptos::ev::SubmitEvent| {
+        ev.prevent_default();
+        actions.start.run(());
     };
     view! {
-        <h2 id="page-title" tabindex="-1">"Experiments"</h2>
-        <p>"The paper's protocol: tasks (reference methods per week, PSC-ML per week and run) run on a pool of Web Workers, one per core."</p>
-        <p class="note" id="exp-params-note">{move || crate::widgets::params_form::params_in_use_note(state.params.get().is_some())}</p>
         <form class="card" id="exp-form" on:submit=start>
             <div class="controls">
                 <label for="exp-preset">"Preset"</label>
@@ -377,13 +293,151 @@ pub fn ExperimentsPage() -> impl IntoView {
             </fieldset>
             <button id="exp-start" class="btn" type="submit" prop:disabled=move || running.get()>"Run experiment"</button>
             <button id="exp-cancel" class="btn secondary" type="button" prop:disabled=move || !running.get()
-                on:click=move |_| { cancel(); status.set("Cancelled.".into()); }>"Cancel"</button>
+                on:click=move |_| actions.cancel.run(())>"Cancel"</button>
             <button id="exp-clear" class="btn secondary" type="button"
-                on:click=move |_| { storage::forget(STORE_KEY); outcome.set(None); status.set("Cleared the stored results.".into()); }>"Clear stored results"</button>
+                on:click=move |_| actions.clear.run(())>"Clear stored results"</button>
         </form>
-        <progress id="exp-progress" max="1" prop:value=move || fraction.get() aria-label="Experiment progress"></progress>
-        <p id="exp-status" role="status" aria-live="polite">{move || status.get()}</p>
-        {table}
+    }
+}
+
+/// The finished experiment's tables (Table 2 as in the paper, the run's fidelity to the paper,
+/// the mean results per method) and their downloads.
+#[component]
+fn ResultTables(outcome: Signal<Option<Outcome>>, status: RwSignal<String>) -> impl IntoView {
+    move || {
+        outcome.get().map(|o| {
+            let scenario = scenario_words(&o.config);
+            view! {
+                <Table2 outcome=o.clone() scenario=scenario.clone()/>
+                {crate::pages::experiments::paper_comparison::run_fidelity_view(&o.config, &o.summary)}
+                <MethodTable outcome=o.clone() scenario/>
+                <Downloads outcome=o status/>
+            }
+        })
+    }
+}
+
+/// Mean weekly cost per test week and method, as the paper's Table 2.
+#[component]
+fn Table2(outcome: Outcome, scenario: String) -> impl IntoView {
+    let (columns, rows) = table2(&outcome.summary);
+    let head = columns
+        .iter()
+        .map(|c| view! { <th scope="col">{c.clone()}</th> })
+        .collect_view();
+    let body = rows
+        .into_iter()
+        .map(|(name, cells)| {
+            let tds = cells
+                .into_iter()
+                .map(|v| {
+                    let (cost, savings) = v.as_ref().map(table2_cell).unwrap_or_default();
+                    view! {
+                        <td>
+                            <span class="cost">{cost}</span>
+                            {savings.map(|s| view! { <br/><span class="hint savings">{s}</span> })}
+                        </td>
+                    }
+                })
+                .collect_view();
+            view! { <tr><th scope="row">{name}</th>{tds}</tr> }
+        })
+        .collect_view();
+    view! {
+        // Wide tables scroll sideways in a region that takes the focus (keyboard scrolling).
+        <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-table2-caption">
+        <table class="results" id="exp-table2" aria-describedby="exp-table2-note">
+            <caption id="exp-table2-caption">{format!("Mean weekly cost per test week and method (€), as in the paper's Table 2 ({scenario})")}</caption>
+            <thead><tr><th scope="col">"Week"</th>{head}</tr></thead>
+            <tbody>{body}</tbody>
+        </table>
+        </div>
+        <p class="hint" id="exp-table2-note">
+            "Under each cost: the improvement over conventional control on the total cost, then on "
+            "the heat pump's cost alone (HP); 1 − cost ÷ cost of conventional control, positive: cheaper."
+        </p>
+    }
+}
+
+/// The mean weekly results per cluster and method.
+#[component]
+fn MethodTable(outcome: Outcome, scenario: String) -> impl IntoView {
+    let valued = outcome.config.end_of_week == EndOfWeek::Valued;
+    let rows = outcome
+        .summary
+        .methods
+        .iter()
+        .map(|m| {
+            let tds = method_cells(m, valued)
+                .into_iter()
+                .map(|(class, text)| view! { <td class=class>{text}</td> })
+                .collect_view();
+            view! {
+                <tr data-method=m.method.name()>
+                    <td>{m.cluster.to_string()}</td>
+                    <th scope="row">{method_name(m.method, &m.variant)}</th>
+                    {tds}
+                </tr>
+            }
+        })
+        .collect_view();
+    let method_head = method_headers(valued)
+        .into_iter()
+        .map(|h| view! { <th scope="col">{h}</th> })
+        .collect_view();
+    let caption = format!(
+        "{}: mean weekly results, {scenario} ({}, {} with {})",
+        outcome.config.name,
+        count(outcome.records.len(), "record", "records"),
+        format_seconds(outcome.seconds),
+        count(outcome.workers, "worker", "workers")
+    );
+    view! {
+        <div class="table-scroll" role="region" tabindex="0" aria-labelledby="exp-results-caption">
+        <table class="results" id="exp-results" aria-describedby="exp-results-note">
+            <caption id="exp-results-caption">{caption}</caption>
+            <thead><tr>
+                <th scope="col">"Cluster"</th><th scope="col">"Method"</th>{method_head}
+            </tr></thead>
+            <tbody>{rows}</tbody>
+        </table>
+        </div>
+        <p class="hint" id="exp-results-note">
+            "“saving vs. conventional” and “saving vs. PSC” are 1 − mean cost ÷ the reference's (positive: cheaper); "
+            "“HP saving” is the same on the heat pump's cost alone. T_end is the storage temperature at "
+            "the end of the week, Δ stored heat the heat at the end minus at the start (negative: drained)."
+        </p>
+    }
+}
+
+/// records.csv, table2.csv and experiment.json of the finished experiment.
+#[component]
+fn Downloads(outcome: Outcome, status: RwSignal<String>) -> impl IntoView {
+    let records = outcome.records.clone();
+    let table2_rows = outcome.summary.table2.clone();
+    let report = move |result: Result<(), AppError>| {
+        if let Err(e) = result {
+            status.set(e.to_string());
+        }
+    };
+    view! {
+        <p>
+            <button id="exp-csv" class="btn" type="button"
+                on:click=move |_| report(download_csv("records.csv", &records))>"Download records.csv"</button>
+            <button id="exp-table2-csv" class="btn" type="button"
+                on:click=move |_| report(download_csv("table2.csv", &table2_rows))>"Download table2.csv"</button>
+            <button id="exp-json" class="btn" type="button" on:click=move |_| {
+                let text = serde_json::to_string_pretty(&outcome).unwrap_or_default();
+                report(files::download_text("experiment.json", "application/json", &text).map_err(AppError::Browser))
+            }>"Download experiment.json"</button>
+        </p>
+    }
+}
+
+/// The validation loss per epoch of each trained network, when the experiment trained any.
+#[component]
+fn LossFigure(outcome: Signal<Option<Outcome>>) -> impl IntoView {
+    view! {
         <Show when=move || outcome.get().is_some_and(|o| !o.summary.loss_curves.is_empty())>
         <div class="figure">
             <Figure
@@ -392,6 +446,19 @@ pub fn ExperimentsPage() -> impl IntoView {
             />
         </div>
         </Show>
+    }
+}
+
+/// The bar chart of each method's improvement over conventional control, with its PNG download.
+#[component]
+fn ImprovementChart(outcome: Signal<Option<Outcome>>) -> impl IntoView {
+    let canvas = NodeRef::<html::Canvas>::new();
+    Effect::new(move |_| {
+        if let (Some(c), Some(o)) = (canvas.get(), outcome.get()) {
+            let _ = draw_bars(c, &bars(&o.summary));
+        }
+    });
+    view! {
         <Show when=move || outcome.get().is_some()>
             <figure class="panel">
                 <canvas id="exp-chart" node_ref=canvas width="960" height="320" role="img"
@@ -405,7 +472,5 @@ pub fn ExperimentsPage() -> impl IntoView {
                     on:click=move |_| { let _ = files::download_canvas("exp-chart", "improvement.png"); }>"PNG"</button>
             </figure>
         </Show>
-        <PaperComparisonSection on_run=run_preset running=running.into()/>
-        <PriceYearsSection/>
     }
 }

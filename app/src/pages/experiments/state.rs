@@ -1,7 +1,7 @@
 //! The Experiments page's state as plain Rust: the form ([`ExperimentForm`]: a preset with what the
 //! custom fields override, kept in the URL `#page=experiments&preset=smoke&…&prices=2021&end=free`),
-//! the scheduling of the tasks on the pool of Web Workers ([`WorkerPool`]) with its progress and
-//! time-left estimate, and the finished experiment ([`Outcome`], kept in local storage).
+//! and the finished experiment ([`Outcome`], kept in local storage). The tasks' scheduling on the
+//! workers is in [`crate::pages::experiments::pool`].
 
 use psc_core::experiment::{
     Experiment, ExperimentConfig, Record, Summary, Task, TaskOutput, TaskTimes, preset,
@@ -12,7 +12,6 @@ use psc_core::{Cluster, EndOfWeek};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AppError;
-use crate::platform::protocol::Request;
 use crate::platform::route::{compact_list, scenario_query};
 use crate::platform::scenarios::scenarios_for;
 use crate::session::form::{
@@ -273,128 +272,6 @@ pub fn format_seconds(s: f64) -> String {
     }
 }
 
-/// The seconds left when `done` (0–1) of the work took `elapsed` seconds, at the same pace; `None`
-/// while too little is done to tell.
-pub fn time_left(elapsed: f64, done: f64) -> Option<f64> {
-    (done > 0.01).then(|| elapsed * (1.0 - done) / done)
-}
-
-/// The scheduling of a running experiment on a pool of workers (numbered `0..size`): which task
-/// each one runs and how far it is, and the outputs so far. The page owns the workers themselves
-/// and posts what [`WorkerPool::next_request`] gives.
-#[derive(Clone, Debug)]
-pub struct WorkerPool {
-    config: ExperimentConfig,
-    tasks: Vec<Task>,
-    next: usize,
-    outputs: Vec<(usize, TaskOutput)>,
-    /// Per worker: its task and the share of it done.
-    current: Vec<Option<(usize, f64)>>,
-    /// Per worker: when its task was posted, ms.
-    posted_ms: Vec<f64>,
-    times: WorkerTimes,
-    started_ms: f64,
-}
-
-/// The outputs of a finished experiment, to [`finish`].
-#[derive(Clone, Debug)]
-pub struct Finished {
-    pub config: ExperimentConfig,
-    pub outputs: Vec<(usize, TaskOutput)>,
-    pub seconds: f64,
-    pub workers: usize,
-    pub times: WorkerTimes,
-}
-
-impl WorkerPool {
-    /// A pool of `workers` (at least one, at most one per task) for the `tasks` of `config`,
-    /// started at `now_ms`.
-    pub fn new(config: ExperimentConfig, tasks: Vec<Task>, workers: usize, now_ms: f64) -> Self {
-        let n = workers.min(tasks.len()).max(1);
-        Self {
-            config,
-            tasks,
-            next: 0,
-            outputs: Vec::new(),
-            current: vec![None; n],
-            posted_ms: vec![now_ms; n],
-            times: WorkerTimes::default(),
-            started_ms: now_ms,
-        }
-    }
-
-    /// The number of workers.
-    pub fn size(&self) -> usize {
-        self.current.len()
-    }
-
-    /// The next task for worker `i` as its request, posted at `now_ms`, or `None` when none is
-    /// left (it is then idle).
-    pub fn next_request(&mut self, i: usize, now_ms: f64) -> Option<Request> {
-        if self.next >= self.tasks.len() {
-            self.current[i] = None;
-            return None;
-        }
-        let index = self.next;
-        self.next += 1;
-        self.current[i] = Some((index, 0.0));
-        self.posted_ms[i] = now_ms;
-        Some(Request::Task {
-            config: Box::new(self.config.clone()),
-            index,
-            task: self.tasks[index].clone(),
-        })
-    }
-
-    /// The share of the whole experiment done: finished tasks and the parts of running ones.
-    pub fn overall(&self) -> f64 {
-        let within: f64 = self.current.iter().flatten().map(|(_, f)| f).sum();
-        (self.outputs.len() as f64 + within) / self.tasks.len().max(1) as f64
-    }
-
-    /// Worker `i` reports `fraction` of the whole experiment (as the core counts it in its task)
-    /// and what it does; the status line at `now_ms`, with the time left.
-    pub fn progress(&mut self, i: usize, fraction: f64, message: &str, now_ms: f64) -> String {
-        let n = self.tasks.len() as f64;
-        if let Some((index, within)) = self.current[i].as_mut() {
-            *within = (fraction * n - *index as f64).clamp(0.0, 1.0);
-        }
-        let overall = self.overall();
-        let left = time_left(self.seconds(now_ms), overall)
-            .map(|s| format!(", about {} left", format_seconds(s)))
-            .unwrap_or_default();
-        format!(
-            "{:.0} % — {message} ({} of {} done{left})",
-            100.0 * overall,
-            self.outputs.len(),
-            count(self.tasks.len(), "task", "tasks")
-        )
-    }
-
-    /// Worker `i` finished task `index`, its result arriving at `now_ms` (it is then idle).
-    pub fn done(&mut self, i: usize, index: usize, output: TaskOutput, now_ms: f64) {
-        self.times.busy_seconds += (now_ms - self.posted_ms[i]) / 1000.0;
-        self.times.work += output.times;
-        self.outputs.push((index, output));
-        self.current[i] = None;
-    }
-
-    /// Once every task is done, all the outputs at `now_ms` (the pool is then spent).
-    pub fn take_finished(&mut self, now_ms: f64) -> Option<Finished> {
-        (!self.tasks.is_empty() && self.outputs.len() == self.tasks.len()).then(|| Finished {
-            config: self.config.clone(),
-            outputs: std::mem::take(&mut self.outputs),
-            seconds: self.seconds(now_ms),
-            workers: self.size(),
-            times: self.times,
-        })
-    }
-
-    fn seconds(&self, now_ms: f64) -> f64 {
-        (now_ms - self.started_ms) / 1000.0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -404,8 +281,6 @@ mod tests {
         assert_eq!(format_seconds(12.4), "12 s");
         assert_eq!(format_seconds(0.44), "0.4 s");
         assert_eq!(format_seconds(65.0), "1 min 05 s");
-        assert_eq!(time_left(10.0, 0.25), Some(30.0));
-        assert_eq!(time_left(10.0, 0.005), None, "too early to tell");
     }
 
     #[test]
@@ -517,60 +392,6 @@ mod tests {
             (form.price_year, form.end_of_week),
             (smoke.price_year, smoke.end_of_week)
         );
-    }
-
-    #[test]
-    fn the_pool_hands_out_every_task_once_and_counts_progress() {
-        let config = preset(DEFAULT_PRESET).unwrap();
-        let tasks = plan(&config).unwrap();
-        let n = tasks.len();
-        assert!(n >= 2, "the smoke preset has tasks to share");
-        let mut pool = WorkerPool::new(config.clone(), tasks, 8, 1_000.0);
-        assert_eq!(pool.size(), n.min(8));
-        let mut pool2 = WorkerPool::new(config.clone(), plan(&config).unwrap(), 0, 0.0);
-        assert_eq!(pool2.size(), 1, "at least one worker");
-        assert!(pool2.next_request(0, 0.0).is_some());
-        // Each worker gets the next task in order.
-        let Some(Request::Task { index, .. }) = pool.next_request(0, 1_000.0) else {
-            panic!("a task")
-        };
-        assert_eq!(index, 0);
-        let Some(Request::Task { index, .. }) = pool.next_request(1, 1_500.0) else {
-            panic!("a task")
-        };
-        assert_eq!(index, 1);
-        // Worker 1 is halfway through task 1 (the core counts the fraction of the experiment).
-        let status = pool.progress(1, 1.5 / n as f64, "solving", 3_000.0);
-        assert!((pool.overall() - 0.5 / n as f64).abs() < 1e-9);
-        assert!(status.contains("— solving (0 of "), "{status}");
-        let left = format_seconds((4 * n - 2) as f64);
-        assert!(
-            status.ends_with(&format!("of {n} tasks done, about {left} left)")),
-            "{status}"
-        );
-        assert!(pool.take_finished(3_000.0).is_none());
-        // Every task done (in any order, by any worker): the outputs, for `finish`.
-        // Each task took 0.5 s of training in its worker (as the core measured it).
-        let mut output = TaskOutput::default();
-        output.times.trainings.count = 1;
-        output.times.trainings.seconds = 0.5;
-        pool.done(1, 1, output.clone(), 3_500.0);
-        pool.done(0, 0, output.clone(), 4_000.0);
-        assert!((pool.overall() - 2.0 / n as f64).abs() < 1e-9);
-        while let Some(Request::Task { index, .. }) = pool.next_request(0, 4_000.0) {
-            pool.done(0, index, output.clone(), 4_000.0);
-        }
-        assert!(pool.next_request(1, 4_000.0).is_none(), "none left");
-        assert_eq!(pool.overall(), 1.0);
-        let f = pool.take_finished(5_500.0).expect("finished");
-        assert_eq!((f.outputs.len(), f.seconds, f.workers), (n, 4.5, n.min(8)));
-        // Busy from posting to the result: 2 s + 3 s (the other tasks took no time).
-        assert_eq!(f.times.busy_seconds, 5.0);
-        assert_eq!(f.times.work.trainings.count, n);
-        assert!((f.times.work.trainings.seconds - 0.5 * n as f64).abs() < 1e-9);
-        let mut indices: Vec<usize> = f.outputs.iter().map(|(i, _)| *i).collect();
-        indices.sort();
-        assert_eq!(indices, (0..n).collect::<Vec<_>>());
     }
 
     #[test]

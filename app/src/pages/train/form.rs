@@ -174,6 +174,19 @@ impl TrainForm {
         })
     }
 
+    /// The job of the form, unless a field refused its text (`refused`, reported first).
+    pub fn job_unless(
+        &self,
+        refused: Option<FieldProblem>,
+        settings: &Settings,
+        params: Option<BuildingParams>,
+    ) -> Result<TrainJob, FieldProblem> {
+        match refused {
+            Some(problem) => Err(problem),
+            None => self.to_job(settings, params),
+        }
+    }
+
     /// The settings of the week a trained model is applied to: the form's cluster, price year and
     /// end of the week, the chosen building and week, the rest from `settings`.
     pub fn applied_settings(&self, settings: &Settings, building: usize, week: u32) -> Settings {

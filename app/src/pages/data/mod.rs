@@ -9,18 +9,19 @@ pub mod state;
 use std::sync::Arc;
 
 use leptos::prelude::*;
+use psc_core::import::{ImportError, ImportedWeek};
 use psc_core::{BuildingParams, Cluster};
 
 use crate::pages::data::state::{
     ImportKind, Imported, describe_prices, error_context, import_text, imported_price_panel,
-    imported_week_params, imported_week_start, imported_week_warnings, other_input_hint, stats,
-    week_note, year_panels,
+    imported_week_start, imported_week_warnings, loaded_week_text, other_input_hint,
+    run_imported_week, stats, week_note, year_panels,
 };
 use crate::pages::shipped_note::ImportedModelNote;
 use crate::platform::files::read_chosen_file;
 use crate::platform::scenarios::scenarios_for;
 use crate::session::AppState;
-use crate::session::runs::{ImportedPrices, WeekRun, run_methods};
+use crate::session::runs::{ImportedPrices, WeekRun};
 use crate::session::settings::{Settings, building_label, evaluation_buildings};
 use crate::widgets::chart::{Figure, WeekChart};
 use crate::widgets::params_form::{
@@ -139,145 +140,38 @@ fn ImportData() -> impl IntoView {
     let run = RwSignal::new(None::<Arc<WeekRun>>);
     // The cluster whose heat pump the imported week ran with (its shipped PSC-ANN is offered).
     let run_cluster = RwSignal::new(state.settings.get_untracked().cluster);
-    let cluster = RwSignal::new(state.settings.get_untracked().cluster);
     // Set by "Use these prices": whether local storage kept them.
     let used = RwSignal::new(None::<bool>);
-    let use_prices = move |_| {
-        if let Some(Imported::Prices { file, series }) = imported.get_untracked() {
-            let prices = ImportedPrices {
-                file,
-                series: (*series).clone(),
-            };
-            // Checked when shown; the settings cannot change on this page.
-            if prices.week_prices(&state.settings.get_untracked()).is_ok() {
-                used.set(Some(state.set_prices(Some(Arc::new(prices)))));
-            }
-        }
-    };
-    let run_imported = move |_| {
-        if let Some(Imported::Week { file, week }) = imported.get_untracked() {
-            // The chosen cluster's (or the custom) parameters, with the week explorer's end of
-            // the week.
+    let on_run = Callback::new(
+        move |(file, week, cluster): (String, Arc<ImportedWeek>, Cluster)| {
             let settings = Settings {
-                cluster: cluster.get_untracked(),
+                cluster,
                 ..state.settings.get_untracked()
             };
-            let params = imported_week_params(
+            let r = run_imported_week(
+                &file,
+                &week,
                 settings,
-                settings.cluster,
                 state.params.get_untracked().as_ref(),
             );
-            let start = imported_week_start(&file, &week).ok();
-            let mut r = run_methods(
-                format!(
-                    "imported week {file}{}, end of week {}",
-                    start.map(|d| format!(" from {d}")).unwrap_or_default(),
-                    settings.end_of_week
-                ),
-                week.week.clone(),
-                params,
-            );
-            r.start = start;
-            run_cluster.set(settings.cluster);
+            run_cluster.set(cluster);
             run.set(Some(Arc::new(r)));
-        }
-    };
+        },
+    );
     let result = move || {
         match imported.get() {
         None => view! { <p id="import-status" role="status">"No file imported yet."</p> }.into_any(),
-        Some(Imported::Failed { error, text }) => view! {
-            <div id="import-error" role="alert">
-                <p class="import-error">{error.to_string()}</p>
-                {other_input_hint(&error).map(|hint| view! { <p id="import-hint" class="import-error">{hint}</p> })}
-                // A named region that takes the focus, so a keyboard can scroll a long line.
-                <pre class="import-context" role="region" aria-label="Where the problem is" tabindex="0">{error_context(&text, error.line, error.column)}</pre>
-                <p>"Nothing of this file was loaded."</p>
-            </div>
-        }
-        .into_any(),
-        Some(Imported::Week { file, week }) => {
-            let cluster_options = Cluster::ALL
-                .into_iter()
-                .map(|c| view! { <option value=c.to_string() prop:selected=move || cluster.get() == c>{format!("{c} kWh/(m²·a), {} kW", c.heat_pump_w() / 1000.0)}</option> })
-                .collect_view();
-            // Beside the week, for the heat pump chosen below: the file loads, but its numbers
-            // may not be what was meant (demand in kW, say).
-            let warned = week.clone();
-            let warnings = move || {
-                let warnings = imported_week_warnings(
-                    &warned,
-                    state.settings.get(),
-                    cluster.get(),
-                    state.params.get().as_ref(),
-                );
-                (!warnings.is_empty()).then(|| view! {
-                    <div id="import-warnings" class="note import-warning" role="status">
-                        {warnings.into_iter().map(|w| view! { <p><strong>"Warning: "</strong>{w}</p> }).collect_view()}
-                    </div>
-                })
-            };
-            view! {
-                <p id="import-status" role="status" class="ok">
-                    {format!("Loaded {file}: {} slots{}{}.", week.slots,
-                        week.start.as_ref().map(|s| format!(" from {s}")).unwrap_or_default(),
-                        if week.lookahead > 0 { format!(", {} look-ahead prices", week.lookahead) } else { String::new() })}
-                </p>
-                {warnings}
-                <p id="import-axis-note" class="note">
-                    {match imported_week_start(&file, &week) {
-                        Ok(date) => format!("The time axes show the file's dates, from {date}."),
-                        Err(why) => why,
-                    }}
-                </p>
-                <div class="controls">
-                    <label for="import-cluster">"Heat pump of cluster"</label>
-                    <select id="import-cluster" on:change=move |ev| {
-                        if let Ok(c) = event_target_value(&ev).parse::<Cluster>() {
-                            cluster.set(c);
-                        }
-                    }>{cluster_options}</select>
-                    <button id="run-imported" type="button" on:click=run_imported>"Run the methods on this week"</button>
-                </div>
-            }
-            .into_any()
-        }
+        Some(Imported::Failed { error, text }) => view! { <ImportFailure error text/> }.into_any(),
+        Some(Imported::Week { file, week }) => view! { <ImportedWeekView file week on_run/> }.into_any(),
         Some(Imported::Prices { file, series }) => {
-            let prices = ImportedPrices { file: file.clone(), series: (*series).clone() };
-            let settings = state.settings.get_untracked();
-            let description = describe_prices(&prices, &settings);
-            let use_view = match prices.week_prices(&settings) {
-                Ok(_) => view! {
-                    <div class="controls">
-                        <button id="use-prices" class="btn" type="button" on:click=use_prices>"Use these prices in the week explorer"</button>
-                    </div>
-                    {move || used.get().map(|stored| view! {
-                        <p id="use-prices-status" role="status" class="ok">
-                            "In use: the "<a id="use-prices-week" href=move || format!("#page=week&{}", state.settings.get().to_query())>"week explorer"</a>
-                            " now prices each week with the same calendar week of this file, with its tariff. "
-                            {week_note(&prices, &state.settings.get_untracked())}
-                            {(!stored).then_some(" The file is too large for the browser's storage: it is used until the page is reloaded.")}
-                        </p>
-                    })}
-                }
-                .into_any(),
-                Err(e) => view! {
-                    <p id="use-prices-error" class="import-error" role="alert">
-                        {format!("These prices cannot price week {} of the week explorer: {e}", settings.week)}
-                    </p>
-                }
-                .into_any(),
-            };
-            let panel = imported_price_panel(&file, &series);
-            view! {
-                <p id="import-status" role="status" class="ok">{description}</p>
-                {use_view}
-                <div class="figure">
-                    <Figure panels=Signal::derive(move || Some(vec![panel.clone()])) slots=vec![("import-price-chart", "Imported day-ahead prices".to_string())]/>
-                </div>
-            }
-            .into_any()
+            view! { <ImportedPricesView prices=ImportedPrices { file, series: (*series).clone() } used/> }.into_any()
         }
     }
+    };
+    let choose = move |ev: leptos::ev::Event, kind: ImportKind| {
+        run.set(None);
+        used.set(None);
+        read_file(ev, kind, imported)
     };
     view! {
         <section class="card" aria-labelledby="import-title">
@@ -290,10 +184,10 @@ fn ImportData() -> impl IntoView {
             <div class="controls">
                 <label for="import-week">{ImportKind::WeekCsv.input_label()}</label>
                 <input id="import-week" type="file" accept=".csv,text/csv,text/plain"
-                    on:change=move |ev| { run.set(None); used.set(None); read_file(ev, ImportKind::WeekCsv, imported) }/>
+                    on:change=move |ev| choose(ev, ImportKind::WeekCsv)/>
                 <label for="import-prices">{ImportKind::Prices.input_label()}</label>
                 <input id="import-prices" type="file" accept=".csv,text/csv,text/plain"
-                    on:change=move |ev| { run.set(None); used.set(None); read_file(ev, ImportKind::Prices, imported) }/>
+                    on:change=move |ev| choose(ev, ImportKind::Prices)/>
             </div>
             <Show when=move || state.prices.get().is_some()>
                 <p class="note" id="data-prices-note">
@@ -310,6 +204,119 @@ fn ImportData() -> impl IntoView {
                 <div class="figure"><WeekChart run=run.into()/></div>
             </Show>
         </section>
+    }
+}
+
+/// A file that could not be read: the error at its line and column, the text around it, and
+/// that nothing of it was loaded.
+#[component]
+fn ImportFailure(error: ImportError, text: Arc<String>) -> impl IntoView {
+    view! {
+        <div id="import-error" role="alert">
+            <p class="import-error">{error.to_string()}</p>
+            {other_input_hint(&error).map(|hint| view! { <p id="import-hint" class="import-error">{hint}</p> })}
+            // A named region that takes the focus, so a keyboard can scroll a long line.
+            <pre class="import-context" role="region" aria-label="Where the problem is" tabindex="0">{error_context(&text, error.line, error.column)}</pre>
+            <p>"Nothing of this file was loaded."</p>
+        </div>
+    }
+}
+
+/// An imported week: what was loaded, warnings for the chosen heat pump, its time axis, and the
+/// button that runs the methods on it.
+#[component]
+fn ImportedWeekView(
+    file: String,
+    week: Arc<ImportedWeek>,
+    on_run: Callback<(String, Arc<ImportedWeek>, Cluster)>,
+) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let cluster = RwSignal::new(state.settings.get_untracked().cluster);
+    let cluster_options = Cluster::ALL
+        .into_iter()
+        .map(|c| view! { <option value=c.to_string() prop:selected=move || cluster.get() == c>{format!("{c} kWh/(m²·a), {} kW", c.heat_pump_w() / 1000.0)}</option> })
+        .collect_view();
+    // Beside the week, for the heat pump chosen below: the file loads, but its numbers may not be
+    // what was meant (demand in kW, say).
+    let warned = week.clone();
+    let warnings = move || {
+        let warnings = imported_week_warnings(
+            &warned,
+            state.settings.get(),
+            cluster.get(),
+            state.params.get().as_ref(),
+        );
+        (!warnings.is_empty()).then(|| view! {
+            <div id="import-warnings" class="note import-warning" role="status">
+                {warnings.into_iter().map(|w| view! { <p><strong>"Warning: "</strong>{w}</p> }).collect_view()}
+            </div>
+        })
+    };
+    let axis_note = match imported_week_start(&file, &week) {
+        Ok(date) => format!("The time axes show the file's dates, from {date}."),
+        Err(why) => why,
+    };
+    let loaded = loaded_week_text(&file, &week);
+    let run = move |_| on_run.run((file.clone(), week.clone(), cluster.get_untracked()));
+    view! {
+        <p id="import-status" role="status" class="ok">{loaded}</p>
+        {warnings}
+        <p id="import-axis-note" class="note">{axis_note}</p>
+        <div class="controls">
+            <label for="import-cluster">"Heat pump of cluster"</label>
+            <select id="import-cluster" on:change=move |ev| {
+                if let Ok(c) = event_target_value(&ev).parse::<Cluster>() {
+                    cluster.set(c);
+                }
+            }>{cluster_options}</select>
+            <button id="run-imported" type="button" on:click=run>"Run the methods on this week"</button>
+        </div>
+    }
+}
+
+/// Imported prices: what they are, whether they can price the week explorer's week (and the
+/// button that makes them do so), and their chart.
+#[component]
+fn ImportedPricesView(prices: ImportedPrices, used: RwSignal<Option<bool>>) -> impl IntoView {
+    let state = expect_context::<AppState>();
+    let settings = state.settings.get_untracked();
+    let description = describe_prices(&prices, &settings);
+    let panel = imported_price_panel(&prices.file, &prices.series);
+    let use_view = match prices.week_prices(&settings) {
+        Ok(_) => {
+            let chosen = prices.clone();
+            let use_prices = move |_| {
+                // Checked when shown; the settings cannot change on this page.
+                used.set(Some(state.set_prices(Some(Arc::new(chosen.clone())))));
+            };
+            view! {
+                <div class="controls">
+                    <button id="use-prices" class="btn" type="button" on:click=use_prices>"Use these prices in the week explorer"</button>
+                </div>
+                {move || used.get().map(|stored| view! {
+                    <p id="use-prices-status" role="status" class="ok">
+                        "In use: the "<a id="use-prices-week" href=move || format!("#page=week&{}", state.settings.get().to_query())>"week explorer"</a>
+                        " now prices each week with the same calendar week of this file, with its tariff. "
+                        {week_note(&prices, &state.settings.get_untracked())}
+                        {(!stored).then_some(" The file is too large for the browser's storage: it is used until the page is reloaded.")}
+                    </p>
+                })}
+            }
+            .into_any()
+        }
+        Err(e) => view! {
+            <p id="use-prices-error" class="import-error" role="alert">
+                {format!("These prices cannot price week {} of the week explorer: {e}", settings.week)}
+            </p>
+        }
+        .into_any(),
+    };
+    view! {
+        <p id="import-status" role="status" class="ok">{description}</p>
+        {use_view}
+        <div class="figure">
+            <Figure panels=Signal::derive(move || Some(vec![panel.clone()])) slots=vec![("import-price-chart", "Imported day-ahead prices".to_string())]/>
+        </div>
     }
 }
 

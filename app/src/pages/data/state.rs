@@ -12,7 +12,7 @@ use psc_core::import::{
 use psc_core::scenario::{CalendarDate, YearSeries};
 use psc_core::{BuildingParams, Cluster};
 
-use crate::session::runs::{ImportedPrices, ScenarioDays};
+use crate::session::runs::{ImportedPrices, ScenarioDays, WeekRun, run_methods};
 use crate::session::settings::{Settings, heating_weeks, week_ranges};
 use crate::widgets::chart::{Panel, SLOT_DAYS, Series};
 
@@ -158,6 +158,43 @@ pub fn imported_week_params(
         ..settings
     }
     .building_params(custom)
+}
+
+/// The methods on an imported week in the building [`imported_week_params`] gives for the
+/// settings' cluster, titled with the file and its start, its axes on the file's dates when it has them.
+pub fn run_imported_week(
+    file: &str,
+    week: &ImportedWeek,
+    settings: Settings,
+    custom: Option<&BuildingParams>,
+) -> WeekRun {
+    let params = imported_week_params(settings, settings.cluster, custom);
+    let start = imported_week_start(file, week).ok();
+    let title = format!(
+        "imported week {file}{}, end of week {}",
+        start.map(|d| format!(" from {d}")).unwrap_or_default(),
+        settings.end_of_week
+    );
+    let mut run = run_methods(title, week.week.clone(), params);
+    run.start = start;
+    run
+}
+
+/// The status line of a loaded week: its slots, start and look-ahead prices.
+pub fn loaded_week_text(file: &str, week: &ImportedWeek) -> String {
+    format!(
+        "Loaded {file}: {} slots{}{}.",
+        week.slots,
+        week.start
+            .as_ref()
+            .map(|s| format!(" from {s}"))
+            .unwrap_or_default(),
+        if week.lookahead > 0 {
+            format!(", {} look-ahead prices", week.lookahead)
+        } else {
+            String::new()
+        }
+    )
 }
 
 /// What the page warns beside an imported week in the building it runs in: the core's
@@ -345,6 +382,45 @@ mod tests {
         let v: Vec<f64> = (0..96).map(|i| if i < 48 { 1.0 } else { 3.0 }).collect();
         assert_eq!(daily_means(&v), vec![1.0, 3.0]);
         assert_eq!(stats(&[1.0, 5.0, 3.0]), (3.0, 1.0, 5.0));
+    }
+
+    #[test]
+    fn an_imported_week_runs_every_method_on_the_files_dates() {
+        let week = crate::session::runs::load_week(&Settings::default()).unwrap();
+        let text = week_to_csv(&week, Some("2018-01-08T00:00"));
+        let Imported::Week { file, week: w } =
+            import_text(ImportKind::WeekCsv, "mine.csv", Some(text))
+        else {
+            panic!("a week")
+        };
+        assert_eq!(
+            loaded_week_text(&file, &w),
+            format!(
+                "Loaded mine.csv: {} slots from 2018-01-08T00:00, {} look-ahead prices.",
+                week.slots(),
+                w.lookahead
+            )
+        );
+        let settings = Settings {
+            cluster: Cluster::C80,
+            ..Settings::default()
+        };
+        let run = run_imported_week(&file, &w, settings, None);
+        assert_eq!(
+            run.title,
+            "imported week mine.csv from Mon 8 Jan 2018, end of week free"
+        );
+        assert!(
+            w.lookahead > 0,
+            "the week's look-ahead prices are in the file"
+        );
+        assert!(
+            w.lookahead > 0,
+            "the week's look-ahead prices are in the file"
+        );
+        assert_eq!(run.start, CalendarDate::from_iso("2018-01-08T00:00"));
+        assert!(!run.trajectories.is_empty(), "the methods ran");
+        assert_eq!(run.params, BuildingParams::for_cluster(Cluster::C80));
     }
 
     #[test]

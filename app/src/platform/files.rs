@@ -4,15 +4,17 @@
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
+use crate::error::AppError;
+
 /// Offers `text` as a file download through a Blob URL (no size limit of `data:` URLs).
-pub fn download_text(file_name: &str, mime: &str, text: &str) -> Result<(), String> {
+pub fn download_text(file_name: &str, mime: &str, text: &str) -> Result<(), AppError> {
     let parts = js_sys::Array::of1(&JsValue::from_str(text));
     let options = web_sys::BlobPropertyBag::new();
     options.set_type(mime);
     let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)
-        .map_err(|e| format!("cannot make the file: {e:?}"))?;
+        .map_err(|e| AppError::Browser(format!("cannot make the file: {e:?}")))?;
     let url = web_sys::Url::create_object_url_with_blob(&blob)
-        .map_err(|e| format!("cannot make the file: {e:?}"))?;
+        .map_err(|e| AppError::Browser(format!("cannot make the file: {e:?}")))?;
     let outcome = click_link(&url, file_name);
     // The download has started from the click; the URL is no longer needed.
     let _ = web_sys::Url::revoke_object_url(&url);
@@ -20,12 +22,12 @@ pub fn download_text(file_name: &str, mime: &str, text: &str) -> Result<(), Stri
 }
 
 /// Clicks a temporary `<a download>` for `url`.
-fn click_link(url: &str, file_name: &str) -> Result<(), String> {
+fn click_link(url: &str, file_name: &str) -> Result<(), AppError> {
     let a = web_sys::window()
         .and_then(|w| w.document())
         .and_then(|d| d.create_element("a").ok())
         .and_then(|e| e.dyn_into::<web_sys::HtmlAnchorElement>().ok())
-        .ok_or("cannot create a link")?;
+        .ok_or_else(|| AppError::Browser("cannot create a link".into()))?;
     a.set_href(url);
     a.set_download(file_name);
     a.click();
@@ -33,17 +35,17 @@ fn click_link(url: &str, file_name: &str) -> Result<(), String> {
 }
 
 /// Saves the canvas `id` as a PNG file through a temporary download link.
-pub fn download_canvas(id: &str, file_name: &str) -> Result<(), String> {
+pub fn download_canvas(id: &str, file_name: &str) -> Result<(), AppError> {
     let document = web_sys::window()
         .and_then(|w| w.document())
-        .ok_or("no document")?;
+        .ok_or_else(|| AppError::Browser("no document".into()))?;
     let canvas = document
         .get_element_by_id(id)
         .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
-        .ok_or_else(|| format!("no canvas {id}"))?;
+        .ok_or_else(|| AppError::Browser(format!("no canvas {id}")))?;
     let url = canvas
         .to_data_url()
-        .map_err(|e| format!("cannot encode the figure: {e:?}"))?;
+        .map_err(|e| AppError::Browser(format!("cannot encode the figure: {e:?}")))?;
     click_link(&url, file_name)
 }
 

@@ -20,6 +20,8 @@ use psc_core::learning::{Regressor, TrainedModel};
 use psc_core::{BuildingParams, Cluster, Method, Trajectory, Week, simulate_explained};
 use serde::Deserialize;
 
+use crate::error::AppError;
+
 const MANIFEST: &str = include_str!("../../models/manifest.json");
 
 /// Where the model files are, relative to the page (so the build works under any base path).
@@ -67,7 +69,7 @@ pub fn shipped(cluster: Cluster) -> Option<&'static ShippedModel> {
 }
 
 /// A cluster's model file, fetched and parsed (its shapes checked), or why it is not there.
-type Loaded = Result<TrainedModel, String>;
+type Loaded = Result<TrainedModel, AppError>;
 
 /// The models that have arrived, set once per cluster and page.
 static MODELS: [OnceLock<Loaded>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
@@ -91,36 +93,39 @@ pub fn track_arrivals() {
 }
 
 /// Where a cluster's model file is, relative to the page (from the manifest's `file`).
-pub fn model_url(cluster: Cluster) -> Result<String, String> {
+pub fn model_url(cluster: Cluster) -> Result<String, AppError> {
     let entry = shipped(cluster).ok_or_else(|| {
         let why = manifest().err().unwrap_or("no entry for it");
-        format!("the app's manifest has no model of cluster {cluster}: {why}")
+        AppError::ModelFile(format!(
+            "the app's manifest has no model of cluster {cluster}: {why}"
+        ))
     })?;
     Ok(format!("{MODELS_DIR}/{}", entry.file))
 }
 
 /// Stores what the fetch of a cluster's model gave (the first result stays) and returns it.
-fn arrive(cluster: Cluster, text: Result<String, String>) -> &'static Loaded {
+fn arrive(cluster: Cluster, text: Result<String, AppError>) -> &'static Loaded {
     slot(cluster).get_or_init(|| {
         text.and_then(|text| {
-            TrainedModel::from_json(&text)
-                .map_err(|e| format!("the shipped model of cluster {cluster}: {e}"))
+            TrainedModel::from_json(&text).map_err(|e| {
+                AppError::ModelFile(format!("the shipped model of cluster {cluster}: {e}"))
+            })
         })
     })
 }
 
 /// Why a model file could not be fetched, as the results table shows it under "PSC-ANN could not
 /// run: …".
-fn fetch_failure(url: &str, why: &str) -> String {
-    format!(
-        "its model could not be fetched from {url} ({why}); the other methods do not need it. \
-         Reload the page to try again."
-    )
+fn fetch_failure(url: &str, why: &str) -> AppError {
+    AppError::Fetch {
+        url: url.to_string(),
+        why: why.to_string(),
+    }
 }
 
 /// A cluster's shipped model if it has arrived (`Some(Err(..))` if it could not be fetched or
 /// read); `None` while it is being fetched, which the first call starts.
-pub fn shipped_model(cluster: Cluster) -> Option<Result<&'static TrainedModel, String>> {
+pub fn shipped_model(cluster: Cluster) -> Option<Result<&'static TrainedModel, AppError>> {
     if slot(cluster).get().is_none() {
         // In the browser the fetch starts (its promise is kept); natively the file is read.
         let _request = source::request(cluster);
@@ -131,7 +136,7 @@ pub fn shipped_model(cluster: Cluster) -> Option<Result<&'static TrainedModel, S
 
 /// A cluster's shipped model, fetched first if need be (what [`shipped_model`] gives once it has
 /// arrived).
-pub async fn fetched(cluster: Cluster) -> Result<&'static TrainedModel, String> {
+pub async fn fetched(cluster: Cluster) -> Result<&'static TrainedModel, AppError> {
     source::fetched(cluster)
         .await
         .as_ref()
@@ -150,6 +155,7 @@ mod source {
     use wasm_bindgen_futures::{JsFuture, future_to_promise, spawn_local};
 
     use super::{ARRIVALS, Loaded, arrive, fetch_failure, model_url, slot};
+    use crate::error::AppError;
 
     thread_local! {
         /// The fetch of each cluster's file, started once; resolves to its text.
@@ -167,11 +173,15 @@ mod source {
         REQUESTS.with_borrow_mut(|requests| {
             requests[index]
                 .get_or_insert_with(|| {
+                    // A failure is stored as it is (typed); the promise only says that it failed.
                     let promise = future_to_promise(async move {
-                        fetch_text(cluster)
-                            .await
-                            .map(JsValue::from)
-                            .map_err(JsValue::from)
+                        match fetch_text(cluster).await {
+                            Ok(text) => Ok(JsValue::from(text)),
+                            Err(e) => {
+                                arrive(cluster, Err(e));
+                                Err(JsValue::NULL)
+                            }
+                        }
                     });
                     let waiting = promise.clone();
                     spawn_local(async move {
@@ -192,14 +202,15 @@ mod source {
     }
 
     async fn settle(cluster: Cluster, request: Promise) -> &'static Loaded {
+        // A failed fetch has stored its error already: the first result stays.
         let text = JsFuture::from(request)
             .await
             .map(|text| text.as_string().unwrap_or_default())
-            .map_err(|why| why.as_string().unwrap_or_default());
+            .map_err(|_| AppError::Browser("the model's fetch failed".into()));
         arrive(cluster, text)
     }
 
-    async fn fetch_text(cluster: Cluster) -> Result<String, String> {
+    async fn fetch_text(cluster: Cluster) -> Result<String, AppError> {
         let url = model_url(cluster)?;
         let failed = |why: JsValue| fetch_failure(&url, &js_message(&why));
         let window = web_sys::window().ok_or_else(|| fetch_failure(&url, "no window"))?;
@@ -266,9 +277,9 @@ pub fn run_shipped_model(
 fn run_model(
     week: &Week,
     params: &BuildingParams,
-    model: Result<&TrainedModel, String>,
+    model: Result<&TrainedModel, AppError>,
 ) -> Result<Trajectory, (Method, String)> {
-    let model = model.map_err(|e| (Method::PSC_ANN, e))?;
+    let model = model.map_err(|e| (Method::PSC_ANN, e.to_string()))?;
     let mut controller = PscMl::new(model);
     // Explained, like the other methods of the week explorer (its readout shows why).
     simulate_explained(week, params, &mut controller)
@@ -409,7 +420,7 @@ mod tests {
         let text =
             std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(&url))
                 .unwrap();
-        let cut = TrainedModel::from_json(&text[..text.len() / 2]).map_err(|e| e.to_string());
+        let cut = TrainedModel::from_json(&text[..text.len() / 2]).map_err(AppError::from);
         let (method, why) =
             run_model(&run.week, &run.params, cut.as_ref().map_err(Clone::clone)).unwrap_err();
         assert_eq!(method, Method::PSC_ANN);

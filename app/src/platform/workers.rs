@@ -11,6 +11,7 @@ use web_sys::{MessageEvent, Worker};
 
 use psc_core::scenario::AssetTexts;
 
+use crate::error::AppError;
 use crate::platform::protocol::{Request, Response};
 
 /// The worker's entry script, public/psc-worker_loader.js (copied next to index.html): it loads the
@@ -37,9 +38,10 @@ pub fn now_ms() -> f64 {
 /// [`Response::Failed`]. When the worker is ready it is first given the scenario data
 /// ([`Request::Assets`]), so a job posted on [`Response::Ready`] arrives after it. The closures
 /// live as long as the page (workers are few and short-lived).
-pub fn spawn(on_message: impl Fn(Response) + 'static) -> Result<Worker, String> {
+pub fn spawn(on_message: impl Fn(Response) + 'static) -> Result<Worker, AppError> {
     let assets = assets_message()?;
-    let worker = Worker::new(WORKER_URL).map_err(|e| format!("cannot start a worker: {e:?}"))?;
+    let worker = Worker::new(WORKER_URL)
+        .map_err(|e| AppError::Worker(format!("cannot start a worker: {e:?}")))?;
     let on_message = Rc::new(on_message);
     let f = on_message.clone();
     let to_worker = worker.clone();
@@ -71,13 +73,13 @@ pub fn spawn(on_message: impl Fn(Response) + 'static) -> Result<Worker, String> 
 }
 
 /// The [`Request::Assets`] message, written once per page: every worker gets the same 0.5 MB.
-fn assets_message() -> Result<JsValue, String> {
+fn assets_message() -> Result<JsValue, AppError> {
     thread_local! {
-        static MESSAGE: OnceCell<Result<JsValue, String>> = const { OnceCell::new() };
+        static MESSAGE: OnceCell<Result<JsValue, AppError>> = const { OnceCell::new() };
     }
     MESSAGE.with(|m| {
         m.get_or_init(|| {
-            let files = AssetTexts::of_this_build().map_err(|e| e.to_string())?;
+            let files = AssetTexts::of_this_build().map_err(AppError::run)?;
             Ok(JsValue::from_str(&Request::Assets { files }.to_json()))
         })
         .clone()
@@ -85,8 +87,8 @@ fn assets_message() -> Result<JsValue, String> {
 }
 
 /// Posts a request to a worker.
-pub fn post(worker: &Worker, request: &Request) -> Result<(), String> {
+pub fn post(worker: &Worker, request: &Request) -> Result<(), AppError> {
     worker
         .post_message(&JsValue::from_str(&request.to_json()))
-        .map_err(|e| format!("cannot reach the worker: {e:?}"))
+        .map_err(|e| AppError::Worker(format!("cannot reach the worker: {e:?}")))
 }

@@ -12,6 +12,7 @@ use psc_core::scenario::{ScenarioConfig, TariffKind};
 use psc_core::{BuildingParams, Method, Trajectory, Week, simulate_explained};
 use serde::{Deserialize, Serialize};
 
+use crate::error::AppError;
 use crate::platform::scenarios::scenarios_for;
 use crate::platform::shipped_models::{ShippedUse, run_shipped_model};
 use crate::session::settings::{
@@ -19,10 +20,12 @@ use crate::session::settings::{
 };
 
 /// The week the settings name.
-pub fn load_week(settings: &Settings) -> Result<Week, String> {
-    scenarios_for(&settings.scenario_config())?
-        .week(settings.cluster, settings.building, settings.week)
-        .map_err(|e| e.to_string())
+pub fn load_week(settings: &Settings) -> Result<Week, AppError> {
+    Ok(scenarios_for(&settings.scenario_config())?.week(
+        settings.cluster,
+        settings.building,
+        settings.week,
+    )?)
 }
 
 /// A day-ahead price export imported on the Data page, which the week explorer then uses instead
@@ -37,15 +40,15 @@ impl ImportedPrices {
     /// The household prices of the settings' week under their tariff (the core's
     /// [`imported_week_prices`]): the days of the file's own calendar week of that number
     /// ([`Self::week`]), with the file name in the error.
-    pub fn week_prices(&self, settings: &Settings) -> Result<Vec<f64>, String> {
+    pub fn week_prices(&self, settings: &Settings) -> Result<Vec<f64>, AppError> {
         let week = self.week(settings.week)?;
         imported_week_prices(&self.series, week.first_slot, &settings.scenario_config())
-            .map_err(|e| format!("{}: {e}", self.file))
+            .map_err(|e| AppError::Import(format!("{}: {e}", self.file)))
     }
 
     /// Where week `week` (the scenarios' numbering, [`PriceWeek`]) lies in the file, or which
     /// heating weeks it holds instead.
-    pub fn week(&self, week: u32) -> Result<PriceWeek, String> {
+    pub fn week(&self, week: u32) -> Result<PriceWeek, AppError> {
         self.series.week(week).ok_or_else(|| {
             let held: Vec<u32> = self
                 .series
@@ -54,7 +57,7 @@ impl ImportedPrices {
                 .map(|w| w.week)
                 .filter(|w| heating_weeks().contains(w))
                 .collect();
-            format!(
+            AppError::Import(format!(
                 "{}: week {week} is not in the imported prices ({} half-hours, {}); {}",
                 self.file,
                 self.series.to_slots_eur_per_mwh().len(),
@@ -64,7 +67,7 @@ impl ImportedPrices {
                 } else {
                     format!("they hold heating weeks {}", week_ranges(&held))
                 }
-            )
+            ))
         })
     }
 
@@ -204,7 +207,7 @@ impl WeekRun {
 pub fn load_week_with(
     settings: &Settings,
     prices: Option<&ImportedPrices>,
-) -> Result<Week, String> {
+) -> Result<Week, AppError> {
     let week = load_week(settings)?;
     match prices {
         None => Ok(week),
@@ -215,7 +218,7 @@ pub fn load_week_with(
             p_el_w: week.p_el_w,
         }
         .checked()
-        .map_err(|e| format!("{}: {e}", p.file)),
+        .map_err(|e| AppError::Import(format!("{}: {e}", p.file))),
     }
 }
 
@@ -223,7 +226,7 @@ pub fn load_week_with(
 /// the shipped model of the cluster on it in the one closed loop of the core, with the
 /// cluster's default parameters or the user's `custom` ones (edited on the Data page), and the
 /// settings' end of the week ([`Settings::building_params`]).
-pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<WeekRun, String> {
+pub fn run_week(settings: &Settings, custom: Option<&BuildingParams>) -> Result<WeekRun, AppError> {
     run_week_with(settings, custom, None)
 }
 
@@ -251,7 +254,7 @@ pub fn run_week_kept(
     settings: &Settings,
     custom: Option<&BuildingParams>,
     prices: Option<&Arc<ImportedPrices>>,
-) -> Result<Arc<WeekRun>, String> {
+) -> Result<Arc<WeekRun>, AppError> {
     let model = crate::platform::shipped_models::shipped_model(settings.cluster).map(|m| m.is_ok());
     // The page's prices are shared (a year of hours): the key keeps a handle, not a copy.
     let key: RunKey = (*settings, custom.cloned(), prices.cloned(), model);
@@ -280,7 +283,7 @@ pub fn run_week_with(
     settings: &Settings,
     custom: Option<&BuildingParams>,
     prices: Option<&ImportedPrices>,
-) -> Result<WeekRun, String> {
+) -> Result<WeekRun, AppError> {
     let week = load_week_with(settings, prices)?;
     let params = settings.building_params(custom);
     let mut run = run_methods(run_title(settings, prices), week, params);
@@ -433,7 +436,7 @@ mod tests {
         );
         let short = run_week_with(&s, None, Some(&imported(100))).unwrap_err();
         assert_eq!(
-            short,
+            short.to_string(),
             "da.csv: week 2 is not in the imported prices (200 half-hours, Fri 8 Jan – Tue 12 Jan \
              2021); they \
              hold no whole heating week"

@@ -375,6 +375,7 @@ pub fn week_note(prices: &ImportedPrices, settings: &Settings) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::AppError;
     use psc_core::import::week_to_csv;
 
     #[test]
@@ -655,8 +656,11 @@ mod tests {
         let err = early.week_prices(&settings).unwrap_err();
         assert_eq!(
             err,
-            "da.csv: week 2 is not in the imported prices (336 half-hours, Mon 4 Jan – Sun 10 \
-             Jan 2021); they hold no whole heating week"
+            AppError::Import(
+                "da.csv: week 2 is not in the imported prices (336 half-hours, Mon 4 Jan – Sun 10 \
+                 Jan 2021); they hold no whole heating week"
+                    .into()
+            )
         );
         assert!(describe_prices(&early, &settings).ends_with(&format!("{err}.")));
         // Week 1 of 2021 is in a file from 1 January.

@@ -428,7 +428,7 @@ fn Downloads(outcome: Outcome, status: RwSignal<String>) -> impl IntoView {
                 on:click=move |_| report(download_csv("table2.csv", &table2_rows))>"Download table2.csv"</button>
             <button id="exp-json" class="btn" type="button" on:click=move |_| {
                 let text = serde_json::to_string_pretty(&outcome).unwrap_or_default();
-                report(files::download_text("experiment.json", "application/json", &text).map_err(AppError::Browser))
+                report(files::download_text("experiment.json", "application/json", &text))
             }>"Download experiment.json"</button>
         </p>
     }

@@ -17,7 +17,7 @@ use psc_core::learning::LOSS_UNIT;
 /// `records.csv` (one row per [`Record`]) and `table2.csv` (one per [`WeekRow`]).
 pub fn download_csv<T: Serialize>(file: &str, rows: &[T]) -> Result<(), AppError> {
     let text = to_csv(rows).map_err(|e| AppError::Browser(e.to_string()))?;
-    files::download_text(file, "text/csv", &text).map_err(AppError::Browser)
+    files::download_text(file, "text/csv", &text)
 }
 
 /// One group of the bar chart: a method (variant) of a cluster and its improvement over

@@ -1266,7 +1266,7 @@ pub fn ChartFooter(
     let button_id = format!("{canvas_id}-png");
     view! {
         <button type="button" class="png" id=button_id aria-label=label
-            on:click=move |_| set_error.set(crate::platform::files::download_canvas(&canvas_id, &file).err())>
+            on:click=move |_| set_error.set(crate::platform::files::download_canvas(&canvas_id, &file).err().map(|e| e.to_string()))>
             "PNG"
         </button>
         <Show when=move || error.get().is_some()>

@@ -5,6 +5,7 @@
 //! The core reads no clock: a caller that wants training times and where a task's time went
 //! ([`TaskTimes`]) passes one in.
 
+mod columns;
 pub(crate) mod config;
 pub(crate) mod fidelity;
 pub(crate) mod presets;
@@ -71,13 +72,20 @@ pub enum ExperimentError {
     Cancelled,
 }
 
-/// Rows as CSV with a header from the field names: how `records.csv` and `table2.csv` are written
-/// by the CLI and downloaded from the app, so both have the same columns.
+/// Rows as CSV with a header from the field names (a flattened field's names in its place, e.g. a
+/// record's [`crate::Outcome`]): how `records.csv` and `table2.csv` are written by the CLI and
+/// downloaded from the app, so both have the same columns.
 pub fn to_csv<T: serde::Serialize>(rows: &[T]) -> Result<String, ExperimentError> {
     let failed = |e: &dyn std::fmt::Display| ExperimentError::Output(e.to_string());
     let mut writer = csv::Writer::from_writer(Vec::new());
-    for row in rows {
-        writer.serialize(row).map_err(|e| failed(&e))?;
+    for (i, row) in rows.iter().enumerate() {
+        let cells = columns::columns(row).map_err(|e| failed(&e))?;
+        if i == 0 {
+            let names = cells.iter().map(|(name, _)| name.as_str());
+            writer.write_record(names).map_err(|e| failed(&e))?;
+        }
+        let texts = cells.iter().map(|(_, text)| text.as_str());
+        writer.write_record(texts).map_err(|e| failed(&e))?;
     }
     let bytes = writer.into_inner().map_err(|e| failed(&e))?;
     String::from_utf8(bytes).map_err(|e| failed(&e))

@@ -141,11 +141,10 @@ fn an_experiment_runs_task_by_task_with_progress_in_order() {
         methods, wanted,
         "one record per method on the one building and week"
     );
-    assert!(
-        records
-            .iter()
-            .all(|r| r.building == 1 && r.week == 2 && r.cost_eur.is_finite() && r.cost_eur > 0.0)
-    );
+    assert!(records.iter().all(|r| r.building == 1
+        && r.week == 2
+        && r.outcome.cost_eur.is_finite()
+        && r.outcome.cost_eur > 0.0));
     let rf = records.iter().find(|r| r.method == rf).unwrap();
     assert_eq!(rf.training_rows, Some(2 * 336), "two training weeks");
     assert!(!summary.methods.is_empty());

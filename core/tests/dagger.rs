@@ -231,7 +231,7 @@ fn a_dagger_experiment_runs_end_to_end_and_its_data_grows_per_round() {
     assert_eq!(dagger.training_rows, Some(bc_rows + rounds * bc_rows));
     assert_eq!(dagger.variant, "");
     assert!(dagger.overrule_total.is_some() && dagger.validation_mse.is_some());
-    assert!(dagger.cost_eur > 0.0);
+    assert!(dagger.outcome.cost_eur > 0.0);
     assert_eq!(exp.records().len(), 5);
     // Only behaviour cloning reports a loss curve.
     assert_eq!(exp.loss_curves().len(), 1);
@@ -262,7 +262,7 @@ fn with_zero_rounds_dagger_is_its_behaviour_cloning_twin() {
         exp.records()
             .iter()
             .find(|r| r.method == m)
-            .map(|r| (r.cost_eur, r.starts, r.validation_mse))
+            .map(|r| (r.outcome.cost_eur, r.outcome.starts, r.validation_mse))
             .unwrap()
     };
     assert_eq!(cost(Method::PSC_ANN), cost(Method::PSC_ANN_DAGGER));
@@ -280,8 +280,14 @@ fn dagger_runs_are_seeded_and_reproducible() {
     // Another seed trains other models.
     let c = run(ExperimentConfig { seed: 9, ..config });
     assert_ne!(
-        a.records().iter().map(|r| r.cost_eur).collect::<Vec<_>>(),
-        c.records().iter().map(|r| r.cost_eur).collect::<Vec<_>>()
+        a.records()
+            .iter()
+            .map(|r| r.outcome.cost_eur)
+            .collect::<Vec<_>>(),
+        c.records()
+            .iter()
+            .map(|r| r.outcome.cost_eur)
+            .collect::<Vec<_>>()
     );
 }
 

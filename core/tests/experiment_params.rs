@@ -25,7 +25,7 @@ fn costs(config: ExperimentConfig, set: &ScenarioSet) -> Vec<(Method, f64)> {
     exp.run(&mut |_| ControlFlow::Continue(())).unwrap();
     exp.records()
         .iter()
-        .map(|r| (r.method, r.cost_eur))
+        .map(|r| (r.method, r.outcome.cost_eur))
         .collect()
 }
 

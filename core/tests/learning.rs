@@ -171,7 +171,7 @@ fn a_small_experiment_runs_end_to_end_reproducibly() {
     // (2 reference + 3 learned methods) × 2 buildings × 2 weeks × 2 runs.
     assert_eq!(exp.records().len(), 5 * 2 * 2 * 2);
     for r in exp.records() {
-        assert!(r.cost_eur > 0.0 && r.comfort_kh >= 0.0);
+        assert!(r.outcome.cost_eur > 0.0 && r.outcome.comfort_kh >= 0.0);
         if r.method.is_learned() {
             assert!(r.validation_mse.is_some() && r.overrule_total.is_some());
             assert_eq!(r.training_rows, Some(2 * SLOTS_PER_WEEK));

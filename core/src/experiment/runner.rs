@@ -12,6 +12,7 @@ use crate::imitation::{dagger_week, expert_value_functions, expert_week};
 use crate::learning::{Dataset, EpochReport, ModelConfig, Regressor, TrainOutcome, train};
 use crate::method::Method;
 use crate::milp::week_dp::ValueFunctions;
+use crate::outcome::Outcome;
 use crate::scenario::{HEATING_WEEKS, ScenarioError, ScenarioSet};
 use crate::simulation::{Trajectory, simulate};
 use crate::week::Week;
@@ -105,20 +106,9 @@ pub struct Record {
     pub method: Method,
     /// Hyperparameter variant or `self` (trained on the building itself); empty for the default.
     pub variant: String,
-    /// Weekly cost incl. the end-of-week charge (see [`Trajectory::total_cost_eur`]).
-    pub cost_eur: f64,
-    /// The heat pump's part of the weekly cost incl. the end-of-week charge, € (no household).
-    pub hp_cost_eur: f64,
-    /// Degree-hours outside the comfort band over the week, K·h.
-    pub comfort_kh: f64,
-    /// Starts of the heat pump in the week (docs/model.md §3.4).
-    pub starts: u32,
-    /// Storage temperature at the end of the week, °C.
-    pub t_end_c: f64,
-    /// Heat stored at the end minus at the start of the week, kWh.
-    pub stored_heat_change_kwh: f64,
-    /// The end-of-week charge included in the costs (0 unless `valued`), €.
-    pub end_of_week_eur: f64,
+    /// What the week came to; its fields are columns of their own (`cost_eur` … `end_of_week_eur`).
+    #[serde(flatten)]
+    pub outcome: Outcome,
     /// The building whose expert schedules trained the model (PSC-ML only).
     pub training_building: Option<usize>,
     /// Rows the model was trained on, incl. DAgger's added rows (PSC-ML only).
@@ -159,13 +149,7 @@ impl Record {
             run,
             method: traj.method,
             variant: String::new(),
-            cost_eur: traj.total_cost_eur,
-            hp_cost_eur: traj.hp_cost_eur,
-            comfort_kh: traj.comfort_kh,
-            starts: traj.starts,
-            t_end_c: traj.t_end_c,
-            stored_heat_change_kwh: traj.stored_heat_change_kwh,
-            end_of_week_eur: traj.end_of_week_eur,
+            outcome: Outcome::of(traj),
             training_building: None,
             training_rows: None,
             training_seconds: None,
@@ -990,5 +974,110 @@ impl<'s> Experiment<'s> {
             progress,
         )?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(method: Method, overrules: Option<OverruleCounts>) -> Record {
+        let mut r = Record {
+            cluster: Cluster::C25,
+            building: 3,
+            week: 7,
+            run: 1,
+            method,
+            variant: "self".into(),
+            outcome: Outcome {
+                cost_eur: 31.25,
+                hp_cost_eur: 12.1,
+                comfort_kh: 0.0,
+                starts: 9,
+                t_end_c: 20.75,
+                stored_heat_change_kwh: -1.0 / 3.0,
+                end_of_week_eur: 0.1,
+            },
+            training_building: Some(0),
+            training_rows: Some(2016),
+            training_seconds: None,
+            validation_mse: Some(1e-5),
+            best_epoch: Some(12),
+            overrule_total: None,
+            overrule_clipped: None,
+            overrule_off_small: None,
+            overrule_lifted_to_min: None,
+            overrule_comfort_heat: None,
+            overrule_comfort_cool: None,
+            overrule_start_budget: None,
+            overrule_start_budget_overridden: None,
+        };
+        if let Some(c) = overrules {
+            r.overrule_total = Some(c.total());
+            r.overrule_clipped = Some(c.clipped);
+            r.overrule_start_budget_overridden = Some(c.start_budget_overridden);
+        }
+        r
+    }
+
+    /// Workers, the app's page and shard files pass records as JSON: the outcome's fields sit
+    /// beside the others, as before there was an outcome, and read back to the same record.
+    #[test]
+    fn a_record_reads_back_from_its_json_with_the_outcome_fields_at_the_top() {
+        let counts = OverruleCounts {
+            clipped: 2,
+            start_budget_overridden: 1,
+            ..OverruleCounts::default()
+        };
+        let output = TaskOutput {
+            records: vec![
+                record(Method::PSC_ANN, Some(counts)),
+                record(Method::Conventional, None),
+            ],
+            ..TaskOutput::default()
+        };
+        let json = serde_json::to_string(&output).unwrap();
+        let back: TaskOutput = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, output);
+
+        let value = serde_json::to_value(&output.records[0]).unwrap();
+        let keys: Vec<&str> = value
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        for key in [
+            "cost_eur",
+            "hp_cost_eur",
+            "comfort_kh",
+            "starts",
+            "t_end_c",
+            "stored_heat_change_kwh",
+            "end_of_week_eur",
+        ] {
+            assert!(keys.contains(&key), "{key} in {keys:?}");
+        }
+        assert!(!keys.contains(&"outcome"));
+        assert_eq!(value["starts"], 9);
+        assert_eq!(value["stored_heat_change_kwh"], -1.0 / 3.0);
+    }
+
+    #[test]
+    fn the_columns_of_records_csv_keep_their_order() {
+        let csv = super::super::to_csv(&[record(Method::Psc, None)]).unwrap();
+        let header = csv.lines().next().unwrap();
+        assert_eq!(
+            header,
+            "cluster,building,week,run,method,variant,cost_eur,hp_cost_eur,comfort_kh,starts,\
+             t_end_c,stored_heat_change_kwh,end_of_week_eur,training_building,training_rows,\
+             training_seconds,validation_mse,best_epoch,overrule_total,overrule_clipped,\
+             overrule_off_small,overrule_lifted_to_min,overrule_comfort_heat,\
+             overrule_comfort_cool,overrule_start_budget,overrule_start_budget_overridden"
+        );
+        assert_eq!(
+            csv.lines().nth(1).unwrap(),
+            "25,3,7,1,psc,self,31.25,12.1,0.0,9,20.75,-0.3333333333333333,0.1,0,2016,,0.00001,12,,,,,,,,"
+        );
     }
 }

@@ -129,7 +129,7 @@ fn improvement(
         .filter_map(|r| {
             reference
                 .get(&key(r))
-                .map(|c| (cost((r.cost_eur, r.hp_cost_eur)), cost(*c)))
+                .map(|c| (cost((r.outcome.cost_eur, r.outcome.hp_cost_eur)), cost(*c)))
         })
         .collect();
     saving(
@@ -159,7 +159,7 @@ pub fn summarise(
         records
             .iter()
             .filter(|r| r.method == m && r.variant.is_empty())
-            .map(|r| (key(r), (r.cost_eur, r.hp_cost_eur)))
+            .map(|r| (key(r), (r.outcome.cost_eur, r.outcome.hp_cost_eur)))
             .collect()
     };
     let conventional = reference(Method::Conventional);
@@ -184,13 +184,13 @@ pub fn summarise(
             method,
             variant,
             weeks: g.len(),
-            mean_cost_eur: mean_of(&g, |r| r.cost_eur),
-            mean_hp_cost_eur: mean_of(&g, |r| r.hp_cost_eur),
-            mean_comfort_kh: mean_of(&g, |r| r.comfort_kh),
-            mean_starts: mean_of(&g, |r| f64::from(r.starts)),
-            mean_t_end_c: mean_of(&g, |r| r.t_end_c),
-            mean_stored_heat_change_kwh: mean_of(&g, |r| r.stored_heat_change_kwh),
-            mean_end_of_week_eur: mean_of(&g, |r| r.end_of_week_eur),
+            mean_cost_eur: mean_of(&g, |r| r.outcome.cost_eur),
+            mean_hp_cost_eur: mean_of(&g, |r| r.outcome.hp_cost_eur),
+            mean_comfort_kh: mean_of(&g, |r| r.outcome.comfort_kh),
+            mean_starts: mean_of(&g, |r| f64::from(r.outcome.starts)),
+            mean_t_end_c: mean_of(&g, |r| r.outcome.t_end_c),
+            mean_stored_heat_change_kwh: mean_of(&g, |r| r.outcome.stored_heat_change_kwh),
+            mean_end_of_week_eur: mean_of(&g, |r| r.outcome.end_of_week_eur),
             improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
             hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
             improvement_vs_psc: improvement(&g, &psc, TOTAL),
@@ -208,10 +208,10 @@ pub fn summarise(
             method,
             variant,
             weeks: g.len(),
-            mean_cost_eur: mean_of(&g, |r| r.cost_eur),
-            mean_hp_cost_eur: mean_of(&g, |r| r.hp_cost_eur),
-            mean_comfort_kh: mean_of(&g, |r| r.comfort_kh),
-            mean_stored_heat_change_kwh: mean_of(&g, |r| r.stored_heat_change_kwh),
+            mean_cost_eur: mean_of(&g, |r| r.outcome.cost_eur),
+            mean_hp_cost_eur: mean_of(&g, |r| r.outcome.hp_cost_eur),
+            mean_comfort_kh: mean_of(&g, |r| r.outcome.comfort_kh),
+            mean_stored_heat_change_kwh: mean_of(&g, |r| r.outcome.stored_heat_change_kwh),
             improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
             hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
         })

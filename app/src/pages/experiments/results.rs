@@ -297,6 +297,7 @@ mod tests {
     use super::*;
     use psc_core::EndOfWeek;
     use psc_core::ModelKind;
+    use psc_core::Outcome;
     use psc_core::experiment::{Record, preset};
     use psc_core::scenario::PriceYear;
 
@@ -475,13 +476,15 @@ mod tests {
             run: 0,
             method: Method::Optimal,
             variant: String::new(),
-            cost_eur: 30.0,
-            hp_cost_eur: 12.0,
-            comfort_kh: 0.0,
-            starts: 7,
-            t_end_c: 20.75,
-            stored_heat_change_kwh: -14.5,
-            end_of_week_eur: 1.25,
+            outcome: Outcome {
+                cost_eur: 30.0,
+                hp_cost_eur: 12.0,
+                comfort_kh: 0.0,
+                starts: 7,
+                t_end_c: 20.75,
+                stored_heat_change_kwh: -14.5,
+                end_of_week_eur: 1.25,
+            },
             training_building: None,
             training_rows: None,
             training_seconds: None,

@@ -6,10 +6,12 @@
 use super::runner::{LossCurve, Record};
 use crate::building::Cluster;
 use crate::method::Method;
+use crate::outcome::Outcome;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One bar of Figures 1–3: a method (and variant) on a cluster.
+/// The `mean_*` outcome fields are the bar's [`Outcome::mean`], under the keys of `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MethodSummary {
     /// The cluster of the bar.
@@ -53,6 +55,7 @@ pub struct MethodSummary {
 }
 
 /// One cell of Table 2: mean weekly cost of a method in a week, over buildings and runs.
+/// The `mean_*` outcome fields are the cell's [`Outcome::mean`], under the columns of `table2.csv`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WeekRow {
     /// The cluster of the cell.
@@ -103,9 +106,9 @@ fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
     (n > 0).then(|| sum / n as f64)
 }
 
-/// The mean of one field over a group of records (NaN for an empty group).
-fn mean_of(group: &[&Record], field: impl Fn(&Record) -> f64) -> f64 {
-    mean(group.iter().map(|r| field(r))).unwrap_or(f64::NAN)
+/// The mean outcome of a group of records.
+fn mean_outcome(group: &[&Record]) -> Outcome<f64> {
+    Outcome::mean(group.iter().map(|r| &r.outcome))
 }
 
 type Key = (Cluster, usize, u32, usize);
@@ -179,41 +182,47 @@ pub fn summarise(
     }
     let methods = groups
         .into_iter()
-        .map(|((cluster, method, variant), g)| MethodSummary {
-            cluster,
-            method,
-            variant,
-            weeks: g.len(),
-            mean_cost_eur: mean_of(&g, |r| r.outcome.cost_eur),
-            mean_hp_cost_eur: mean_of(&g, |r| r.outcome.hp_cost_eur),
-            mean_comfort_kh: mean_of(&g, |r| r.outcome.comfort_kh),
-            mean_starts: mean_of(&g, |r| f64::from(r.outcome.starts)),
-            mean_t_end_c: mean_of(&g, |r| r.outcome.t_end_c),
-            mean_stored_heat_change_kwh: mean_of(&g, |r| r.outcome.stored_heat_change_kwh),
-            mean_end_of_week_eur: mean_of(&g, |r| r.outcome.end_of_week_eur),
-            improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
-            hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
-            improvement_vs_psc: improvement(&g, &psc, TOTAL),
-            hp_improvement_vs_psc: improvement(&g, &psc, HEAT_PUMP),
-            mean_overrules: mean(g.iter().filter_map(|r| r.overrule_total.map(f64::from))),
-            mean_validation_mse: mean(g.iter().filter_map(|r| r.validation_mse)),
-            mean_training_seconds: mean(g.iter().filter_map(|r| r.training_seconds)),
+        .map(|((cluster, method, variant), g)| {
+            let m = mean_outcome(&g);
+            MethodSummary {
+                cluster,
+                method,
+                variant,
+                weeks: g.len(),
+                mean_cost_eur: m.cost_eur,
+                mean_hp_cost_eur: m.hp_cost_eur,
+                mean_comfort_kh: m.comfort_kh,
+                mean_starts: m.starts,
+                mean_t_end_c: m.t_end_c,
+                mean_stored_heat_change_kwh: m.stored_heat_change_kwh,
+                mean_end_of_week_eur: m.end_of_week_eur,
+                improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
+                hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
+                improvement_vs_psc: improvement(&g, &psc, TOTAL),
+                hp_improvement_vs_psc: improvement(&g, &psc, HEAT_PUMP),
+                mean_overrules: mean(g.iter().filter_map(|r| r.overrule_total.map(f64::from))),
+                mean_validation_mse: mean(g.iter().filter_map(|r| r.validation_mse)),
+                mean_training_seconds: mean(g.iter().filter_map(|r| r.training_seconds)),
+            }
         })
         .collect();
     let table2 = cells
         .into_iter()
-        .map(|((cluster, week, method, variant), g)| WeekRow {
-            cluster,
-            week,
-            method,
-            variant,
-            weeks: g.len(),
-            mean_cost_eur: mean_of(&g, |r| r.outcome.cost_eur),
-            mean_hp_cost_eur: mean_of(&g, |r| r.outcome.hp_cost_eur),
-            mean_comfort_kh: mean_of(&g, |r| r.outcome.comfort_kh),
-            mean_stored_heat_change_kwh: mean_of(&g, |r| r.outcome.stored_heat_change_kwh),
-            improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
-            hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
+        .map(|((cluster, week, method, variant), g)| {
+            let m = mean_outcome(&g);
+            WeekRow {
+                cluster,
+                week,
+                method,
+                variant,
+                weeks: g.len(),
+                mean_cost_eur: m.cost_eur,
+                mean_hp_cost_eur: m.hp_cost_eur,
+                mean_comfort_kh: m.comfort_kh,
+                mean_stored_heat_change_kwh: m.stored_heat_change_kwh,
+                improvement_vs_conventional: improvement(&g, &conventional, TOTAL),
+                hp_improvement_vs_conventional: improvement(&g, &conventional, HEAT_PUMP),
+            }
         })
         .collect();
     Summary {

@@ -2,6 +2,7 @@
 
 use crate::args::MethodRun;
 use anyhow::{Context, Result};
+use psc_core::Outcome;
 use psc_core::controller::{Diagnostics, Explanation};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -22,13 +23,9 @@ pub fn write_text(path: Option<&Path>, text: &str) -> Result<()> {
 
 #[derive(Serialize)]
 struct RunJson<'a> {
-    cost_eur: f64,
-    hp_cost_eur: f64,
-    comfort_kh: f64,
-    starts: u32,
-    t_end_c: f64,
-    stored_heat_change_kwh: f64,
-    end_of_week_eur: f64,
+    /// The week's totals as keys of their own (`cost_eur` … `end_of_week_eur`).
+    #[serde(flatten)]
+    outcome: Outcome,
     seconds: f64,
     diagnostics: &'a Diagnostics,
     trajectory: TrajectoryJson<'a>,
@@ -54,13 +51,7 @@ pub fn run_json(runs: &[MethodRun]) -> Result<String> {
         .map(|run| {
             let t = &run.trajectory;
             let json = RunJson {
-                cost_eur: t.total_cost_eur,
-                hp_cost_eur: t.hp_cost_eur,
-                comfort_kh: t.comfort_kh,
-                starts: t.starts,
-                t_end_c: t.t_end_c,
-                stored_heat_change_kwh: t.stored_heat_change_kwh,
-                end_of_week_eur: t.end_of_week_eur,
+                outcome: Outcome::of(t),
                 seconds: run.seconds,
                 diagnostics: &t.diagnostics,
                 trajectory: TrajectoryJson {
@@ -95,17 +86,18 @@ pub fn run_table(runs: &[MethodRun]) -> String {
     );
     for run in runs {
         let t = &run.trajectory;
+        let o = Outcome::of(t);
         let _ = writeln!(
             out,
             "{:<14} {:>10.2} {:>10.2} {:>11.3} {:>7} {:>8.2} {:>+10.1} {:>10.2} {:>9.3}",
             t.method,
-            t.total_cost_eur,
-            t.hp_cost_eur,
-            t.comfort_kh,
-            t.starts,
-            t.t_end_c,
-            t.stored_heat_change_kwh,
-            t.end_of_week_eur,
+            o.cost_eur,
+            o.hp_cost_eur,
+            o.comfort_kh,
+            o.starts,
+            o.t_end_c,
+            o.stored_heat_change_kwh,
+            o.end_of_week_eur,
             run.seconds
         );
         if let Some(r) = &t.diagnostics.solver {

@@ -35,6 +35,24 @@ fn run_json_is_keyed_by_method_with_the_trajectory() {
         assert!(m["comfort_kh"].as_f64().is_some());
         assert!(m["starts"].as_u64().is_some());
         assert_eq!(m["trajectory"]["modulation"].as_array().unwrap().len(), 336);
+        let mut keys: Vec<&str> = m.as_object().unwrap().keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        assert_eq!(
+            keys,
+            [
+                "comfort_kh",
+                "cost_eur",
+                "diagnostics",
+                "end_of_week_eur",
+                "hp_cost_eur",
+                "seconds",
+                "starts",
+                "stored_heat_change_kwh",
+                "t_end_c",
+                "trajectory"
+            ],
+            "{method}: the week's totals are keys of the method's object"
+        );
     }
     let cost = |m: &str| json[m]["cost_eur"].as_f64().unwrap();
     assert!(cost("optimal") <= cost("psc") && cost("optimal") <= cost("conventional"));

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use leptos::prelude::*;
 use psc_core::experiment::saving;
-use psc_core::{EndOfWeek, Method};
+use psc_core::{EndOfWeek, Method, Outcome};
 
 use crate::session::runs::WeekRun;
 use crate::widgets::chart::{css_color, fixed, method_color};
@@ -14,36 +14,29 @@ use crate::widgets::chart::{css_color, fixed, method_color};
 pub struct Row {
     pub method: Method,
     pub color: String,
-    pub cost_eur: f64,
-    pub hp_cost_eur: f64,
+    /// The week's costs, comfort, starts and end of the week.
+    pub outcome: Outcome,
     /// Saving on the weekly cost, `1 − cost / cost of conventional control` in % (positive:
     /// cheaper, the core's [`saving`]), when conventional control ran.
     pub saving_vs_conventional_pct: Option<f64>,
     /// The same on the heat pump's cost alone.
     pub hp_saving_vs_conventional_pct: Option<f64>,
-    pub comfort_kh: f64,
-    pub starts: u32,
-    /// Storage temperature at the end of the week, °C.
-    pub t_end_c: f64,
-    /// Heat in the storage at the end minus at the start of the week, kWh (negative: drained).
-    pub stored_heat_change_kwh: f64,
-    /// The end-of-week charge included in the costs (0 unless the run values the stored heat), €.
-    pub end_of_week_eur: f64,
 }
 
 impl Row {
     /// Rows are static once drawn, so the key must change whenever the numbers do.
     fn key(&self, valued: bool) -> (Method, [u64; 5], u32, bool) {
+        let o = &self.outcome;
         (
             self.method,
             [
-                self.cost_eur.to_bits(),
-                self.hp_cost_eur.to_bits(),
-                self.comfort_kh.to_bits(),
-                self.t_end_c.to_bits(),
-                self.end_of_week_eur.to_bits(),
+                o.cost_eur.to_bits(),
+                o.hp_cost_eur.to_bits(),
+                o.comfort_kh.to_bits(),
+                o.t_end_c.to_bits(),
+                o.end_of_week_eur.to_bits(),
             ],
-            self.starts,
+            o.starts,
             valued,
         )
     }
@@ -59,24 +52,25 @@ pub fn rows(run: &WeekRun) -> Vec<Row> {
     let reference = run
         .trajectories
         .iter()
-        .find(|t| t.method == Method::Conventional);
+        .find(|t| t.method == Method::Conventional)
+        .map(Outcome::of);
     let pct = |cost: f64, reference: Option<f64>| {
         reference.and_then(|r| saving(cost, r)).map(|s| 100.0 * s)
     };
     run.trajectories
         .iter()
-        .map(|t| Row {
-            method: t.method,
-            color: css_color(method_color(t.method)),
-            cost_eur: t.total_cost_eur,
-            hp_cost_eur: t.hp_cost_eur,
-            saving_vs_conventional_pct: pct(t.total_cost_eur, reference.map(|r| r.total_cost_eur)),
-            hp_saving_vs_conventional_pct: pct(t.hp_cost_eur, reference.map(|r| r.hp_cost_eur)),
-            comfort_kh: t.comfort_kh,
-            starts: t.starts,
-            t_end_c: t.t_end_c,
-            stored_heat_change_kwh: t.stored_heat_change_kwh,
-            end_of_week_eur: t.end_of_week_eur,
+        .map(|t| {
+            let outcome = Outcome::of(t);
+            Row {
+                method: t.method,
+                color: css_color(method_color(t.method)),
+                saving_vs_conventional_pct: pct(outcome.cost_eur, reference.map(|r| r.cost_eur)),
+                hp_saving_vs_conventional_pct: pct(
+                    outcome.hp_cost_eur,
+                    reference.map(|r| r.hp_cost_eur),
+                ),
+                outcome,
+            }
         })
         .collect()
 }
@@ -107,18 +101,19 @@ fn pct(p: Option<f64>) -> String {
 
 /// The cells of a row after the method's name, as the table shows them.
 pub fn cells(row: &Row, valued: bool) -> Vec<String> {
+    let o = &row.outcome;
     let mut c = vec![
-        format!("{:.2}", row.cost_eur),
-        format!("{:.2}", row.hp_cost_eur),
+        format!("{:.2}", o.cost_eur),
+        format!("{:.2}", o.hp_cost_eur),
         pct(row.saving_vs_conventional_pct),
         pct(row.hp_saving_vs_conventional_pct),
-        format!("{:.2}", row.comfort_kh),
-        row.starts.to_string(),
-        format!("{:.2}", row.t_end_c),
-        format!("{:+.1}", row.stored_heat_change_kwh),
+        format!("{:.2}", o.comfort_kh),
+        o.starts.to_string(),
+        format!("{:.2}", o.t_end_c),
+        format!("{:+.1}", o.stored_heat_change_kwh),
     ];
     if valued {
-        c.push(format!("{:+.2}", row.end_of_week_eur));
+        c.push(format!("{:+.2}", o.end_of_week_eur));
     }
     c
 }
@@ -259,11 +254,11 @@ pub fn comparison_rows(pinned: &WeekRun, current: &WeekRun) -> Vec<ComparisonRow
             ComparisonRow {
                 method,
                 color: css_color(method_color(method)),
-                cost_eur: both(|r| Some(r.cost_eur)),
+                cost_eur: both(|r| Some(r.outcome.cost_eur)),
                 saving_vs_conventional_pct: both(|r| r.saving_vs_conventional_pct),
-                comfort_kh: both(|r| Some(r.comfort_kh)),
-                starts: both(|r| Some(f64::from(r.starts))),
-                t_end_c: both(|r| Some(r.t_end_c)),
+                comfort_kh: both(|r| Some(r.outcome.comfort_kh)),
+                starts: both(|r| Some(f64::from(r.outcome.starts))),
+                t_end_c: both(|r| Some(r.outcome.t_end_c)),
             }
         })
         .collect()
@@ -428,26 +423,30 @@ mod tests {
         assert_eq!(r[0].saving_vs_conventional_pct, Some(0.0));
         assert_eq!(r[0].hp_saving_vs_conventional_pct, Some(0.0));
         let psc = r.iter().find(|r| r.method == Method::Psc).unwrap();
-        let expected = 100.0 * (1.0 - psc.cost_eur / r[0].cost_eur);
+        let expected = 100.0 * (1.0 - psc.outcome.cost_eur / r[0].outcome.cost_eur);
         assert!((psc.saving_vs_conventional_pct.unwrap() - expected).abs() < 1e-12);
-        let hp = 100.0 * (1.0 - psc.hp_cost_eur / r[0].hp_cost_eur);
+        let hp = 100.0 * (1.0 - psc.outcome.hp_cost_eur / r[0].outcome.hp_cost_eur);
         assert!((psc.hp_saving_vs_conventional_pct.unwrap() - hp).abs() < 1e-12);
         // Positive = cheaper, on the total and on the heat pump's cost alike.
         for row in &r {
             assert_eq!(
                 row.saving_vs_conventional_pct.unwrap() > 0.0,
-                row.cost_eur < r[0].cost_eur
+                row.outcome.cost_eur < r[0].outcome.cost_eur
             );
             assert_eq!(
                 row.hp_saving_vs_conventional_pct.unwrap() > 0.0,
-                row.hp_cost_eur < r[0].hp_cost_eur
+                row.outcome.hp_cost_eur < r[0].outcome.hp_cost_eur
             );
             assert_eq!(row.color, css_color(method_color(row.method)));
         }
-        assert!(r.iter().all(|r| r.hp_cost_eur <= r.cost_eur));
+        assert!(
+            r.iter()
+                .all(|r| r.outcome.hp_cost_eur <= r.outcome.cost_eur)
+        );
         for (row, t) in r.iter().zip(&run.trajectories) {
-            assert_eq!(row.t_end_c, t.t_end_c);
-            assert_eq!(row.stored_heat_change_kwh, t.stored_heat_change_kwh);
+            assert_eq!(row.outcome, Outcome::of(t));
+            assert_eq!(row.outcome.t_end_c, t.t_end_c);
+            assert_eq!(row.outcome.cost_eur, t.total_cost_eur);
         }
     }
 
@@ -473,7 +472,7 @@ mod tests {
             let c = cells(&row, true);
             assert_eq!(c.len(), headers(true).len() - 1);
             assert_eq!(c.len(), CELL_CLASSES.len());
-            assert_eq!(c[8], format!("{:+.2}", row.end_of_week_eur));
+            assert_eq!(c[8], format!("{:+.2}", row.outcome.end_of_week_eur));
         }
     }
 

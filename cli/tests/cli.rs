@@ -1,5 +1,6 @@
 //! The `psclab` binary end to end: outputs parse, errors exit non-zero with a message.
 
+use psc_core::{Method, ModelKind};
 use std::process::{Command, Output};
 
 fn psclab(args: &[&str]) -> Output {
@@ -11,10 +12,12 @@ fn psclab(args: &[&str]) -> Output {
 
 #[test]
 fn run_json_is_keyed_by_method_with_the_trajectory() {
+    let methods = [Method::Conventional, Method::Psc, Method::Optimal];
+    let names = methods.map(Method::name).join(",");
     let out = psclab(&[
         "run",
         "--method",
-        "conventional,psc,optimal",
+        &names,
         "--cluster",
         "50",
         "--building",
@@ -29,8 +32,8 @@ fn run_json_is_keyed_by_method_with_the_trajectory() {
         String::from_utf8_lossy(&out.stderr)
     );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for method in ["conventional", "psc", "optimal"] {
-        let m = &json[method];
+    for method in methods {
+        let m = &json[method.name()];
         assert!(m["cost_eur"].as_f64().unwrap() > 0.0, "{method}");
         assert!(m["comfort_kh"].as_f64().is_some());
         assert!(m["starts"].as_u64().is_some());
@@ -54,10 +57,13 @@ fn run_json_is_keyed_by_method_with_the_trajectory() {
             "{method}: the week's totals are keys of the method's object"
         );
     }
-    let cost = |m: &str| json[m]["cost_eur"].as_f64().unwrap();
-    assert!(cost("optimal") <= cost("psc") && cost("optimal") <= cost("conventional"));
+    let cost = |m: Method| json[m.name()]["cost_eur"].as_f64().unwrap();
     assert!(
-        json["optimal"]["diagnostics"]["solver"]["gap"]
+        cost(Method::Optimal) <= cost(Method::Psc)
+            && cost(Method::Optimal) <= cost(Method::Conventional)
+    );
+    assert!(
+        json[Method::Optimal.name()]["diagnostics"]["solver"]["gap"]
             .as_f64()
             .unwrap()
             < 1e-6
@@ -110,7 +116,8 @@ fn scenario_csv_reads_back_through_run() {
     ]);
     let a: serde_json::Value = serde_json::from_slice(&from_csv.stdout).unwrap();
     let b: serde_json::Value = serde_json::from_slice(&direct.stdout).unwrap();
-    assert_eq!(a["psc"]["cost_eur"], b["psc"]["cost_eur"]);
+    let cost = |runs: &serde_json::Value| runs[Method::Psc.name()]["cost_eur"].as_f64().unwrap();
+    assert_eq!(cost(&a), cost(&b));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -567,7 +574,10 @@ fn train_writes_a_model_that_run_applies() {
         String::from_utf8_lossy(&out.stderr)
     );
 
-    for (file, method) in [(&mlp, "psc-ann"), (&forest, "psc-rf")] {
+    for (file, method) in [
+        (&mlp, Method::PSC_ANN),
+        (&forest, Method::PscMl(ModelKind::Forest)),
+    ] {
         let out = psclab(&[
             "run",
             "--method",
@@ -588,13 +598,11 @@ fn train_writes_a_model_that_run_applies() {
             String::from_utf8_lossy(&out.stderr)
         );
         let runs: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        let cost = runs[method]["cost_eur"].as_f64().unwrap();
-        assert!(cost > 0.0 && runs[method]["comfort_kh"].as_f64().unwrap() < 1e-9);
+        let run = &runs[method.name()];
+        let cost = run["cost_eur"].as_f64().unwrap();
+        assert!(cost > 0.0 && run["comfort_kh"].as_f64().unwrap() < 1e-9);
         assert_eq!(
-            runs[method]["trajectory"]["modulation"]
-                .as_array()
-                .unwrap()
-                .len(),
+            run["trajectory"]["modulation"].as_array().unwrap().len(),
             336
         );
     }
@@ -843,7 +851,8 @@ fn fidelity_compares_a_table2_run_with_the_papers_weeks() {
         let ours = m["our_average_eur"].as_f64().unwrap();
         let paper = m["paper_average_eur"].as_f64().unwrap();
         assert!(ours > 0.0 && paper > 0.0, "{m}");
-        if m["method"] == "conventional" {
+        let method: Method = m["method"].as_str().unwrap().parse().unwrap();
+        if method == Method::Conventional {
             assert!(m["saving_r"].is_null());
         } else {
             let r = m["saving_r"].as_f64().unwrap();

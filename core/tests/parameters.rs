@@ -51,10 +51,16 @@ impl<C: Controller> Controller for Requests<C> {
     }
 }
 
-const METHODS: [&str; 4] = ["conventional", "psc", "optimal", "psc-ml"];
+/// The methods these tests run: the paper's reference methods and PSC-ML with [`ProductModel`].
+const METHODS: [Method; 4] = [
+    Method::Conventional,
+    Method::Psc,
+    Method::Optimal,
+    Method::PSC_ANN,
+];
 
 /// Runs one method and returns its trajectory and what it requested slot by slot.
-fn run(method: &str, week: &Week, params: &BuildingParams) -> (Trajectory, Vec<f64>) {
+fn run(method: Method, week: &Week, params: &BuildingParams) -> (Trajectory, Vec<f64>) {
     let model = ProductModel;
     fn go<C: Controller>(c: C, week: &Week, params: &BuildingParams) -> (Trajectory, Vec<f64>) {
         let mut r = Requests {
@@ -64,12 +70,20 @@ fn run(method: &str, week: &Week, params: &BuildingParams) -> (Trajectory, Vec<f
         let t = simulate(week, params, &mut r).expect("the week runs");
         (t, r.asked)
     }
-    match method {
-        "conventional" => go(ConventionalControl::default(), week, params),
-        "psc" => go(Psc, week, params),
-        "optimal" => go(OptimalControl::default(), week, params),
-        _ => go(PscMl::new(&model), week, params),
-    }
+    let (t, asked) = match method {
+        Method::Conventional => go(ConventionalControl::default(), week, params),
+        Method::Psc => go(Psc, week, params),
+        Method::Optimal => go(OptimalControl::default(), week, params),
+        Method::PSC_ANN => go(PscMl::new(&model), week, params),
+        Method::Mpc | Method::PscMl(_) | Method::Dagger(_) => {
+            panic!("{method} is not one of the methods these tests run")
+        }
+    };
+    assert_eq!(
+        t.method, method,
+        "the controller run is the method asked for"
+    );
+    (t, asked)
 }
 
 fn winter_week() -> Week {
@@ -120,7 +134,7 @@ fn every_controller_reacts_to_each_parameter_it_uses() {
     let week = winter_week();
     let base = BuildingParams::for_cluster(Cluster::C50);
     type Edit = fn(&mut BuildingParams);
-    let edits: [(&str, Edit, &[&str]); 9] = [
+    let edits: [(&str, Edit, &[Method]); 9] = [
         ("p_hp_max_w", |p| p.p_hp_max_w = 18_000.0, &METHODS),
         ("min_modulation", |p| p.min_modulation = 0.5, &METHODS),
         (
@@ -132,22 +146,26 @@ fn every_controller_reacts_to_each_parameter_it_uses() {
         (
             "t_min_c",
             |p| p.t_min_c = 21.0,
-            &["psc", "optimal", "psc-ml"],
+            &[Method::Psc, Method::Optimal, Method::PSC_ANN],
         ),
         (
             "t_max_c",
             |p| p.t_max_c = 22.8,
-            &["psc", "optimal", "psc-ml"],
+            &[Method::Psc, Method::Optimal, Method::PSC_ANN],
         ),
         ("t_start_c", |p| p.t_start_c = 21.0, &METHODS),
-        ("max_starts", |p| p.max_starts = 4, &["optimal", "psc-ml"]),
+        (
+            "max_starts",
+            |p| p.max_starts = 4,
+            &[Method::Optimal, Method::PSC_ANN],
+        ),
         ("cop", |p| p.cop.slope_per_k = 0.05, &METHODS),
     ];
     for (name, edit, users) in edits {
         let mut changed = base.clone();
         edit(&mut changed);
         changed.validate().expect("a valid edit");
-        for method in users {
+        for &method in users {
             let (a, _) = run(method, &week, &base);
             let (b, _) = run(method, &week, &changed);
             assert_ne!(a.modulation, b.modulation, "{method} ignores `{name}`");
@@ -162,10 +180,10 @@ fn the_start_budget_holds_for_the_methods_that_keep_it() {
         max_starts: 4,
         ..BuildingParams::for_cluster(Cluster::C50)
     };
-    let (optimal, _) = run("optimal", &week, &params);
+    let (optimal, _) = run(Method::Optimal, &week, &params);
     assert!(optimal.starts <= 4, "optimal: {} starts", optimal.starts);
     // PSC-ML starts beyond the budget only where comfort demanded it (comfort outranks the budget).
-    let (ml, _) = run("psc-ml", &week, &params);
+    let (ml, _) = run(Method::PSC_ANN, &week, &params);
     let d = ml
         .diagnostics
         .overrules
@@ -174,7 +192,8 @@ fn the_start_budget_holds_for_the_methods_that_keep_it() {
     assert!(d.start_budget > 0);
     assert!(
         ml.starts <= 4 + overridden,
-        "psc-ml: {} starts, {overridden} for comfort",
+        "{}: {} starts, {overridden} for comfort",
+        ml.method,
         ml.starts
     );
 }
@@ -203,14 +222,14 @@ fn the_end_of_week_is_recorded_and_charged_alike_for_every_method() {
             "{method}: the charge is part of the weekly cost"
         );
         assert!((v.end_of_week_eur - per_k * (free.t_start_c - v.t_end_c)).abs() < 1e-9);
-        if method != "optimal" {
+        if method != Method::Optimal {
             // Only optimal control plans for the end of the week; the others run the same.
             assert_eq!(f.modulation, v.modulation, "{method}");
         }
     }
     // Optimal control minimises the valued cost: no cheaper under it than its free schedule.
-    let (opt_free, _) = run("optimal", &week, &free);
-    let (opt_valued, _) = run("optimal", &week, &valued);
+    let (opt_free, _) = run(Method::Optimal, &week, &free);
+    let (opt_valued, _) = run(Method::Optimal, &week, &valued);
     let free_schedule_valued =
         opt_free.total_cost_eur + per_k * (free.t_start_c - opt_free.t_end_c);
     assert!(opt_valued.total_cost_eur <= free_schedule_valued + 1e-9);
@@ -222,7 +241,7 @@ fn the_end_of_week_is_recorded_and_charged_alike_for_every_method() {
         end_of_week: EndOfWeek::AsStarted,
         ..free.clone()
     };
-    let (opt_end, _) = run("optimal", &week, &as_started);
+    let (opt_end, _) = run(Method::Optimal, &week, &as_started);
     assert!(opt_end.t_end_c >= free.t_start_c - 1e-6);
     assert_eq!(opt_end.end_of_week_eur, 0.0);
 }

@@ -118,7 +118,7 @@ pub fn ExperimentsPage() -> impl IntoView {
                     Ok(o) => {
                         storage::store_json(STORE_KEY, &o);
                         status.set(o.status());
-                        outcome.set(Some(o));
+                        outcome.set(Some(*o));
                     }
                     Err(e) => status.set(e.to_string()),
                 }

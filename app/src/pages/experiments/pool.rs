@@ -24,7 +24,7 @@ pub enum Reaction {
     Status(String),
     /// Every task is done: stop the workers and show the summarised experiment, or why it could
     /// not be summarised.
-    Done(Result<Outcome, AppError>),
+    Done(Result<Box<Outcome>, AppError>),
     /// A worker failed: stop the experiment and say so.
     Failed(String),
 }
@@ -112,7 +112,7 @@ impl WorkerPool {
             Response::TaskDone { index, output } => {
                 self.done(i, index, *output, now_ms);
                 match self.take_finished(now_ms) {
-                    Some(finished) => Reaction::Done(finished.summarise()),
+                    Some(finished) => Reaction::Done(finished.summarise().map(Box::new)),
                     None => next(self),
                 }
             }

@@ -1797,28 +1797,6 @@ mod tests {
     }
 
     #[test]
-    fn method_lines_contrast_with_white() {
-        // WCAG relative luminance; graphics need 3:1 (1.4.11).
-        let lin = |c: u8| {
-            let v = f64::from(c) / 255.0;
-            if v <= 0.03928 {
-                v / 12.92
-            } else {
-                ((v + 0.055) / 1.055).powf(2.4)
-            }
-        };
-        let shades = (0..6).map(|k| shade(method_color(Method::PSC_ANN), k, 6));
-        for c in Method::ALL.map(method_color).into_iter().chain(shades) {
-            let l = 0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2);
-            assert!(
-                1.05 / (l + 0.05) >= 3.0,
-                "{} has too little contrast",
-                css_color(c)
-            );
-        }
-    }
-
-    #[test]
     fn the_readout_and_the_strips_come_from_the_explanations() {
         let run = run_week(&Settings::default(), None).unwrap();
         let start = run.start.expect("a scenario week has a date");

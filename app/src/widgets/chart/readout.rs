@@ -132,6 +132,43 @@ fn viewport_size() -> Option<(f64, f64)> {
     ))
 }
 
+/// The card's style for its `place` in the viewport, in the box it is positioned in, whose
+/// top-left corner is at `origin` in the viewport (client px).
+fn card_style_at(place: CardPlacement, origin: (f64, f64)) -> String {
+    format!(
+        "left: {:.1}px; top: {:.1}px; width: {:.1}px; max-height: {:.1}px",
+        place.left - origin.0,
+        place.top - origin.1,
+        place.width,
+        place.max_height
+    )
+}
+
+/// One method's row of the readout's table: its values at the slot, each with the pinned run's
+/// (`pin`, the same method's row of the pinned run) under it, and why it decided so.
+#[component]
+fn MethodRow(row: ReadoutRow, pin: Option<ReadoutRow>) -> impl IntoView {
+    let color = css_color(method_color(row.method));
+    let pinned_value = move |text: Option<String>| {
+        text.map(|t| view! { <span class="pinned-value">{format!("pinned {t}")}</span> })
+    };
+    let storage = pinned_value(pin.as_ref().map(|p| format!("{:.2} °C", p.storage_c)));
+    let modulation = pinned_value(pin.as_ref().map(|p| format!("{:.0} %", p.modulation_pct)));
+    let cost = pinned_value(pin.as_ref().map(|p| format!("{:.2} €", p.cost_so_far_eur)));
+    view! {
+        <tr role="row" data-method=row.method.name()>
+            <th role="rowheader" scope="row">
+                <span class="swatch" style:background-color=color aria-hidden="true"></span>
+                {row.method.label()}
+            </th>
+            <td role="cell" class="storage"><span class="current-value">{format!("{:.2} °C", row.storage_c)}</span>{storage}</td>
+            <td role="cell" class="modulation"><span class="current-value">{format!("{:.0} %", row.modulation_pct)}</span>{modulation}</td>
+            <td role="cell" class="cost-so-far"><span class="current-value">{format!("{:.2} €", row.cost_so_far_eur)}</span>{cost}</td>
+            <td role="cell" class="why">{row.why}</td>
+        </tr>
+    }
+}
+
 /// The values at the cursor: the slot's inputs and every method's state, cost so far and reason;
 /// with a pinned run, its values too. A card beside the point the cursor explains (on a phone
 /// above or below the finger), inside the viewport; a line of text where the figure starts says
@@ -175,42 +212,21 @@ pub fn Readout(
         let place = card_placement(viewport, p, placed.get_value());
         placed.set_value(Some(place));
         let origin = anchor.get_bounding_client_rect();
-        format!(
-            "left: {:.1}px; top: {:.1}px; width: {:.1}px; max-height: {:.1}px",
-            place.left - origin.left(),
-            place.top - origin.top(),
-            place.width,
-            place.max_height
-        )
+        card_style_at(place, (origin.left(), origin.top()))
     };
     let rows = move || {
         let theirs = at()
             .zip(pinned())
             .map(|((_, s), p)| readout_rows(&p, s))
             .unwrap_or_default();
-        at().map(|(r, s)| readout_rows(&r, s)).unwrap_or_default().into_iter().map(|row| {
-            let color = css_color(method_color(row.method));
-            let pin = theirs.iter().find(|p| p.method == row.method).cloned();
-            let pinned_value = move |text: Option<String>| {
-                text.map(|t| view! { <span class="pinned-value">{format!("pinned {t}")}</span> })
-            };
-            let storage = pinned_value(pin.as_ref().map(|p| format!("{:.2} °C", p.storage_c)));
-            let modulation =
-                pinned_value(pin.as_ref().map(|p| format!("{:.0} %", p.modulation_pct)));
-            let cost = pinned_value(pin.as_ref().map(|p| format!("{:.2} €", p.cost_so_far_eur)));
-            view! {
-                <tr role="row" data-method=row.method.name()>
-                    <th role="rowheader" scope="row">
-                        <span class="swatch" style:background-color=color aria-hidden="true"></span>
-                        {row.method.label()}
-                    </th>
-                    <td role="cell" class="storage"><span class="current-value">{format!("{:.2} °C", row.storage_c)}</span>{storage}</td>
-                    <td role="cell" class="modulation"><span class="current-value">{format!("{:.0} %", row.modulation_pct)}</span>{modulation}</td>
-                    <td role="cell" class="cost-so-far"><span class="current-value">{format!("{:.2} €", row.cost_so_far_eur)}</span>{cost}</td>
-                    <td role="cell" class="why">{row.why}</td>
-                </tr>
-            }
-        }).collect_view()
+        at().map(|(r, s)| readout_rows(&r, s))
+            .unwrap_or_default()
+            .into_iter()
+            .map(|row| {
+                let pin = theirs.iter().find(|p| p.method == row.method).cloned();
+                view! { <MethodRow row pin/> }
+            })
+            .collect_view()
     };
     view! {
         <section id="readout" class="readout" aria-label="Values at the cursor">
@@ -252,6 +268,20 @@ mod tests {
         Extras, panels, rule_strips, rules_used, week_extras, week_extras_with,
     };
     use psc_core::controller::Rule;
+
+    #[test]
+    fn the_card_is_placed_in_its_box() {
+        let place = CardPlacement {
+            left: 812.0,
+            top: 8.0,
+            width: 460.0,
+            max_height: 784.0,
+        };
+        assert_eq!(
+            card_style_at(place, (12.0, -340.5)),
+            "left: 800.0px; top: 348.5px; width: 460.0px; max-height: 784.0px"
+        );
+    }
 
     #[test]
     fn the_readout_and_the_strips_come_from_the_explanations() {

@@ -137,7 +137,9 @@ mod tests {
     use crate::session::runs::run_week;
     use crate::session::settings::Settings;
     use crate::widgets::chart::palette::INPUT_COLOR;
-    use crate::widgets::chart::panels::{Series, panels, storage_line_name};
+    use crate::widgets::chart::panels::{
+        Series, panels, storage_line_name, week_extras, week_extras_with,
+    };
 
     #[test]
     fn descriptions_give_each_line_its_range() {
@@ -195,5 +197,41 @@ mod tests {
         assert_eq!(label_decimals(3.0), 1);
         assert_eq!(label_decimals(0.5), 2);
         assert_eq!(label_decimals(0.05), 3);
+    }
+
+    #[test]
+    fn the_week_is_told_by_its_dates() {
+        let run = run_week(&Settings::default(), None).unwrap();
+        let start = run.start.expect("a scenario week has a date");
+        assert_eq!(day_label(None, 3, false), "3");
+        assert_eq!(
+            day_label(Some(start), 0, true),
+            start.short().rsplit_once(' ').unwrap().0
+        );
+        let d = describe_with(&panels(&run)[3], &week_extras(&run, 3));
+        assert!(
+            d.contains(&format!("along the week {start} – {}", start.plus_days(6))),
+            "{d}"
+        );
+    }
+
+    #[test]
+    fn descriptions_name_the_pinned_lines() {
+        use psc_core::Cluster;
+        let current = run_week(&Settings::default(), None).unwrap();
+        let pinned_settings = Settings {
+            cluster: Cluster::C25,
+            ..Settings::default()
+        };
+        let pinned = run_week(&pinned_settings, None).unwrap();
+        let (theirs, ours) = (panels(&pinned), panels(&current));
+        for i in [2, 3] {
+            let extras = week_extras_with(&current, i, &ours[i], Some(&theirs[i]));
+            let d = describe_with(&ours[i], &extras);
+            assert!(d.contains("Dashed, lighter lines: the pinned run."), "{d}");
+            assert!(d.contains(" (pinned): from "), "{d}");
+            let alone = describe_with(&ours[i], &week_extras(&current, i));
+            assert!(!alone.contains("pinned"), "{alone}");
+        }
     }
 }

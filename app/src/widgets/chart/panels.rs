@@ -354,4 +354,71 @@ mod tests {
         assert_eq!(points(&[5.0], false, SLOT_DAYS), vec![(1.0 / 48.0, 5.0)]);
         assert_eq!(points(&[5.0], false, 1.0), vec![(1.0, 5.0)]);
     }
+
+    #[test]
+    fn the_strips_come_from_the_explanations() {
+        let run = run_week(&Settings::default(), None).unwrap();
+        // One strip per method with rules, one cell per slot, and the legend lists the rules used.
+        let strips = rule_strips(&run);
+        assert!(strips.iter().any(|s| s.name.starts_with("MPC")));
+        assert!(strips.iter().all(|s| s.cells.len() == run.week.slots()));
+        let used = rules_used(&run);
+        assert!(used.contains(&Rule::Proposal));
+        let extras = week_extras(&run, 3);
+        assert_eq!(extras.strips, strips);
+        assert!(week_extras(&run, 0).strips.is_empty());
+    }
+
+    /// The extras of panel `i` of `current` with `pinned` pinned.
+    fn with_pin(current: &WeekRun, pinned: &WeekRun, i: usize) -> Extras {
+        week_extras_with(current, i, &panels(current)[i], Some(&panels(pinned)[i]))
+    }
+
+    #[test]
+    fn the_pinned_run_is_drawn_dashed_where_it_differs() {
+        use psc_core::Cluster;
+        let current = run_week(&Settings::default(), None).unwrap();
+        let pinned_settings = Settings {
+            cluster: Cluster::C25,
+            ..Settings::default()
+        };
+        let pinned = run_week(&pinned_settings, None).unwrap();
+        let (theirs, ours) = (panels(&pinned), panels(&current));
+        // Every method's storage and modulation, named as pinned, in the method's colour.
+        for i in [2, 3] {
+            let extras = with_pin(&current, &pinned, i);
+            assert_eq!(extras.pinned.len(), pinned.trajectories.len());
+            for (s, t) in extras.pinned.iter().zip(&theirs[i].series) {
+                assert_eq!(s.values, t.values);
+                assert_eq!(s.color, t.color);
+                assert_eq!(s.name, format!("{} (pinned)", t.name));
+            }
+            assert_eq!(extras.strips, week_extras(&current, i).strips);
+        }
+        // The same prices and weather are not drawn twice; the other cluster's demand is.
+        assert!(with_pin(&current, &pinned, 0).pinned.is_empty());
+        assert!(with_pin(&current, &pinned, 1).pinned.is_empty());
+        assert_eq!(with_pin(&current, &pinned, 4).pinned.len(), 1);
+        assert_eq!(
+            week_extras_with(&current, 3, &ours[3], None),
+            week_extras(&current, 3)
+        );
+        // The y range covers the pinned lines too.
+        let extras = with_pin(&current, &pinned, 2);
+        let (lo, hi) = ours[2].y_bounds_with(&extras.pinned);
+        assert!(
+            extras
+                .pinned
+                .iter()
+                .flat_map(|s| &s.values)
+                .all(|v| (lo..=hi).contains(v))
+        );
+        // Another week: its prices are drawn.
+        let other_week = Settings {
+            week: 40,
+            ..Settings::default()
+        };
+        let pinned = run_week(&other_week, None).unwrap();
+        assert_eq!(with_pin(&current, &pinned, 0).pinned.len(), 1);
+    }
 }

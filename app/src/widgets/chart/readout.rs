@@ -264,10 +264,7 @@ mod tests {
     use crate::session::runs::run_week;
     use crate::session::settings::Settings;
     use crate::widgets::chart::describe::{day_label, describe_with};
-    use crate::widgets::chart::panels::{
-        Extras, panels, rule_strips, rules_used, week_extras, week_extras_with,
-    };
-    use psc_core::controller::Rule;
+    use crate::widgets::chart::panels::{panels, week_extras};
 
     #[test]
     fn the_card_is_placed_in_its_box() {
@@ -284,7 +281,7 @@ mod tests {
     }
 
     #[test]
-    fn the_readout_and_the_strips_come_from_the_explanations() {
+    fn the_readout_comes_from_the_explanations() {
         let run = run_week(&Settings::default(), None).unwrap();
         let start = run.start.expect("a scenario week has a date");
         assert_eq!(slot_time(Some(start), 0), format!("{start}, 00:00–00:30"));
@@ -292,11 +289,6 @@ mod tests {
         assert_eq!(
             slot_time(Some(start), 47).split(", ").nth(1),
             Some("23:30–00:00")
-        );
-        assert_eq!(day_label(None, 3, false), "3");
-        assert_eq!(
-            day_label(Some(start), 0, true),
-            start.short().rsplit_once(' ').unwrap().0
         );
         let rows = readout_rows(&run, 100);
         assert_eq!(rows.len(), run.trajectories.len());
@@ -314,20 +306,6 @@ mod tests {
         assert!(why_of(Method::Optimal).contains("stored heat worth"));
         assert!(why_of(Method::Mpc).contains("rule: "));
         assert_eq!(why_of(Method::Conventional), "");
-        // One strip per method with rules, one cell per slot, and the legend lists the rules used.
-        let strips = rule_strips(&run);
-        assert!(strips.iter().any(|s| s.name.starts_with("MPC")));
-        assert!(strips.iter().all(|s| s.cells.len() == run.week.slots()));
-        let used = rules_used(&run);
-        assert!(used.contains(&Rule::Proposal));
-        let extras = week_extras(&run, 3);
-        assert_eq!(extras.strips, strips);
-        assert!(week_extras(&run, 0).strips.is_empty());
-        let d = describe_with(&panels(&run)[3], &extras);
-        assert!(
-            d.contains(&format!("along the week {start} – {}", start.plus_days(6))),
-            "{d}"
-        );
     }
 
     /// A run on imported 2025 prices is dated by them: the ticks, the readout and the
@@ -383,60 +361,15 @@ mod tests {
         );
     }
 
-    /// The extras of panel `i` of `current` with `pinned` pinned.
-    fn with_pin(current: &WeekRun, pinned: &WeekRun, i: usize) -> Extras {
-        week_extras_with(current, i, &panels(current)[i], Some(&panels(pinned)[i]))
-    }
-
     #[test]
-    fn the_pinned_run_is_drawn_dashed_where_it_differs() {
-        use psc_core::Cluster;
+    fn the_readout_says_when_the_pinned_slot_is() {
         let current = run_week(&Settings::default(), None).unwrap();
-        let pinned_settings = Settings {
-            cluster: Cluster::C25,
-            ..Settings::default()
-        };
-        let pinned = run_week(&pinned_settings, None).unwrap();
-        let (theirs, ours) = (panels(&pinned), panels(&current));
-        // Every method's storage and modulation, named as pinned, in the method's colour.
-        for i in [2, 3] {
-            let extras = with_pin(&current, &pinned, i);
-            assert_eq!(extras.pinned.len(), pinned.trajectories.len());
-            for (s, t) in extras.pinned.iter().zip(&theirs[i].series) {
-                assert_eq!(s.values, t.values);
-                assert_eq!(s.color, t.color);
-                assert_eq!(s.name, format!("{} (pinned)", t.name));
-            }
-            assert_eq!(extras.strips, week_extras(&current, i).strips);
-            let d = describe_with(&ours[i], &extras);
-            assert!(d.contains("Dashed, lighter lines: the pinned run."), "{d}");
-            assert!(d.contains(" (pinned): from "), "{d}");
-        }
-        // The same prices and weather are not drawn twice; the other cluster's demand is.
-        assert!(with_pin(&current, &pinned, 0).pinned.is_empty());
-        assert!(with_pin(&current, &pinned, 1).pinned.is_empty());
-        assert_eq!(with_pin(&current, &pinned, 4).pinned.len(), 1);
-        assert_eq!(
-            week_extras_with(&current, 3, &ours[3], None),
-            week_extras(&current, 3)
-        );
-        // The y range covers the pinned lines too.
-        let extras = with_pin(&current, &pinned, 2);
-        let (lo, hi) = ours[2].y_bounds_with(&extras.pinned);
-        assert!(
-            extras
-                .pinned
-                .iter()
-                .flat_map(|s| &s.values)
-                .all(|v| (lo..=hi).contains(v))
-        );
-        // Another week: its prices are drawn, and the readout says when the pinned slot is.
+        // Another week: the readout says when the pinned slot is, and its inputs.
         let other_week = Settings {
             week: 40,
             ..Settings::default()
         };
         let pinned = run_week(&other_week, None).unwrap();
-        assert_eq!(with_pin(&current, &pinned, 0).pinned.len(), 1);
         let line = pinned_inputs(&pinned, &current, 10).unwrap();
         let expected = format!(
             "Pinned run (dashed) at {}: {}",

@@ -1,6 +1,7 @@
 //! Drawing on a canvas with plotters-canvas: a panel (title, legend, plot or small multiples, x
 //! axis, rule strips) and the pages' grouped bar charts.
 
+use crate::error::AppError;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 
@@ -13,7 +14,7 @@ use super::panels::{Extras, Panel, Series, points};
 
 /// Draws `panel` onto the canvas, replacing what was there, at the canvas's own size on the page
 /// (so text stays readable on a phone); the title and the legend above the plot, never over it.
-pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<PlotArea, String> {
+pub fn draw(canvas: web_sys::HtmlCanvasElement, panel: &Panel) -> Result<PlotArea, AppError> {
     draw_with(canvas, panel, &Extras::default())
 }
 
@@ -66,8 +67,8 @@ pub fn draw_with(
     canvas: web_sys::HtmlCanvasElement,
     panel: &Panel,
     extras: &Extras,
-) -> Result<PlotArea, String> {
-    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", panel.id);
+) -> Result<PlotArea, AppError> {
+    let err = |e: &dyn std::fmt::Debug| AppError::Browser(format!("{}: {e:?}", panel.id));
     let layout = Layout::of(&canvas);
     let narrow = layout.narrow();
     let px = |css: f64| layout.px(css);
@@ -111,7 +112,7 @@ pub fn draw_with(
     canvas.set_height(px(total_h) as u32);
     let element = canvas.clone();
     let backend = CanvasBackend::with_canvas_object(canvas)
-        .ok_or_else(|| format!("{}: no 2D context", panel.id))?;
+        .ok_or_else(|| AppError::Browser(format!("{}: no 2D context", panel.id)))?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (top, rest) = root.split_vertically(px(title_h + legend_h));
@@ -302,7 +303,7 @@ pub fn draw_with(
             x_max_days: x_max,
         });
     }
-    let area = area.ok_or_else(|| format!("{}: nothing to draw", panel.id))?;
+    let area = area.ok_or_else(|| AppError::Browser(format!("{}: nothing to draw", panel.id)))?;
     // The rule strips: one row per method, each slot in the colour of the rule that decided it,
     // on the plot's own x scale.
     for (i, strip) in extras.strips.iter().enumerate() {
@@ -354,8 +355,8 @@ pub(super) fn draw_lines(
     lines: &[&Series],
     pinned: &[&Series],
     layout: &Layout,
-) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", panel.id);
+) -> Result<(), AppError> {
+    let err = |e: &dyn std::fmt::Debug| AppError::Browser(format!("{}: {e:?}", panel.id));
     let px = |css: f64| layout.px(css);
     if let Some((lo, hi)) = panel.band {
         chart

@@ -51,12 +51,14 @@ pub struct Manifest {
 }
 
 /// The embedded manifest, parsed once.
-pub fn manifest() -> Result<&'static Manifest, &'static str> {
-    static PARSED: OnceLock<Result<Manifest, String>> = OnceLock::new();
+pub fn manifest() -> Result<&'static Manifest, &'static AppError> {
+    static PARSED: OnceLock<Result<Manifest, AppError>> = OnceLock::new();
     PARSED
-        .get_or_init(|| serde_json::from_str(MANIFEST).map_err(|e| e.to_string()))
+        .get_or_init(|| {
+            serde_json::from_str(MANIFEST)
+                .map_err(|e| AppError::ModelFile(format!("the app's models/manifest.json: {e}")))
+        })
         .as_ref()
-        .map_err(|e| e.as_str())
 }
 
 /// The manifest entry of a cluster's model.
@@ -95,7 +97,9 @@ pub fn track_arrivals() {
 /// Where a cluster's model file is, relative to the page (from the manifest's `file`).
 pub fn model_url(cluster: Cluster) -> Result<String, AppError> {
     let entry = shipped(cluster).ok_or_else(|| {
-        let why = manifest().err().unwrap_or("no entry for it");
+        let why = manifest()
+            .err()
+            .map_or_else(|| "no entry for it".to_string(), ToString::to_string);
         AppError::ModelFile(format!(
             "the app's manifest has no model of cluster {cluster}: {why}"
         ))

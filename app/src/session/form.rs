@@ -5,6 +5,7 @@
 use std::fmt::Display;
 use std::str::FromStr;
 
+use crate::error::AppError;
 use crate::platform::route::{hash_pairs, hash_value};
 use psc_core::scenario::HEATING_WEEKS;
 
@@ -184,43 +185,45 @@ impl<'a> Link<'a> {
 }
 
 /// Parses a list of weeks such as `1, 2, 40`; every one must be a heating week.
-pub fn parse_weeks(text: &str) -> Result<Vec<u32>, String> {
+pub fn parse_weeks(text: &str) -> Result<Vec<u32>, AppError> {
     let mut weeks = Vec::new();
     for part in text.split([',', ' ', ';']).filter(|p| !p.trim().is_empty()) {
         let w: u32 = part
             .trim()
             .parse()
-            .map_err(|_| format!("`{}` is not a week number", part.trim()))?;
+            .map_err(|_| AppError::Input(format!("`{}` is not a week number", part.trim())))?;
         if !HEATING_WEEKS.contains(&w) {
-            return Err(format!("week {w} is not a heating week (1–12, 39–52)"));
+            return Err(AppError::Input(format!(
+                "week {w} is not a heating week (1–12, 39–52)"
+            )));
         }
         if !weeks.contains(&w) {
             weeks.push(w);
         }
     }
     if weeks.is_empty() {
-        return Err("give at least one training week".into());
+        return Err(AppError::Input("give at least one training week".into()));
     }
     Ok(weeks)
 }
 
 /// Parses a list of buildings such as `1, 2 3`.
-pub fn parse_buildings(text: &str) -> Result<Vec<usize>, String> {
+pub fn parse_buildings(text: &str) -> Result<Vec<usize>, AppError> {
     text.split([',', ' '])
         .filter(|s| !s.trim().is_empty())
         .map(|s| {
             s.trim()
                 .parse()
-                .map_err(|_| format!("`{s}` is not a building"))
+                .map_err(|_| AppError::Input(format!("`{s}` is not a building")))
         })
         .collect()
 }
 
 /// Parses the whole number of a field; the error names it (`runs: a whole number`).
-pub fn parse_whole<T: FromStr>(text: &str, what: &str) -> Result<T, String> {
+pub fn parse_whole<T: FromStr>(text: &str, what: &str) -> Result<T, AppError> {
     text.trim()
         .parse()
-        .map_err(|_| format!("{what}: a whole number"))
+        .map_err(|_| AppError::Input(format!("{what}: a whole number")))
 }
 
 /// A problem of a form at one field: the input's id (to highlight and focus it) and a message
@@ -239,26 +242,29 @@ impl std::fmt::Display for FieldProblem {
 
 /// A whole number of at least `min`; the error says what was expected (`a whole number of at least
 /// 1, not `-1`.`), and the field it belongs to puts its label in front.
-pub fn parse_at_least<T: FromStr + PartialOrd + Display>(text: &str, min: T) -> Result<T, String> {
+pub fn parse_at_least<T: FromStr + PartialOrd + Display>(
+    text: &str,
+    min: T,
+) -> Result<T, AppError> {
     text.trim()
         .parse()
         .ok()
         .filter(|v| *v >= min)
         .ok_or_else(|| {
             let shown: String = text.trim().chars().take(30).collect();
-            format!("a whole number of at least {min}, not `{shown}`.")
+            AppError::Input(format!("a whole number of at least {min}, not `{shown}`."))
         })
 }
 
 /// A positive, finite number; the error says what was expected.
-pub fn parse_positive(text: &str) -> Result<f64, String> {
+pub fn parse_positive(text: &str) -> Result<f64, AppError> {
     text.trim()
         .parse::<f64>()
         .ok()
         .filter(|v| v.is_finite() && *v > 0.0)
         .ok_or_else(|| {
             let shown: String = text.trim().chars().take(30).collect();
-            format!("a number above 0, not `{shown}`.")
+            AppError::Input(format!("a number above 0, not `{shown}`."))
         })
 }
 
@@ -282,6 +288,7 @@ mod tests {
         assert!(
             parse_weeks("20")
                 .unwrap_err()
+                .to_string()
                 .contains("not a heating week")
         );
         assert!(parse_weeks("x").is_err());
@@ -292,10 +299,13 @@ mod tests {
     fn buildings_and_whole_numbers() {
         assert_eq!(parse_buildings("1, 2 3").unwrap(), vec![1, 2, 3]);
         assert_eq!(parse_buildings("").unwrap(), Vec::<usize>::new());
-        assert_eq!(parse_buildings("1,x").unwrap_err(), "`x` is not a building");
+        assert_eq!(
+            parse_buildings("1,x").unwrap_err().to_string(),
+            "`x` is not a building"
+        );
         assert_eq!(parse_whole::<usize>(" 4 ", "runs"), Ok(4));
         assert_eq!(
-            parse_whole::<usize>("4.5", "runs").unwrap_err(),
+            parse_whole::<usize>("4.5", "runs").unwrap_err().to_string(),
             "runs: a whole number"
         );
         assert_eq!(join_list(&[1, 2, 40]), "1, 2, 40");
@@ -306,7 +316,10 @@ mod tests {
         assert_eq!(parse_at_least(" 7 ", 1usize), Ok(7));
         for bad in ["-1", "0", "1.5", "many", ""] {
             let e = parse_at_least(bad, 1usize).unwrap_err();
-            assert_eq!(e, format!("a whole number of at least 1, not `{bad}`."));
+            assert_eq!(
+                e,
+                AppError::Input(format!("a whole number of at least 1, not `{bad}`."))
+            );
         }
         assert_eq!(parse_positive("0.01"), Ok(0.01));
         for bad in ["0", "-0.1", "inf", "NaN", "x"] {

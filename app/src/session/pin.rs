@@ -5,6 +5,7 @@
 //! — so a copied link reproduces the comparison. One pin at a time: the charts tell the pinned
 //! run from the current one by its dashes, which a second pin could not have.
 
+use crate::error::AppError;
 use crate::platform::route::hash_value;
 use crate::session::form::{NotUsed, Unused, ignored_note};
 use crate::session::settings::{PIN_KEY, Settings};
@@ -32,21 +33,22 @@ pub fn encode_pin(pin: Settings) -> String {
 /// A pin back from its URL value ([`encode_pin`], unescaped by [`hash_value`]). Every part must
 /// name a setting once, with a valid value, or the pin is refused in words; settings it does not
 /// name keep their default (so a pin written before a setting existed still reads).
-pub fn decode_pin(text: &str) -> Result<Settings, String> {
+pub fn decode_pin(text: &str) -> Result<Settings, AppError> {
     let mut pin = Settings::default();
     let mut seen: Vec<&str> = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let (key, value) = part
             .split_once(':')
-            .ok_or_else(|| format!("{part} is not a setting:value pair"))?;
+            .ok_or_else(|| AppError::Import(format!("{part} is not a setting:value pair")))?;
         if seen.contains(&key) {
-            return Err(format!("{key} is given twice"));
+            return Err(AppError::Import(format!("{key} is given twice")));
         }
-        pin.set(key, value).map_err(|why| why.clause(key, value))?;
+        pin.set(key, value)
+            .map_err(|why| AppError::Import(why.clause(key, value)))?;
         seen.push(key);
     }
     if seen.is_empty() {
-        return Err("it names no setting".to_string());
+        return Err(AppError::Import("it names no setting".to_string()));
     }
     Ok(pin)
 }
@@ -171,21 +173,46 @@ mod tests {
     fn an_invalid_pin_is_refused_in_words() {
         assert_eq!(
             decode_pin("cluster:33,week:2"),
-            Err("cluster 33 is not one of 25, 50 or 80".to_string())
+            Err(AppError::Import(
+                "cluster 33 is not one of 25, 50 or 80".to_string()
+            ))
         );
         assert_eq!(
             decode_pin("week:20"),
-            Err("week 20 is not one of 1–12, 39–52".to_string())
+            Err(AppError::Import(
+                "week 20 is not one of 1–12, 39–52".to_string()
+            ))
         );
         assert!(
             decode_pin("colour:red")
                 .unwrap_err()
+                .to_string()
                 .contains("colour is not a setting"),
         );
-        assert!(decode_pin("week:2,week:3").unwrap_err().contains("twice"));
-        assert!(decode_pin("garbage").unwrap_err().contains("pair"));
-        assert!(decode_pin("").unwrap_err().contains("no setting"));
-        assert!(decode_pin(",,").unwrap_err().contains("no setting"));
+        assert!(
+            decode_pin("week:2,week:3")
+                .unwrap_err()
+                .to_string()
+                .contains("twice")
+        );
+        assert!(
+            decode_pin("garbage")
+                .unwrap_err()
+                .to_string()
+                .contains("pair")
+        );
+        assert!(
+            decode_pin("")
+                .unwrap_err()
+                .to_string()
+                .contains("no setting")
+        );
+        assert!(
+            decode_pin(",,")
+                .unwrap_err()
+                .to_string()
+                .contains("no setting")
+        );
     }
 
     #[test]

@@ -6,6 +6,8 @@
 use psc_core::BuildingParams;
 use psc_core::building::ParamError;
 
+use crate::error::AppError;
+
 /// One number of the form.
 pub struct ParamField {
     /// The input's id.
@@ -244,9 +246,9 @@ impl ParamsForm {
             }
             match read_number(f, text) {
                 Ok(v) => (f.set)(&mut params, v),
-                Err(message) => errors.push(FieldError {
+                Err(e) => errors.push(FieldError {
                     fields: vec![f.id],
-                    message,
+                    message: e.to_string(),
                 }),
             }
         }
@@ -259,22 +261,25 @@ impl ParamsForm {
 }
 
 /// The number in `text` for field `f`, or what is wrong with it.
-fn read_number(f: &ParamField, text: &str) -> Result<f64, String> {
+fn read_number(f: &ParamField, text: &str) -> Result<f64, AppError> {
     let shown: String = text.trim().chars().take(30).collect();
     let v: f64 = text
         .trim()
         .parse()
-        .map_err(|_| format!("{}: `{shown}` is not a number.", f.label))?;
+        .map_err(|_| AppError::Input(format!("{}: `{shown}` is not a number.", f.label)))?;
     if !v.is_finite() {
-        return Err(format!("{}: `{shown}` is not a finite number.", f.label));
+        return Err(AppError::Input(format!(
+            "{}: `{shown}` is not a finite number.",
+            f.label
+        )));
     }
     if f.id == STARTS && (v < 1.0 || v.fract() != 0.0 || v > f64::from(u32::MAX)) {
-        return Err(format!(
+        return Err(AppError::Input(format!(
             "{}: a whole number of at least 1, not `{shown}`. Optimal control and PSC-ML keep to \
              it (0 would forbid them to heat), while conventional control and PSC do not count \
              starts.",
             f.label
-        ));
+        )));
     }
     Ok(v)
 }

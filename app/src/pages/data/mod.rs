@@ -12,6 +12,7 @@ use leptos::prelude::*;
 use psc_core::import::{ImportError, ImportedWeek};
 use psc_core::{BuildingParams, Cluster};
 
+use crate::error::AppError;
 use crate::pages::data::state::{
     ImportKind, Imported, describe_prices, error_context, import_text, imported_price_panel,
     imported_week_start, imported_week_warnings, loaded_week_text, other_input_hint,
@@ -50,15 +51,13 @@ fn EmbeddedData() -> impl IntoView {
         let s = state.settings.get();
         let set = scenarios_for(&s.scenario_config())?;
         let (c, b) = (cluster.get(), building.get());
-        let y = set.year(c, b).map_err(|e| e.to_string())?;
-        let heat = set
-            .annual_heat_kwh_per_m2(c, b)
-            .map_err(|e| e.to_string())?;
-        Ok::<_, String>(Arc::new((y, heat)))
+        let y = set.year(c, b).map_err(AppError::run)?;
+        let heat = set.annual_heat_kwh_per_m2(c, b).map_err(AppError::run)?;
+        Ok::<_, AppError>(Arc::new((y, heat)))
     });
     let panels = Signal::derive(move || year.get().ok().map(|y| year_panels(&y.0)));
     let summary = move || match year.get() {
-        Err(e) => view! { <p class="error" role="alert">{e}</p> }.into_any(),
+        Err(e) => view! { <p class="error" role="alert">{e.to_string()}</p> }.into_any(),
         Ok(y) => {
             let (ys, heat) = (&y.0, y.1);
             let row = |name: &'static str, unit: &'static str, v: &[f64]| {
@@ -254,7 +253,7 @@ fn ImportedWeekView(
     };
     let axis_note = match imported_week_start(&file, &week) {
         Ok(date) => format!("The time axes show the file's dates, from {date}."),
-        Err(why) => why,
+        Err(why) => why.to_string(),
     };
     let loaded = loaded_week_text(&file, &week);
     let run = move |_| on_run.run((file.clone(), week.clone(), cluster.get_untracked()));
@@ -334,7 +333,7 @@ fn ParamsEditor() -> impl IntoView {
     };
     let form = RwSignal::new(ParamsForm::from_params(&base()));
     let errors = RwSignal::new(Vec::<FieldError>::new());
-    let message = RwSignal::new(None::<Result<String, String>>);
+    let message = RwSignal::new(None::<Result<String, AppError>>);
     let invalid = move |id: &'static str| errors.with(|e| e.iter().any(|e| e.fields.contains(&id)));
     let inputs = PARAM_FIELDS
         .iter()
@@ -380,13 +379,13 @@ fn ParamsEditor() -> impl IntoView {
             }
             Err(e) => {
                 let first = e.iter().find_map(|e| e.fields.first().copied());
-                message.set(Some(Err(format!(
+                message.set(Some(Err(AppError::Input(format!(
                     "Not applied: {}",
                     e.iter()
                         .map(|e| e.message.as_str())
                         .collect::<Vec<_>>()
                         .join(" ")
-                ))));
+                )))));
                 errors.set(e);
                 if let Some(id) = first {
                     crate::platform::focus::focus_by_id(id);
@@ -416,7 +415,7 @@ fn ParamsEditor() -> impl IntoView {
             </form>
             <p id="params-message" role="status" aria-live="polite"
                 class=move || match message.get() { Some(Err(_)) => "import-error", _ => "ok" }>
-                {move || message.get().map(|m| m.unwrap_or_else(|e| e))}
+                {move || message.get().map(|m| m.unwrap_or_else(|e| e.to_string()))}
             </p>
         </section>
     }

@@ -12,6 +12,7 @@ use psc_core::import::{
 use psc_core::scenario::{CalendarDate, YearSeries};
 use psc_core::{BuildingParams, Cluster};
 
+use crate::error::AppError;
 use crate::session::runs::{ImportedPrices, ScenarioDays, WeekRun, run_methods};
 use crate::session::settings::{Settings, heating_weeks, week_ranges};
 use crate::widgets::chart::{Panel, SLOT_DAYS, Series};
@@ -129,20 +130,20 @@ pub enum Imported {
 /// The day an imported week's time axes start on, or why they count days instead (a sentence for
 /// the page). The axes put slot 0 at 00:00 of a day, so the file needs a `time` column (the week
 /// CSV's timestamps) whose first row is at midnight; its date is then day 0.
-pub fn imported_week_start(file: &str, week: &ImportedWeek) -> Result<CalendarDate, String> {
+pub fn imported_week_start(file: &str, week: &ImportedWeek) -> Result<CalendarDate, AppError> {
     let Some(start) = week.start.as_deref() else {
-        return Err(format!(
+        return Err(AppError::Import(format!(
             "{file} numbers its rows with a slot column and gives no time, so the time axes count \
              days from its first row (day 0). With a time column instead (2018-01-08T00:00, \
              2018-01-08T00:30, …) they show its dates."
-        ));
+        )));
     };
     match CalendarDate::from_iso(start) {
         Some(date) if start.get(11..16) == Some("00:00") => Ok(date),
-        _ => Err(format!(
+        _ => Err(AppError::Import(format!(
             "{file} starts at {start}, not at midnight, so the time axes and the readout count \
              days and hours from its first row (day 0, 00:00) instead of showing dates."
-        )),
+        ))),
     }
 }
 
@@ -375,7 +376,6 @@ pub fn week_note(prices: &ImportedPrices, settings: &Settings) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::error::AppError;
     use psc_core::import::week_to_csv;
 
     #[test]
@@ -547,12 +547,12 @@ mod tests {
             load(Some("2021-03-28T00:00+01:00")).map(|d| d.to_string()),
             Ok("Sun 28 Mar 2021".to_string())
         );
-        let slots = load(None).unwrap_err();
+        let slots = load(None).unwrap_err().to_string();
         assert!(
             slots.starts_with("w.csv numbers its rows with a slot column"),
             "{slots}"
         );
-        let noon = load(Some("2018-01-08T12:00")).unwrap_err();
+        let noon = load(Some("2018-01-08T12:00")).unwrap_err().to_string();
         assert!(
             noon.starts_with("w.csv starts at 2018-01-08T12:00, not at midnight"),
             "{noon}"

@@ -146,11 +146,11 @@ impl ExperimentForm {
     /// the first bad field.
     pub fn to_config(&self) -> Result<ExperimentConfig, AppError> {
         let mut c = preset(&self.preset).unwrap_or_default();
-        c.test_weeks = input(parse_weeks(&self.weeks))?;
-        c.evaluation_buildings = input(parse_buildings(&self.buildings))?;
-        c.training_weeks = input(parse_whole(&self.training_weeks, "training weeks"))?;
-        c.runs = input(parse_whole(&self.runs, "runs"))?;
-        c.mlp.epochs = input(parse_whole(&self.epochs, "epochs"))?;
+        c.test_weeks = parse_weeks(&self.weeks)?;
+        c.evaluation_buildings = parse_buildings(&self.buildings)?;
+        c.training_weeks = parse_whole(&self.training_weeks, "training weeks")?;
+        c.runs = parse_whole(&self.runs, "runs")?;
+        c.mlp.epochs = parse_whole(&self.epochs, "epochs")?;
         c.clusters = self.clusters.clone();
         c.scenario.price_year = self.price_year;
         c.end_of_week = self.end_of_week;
@@ -189,7 +189,7 @@ impl ExperimentForm {
     }
 }
 
-/// A form field that cannot be read, or a configuration the core refuses: the reader's input.
+/// A configuration the core refuses: the reader's input.
 fn input<T>(r: Result<T, impl std::fmt::Display>) -> Result<T, AppError> {
     r.map_err(|e| AppError::Input(e.to_string()))
 }

@@ -6,6 +6,7 @@ use psc_core::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig};
 use psc_core::scenario::PriceYear;
 use psc_core::{BuildingParams, Cluster, EndOfWeek, ModelKind};
 
+use crate::error::AppError;
 use crate::platform::protocol::TrainJob;
 use crate::platform::route::{compact_list, scenario_query};
 use crate::session::form::{
@@ -149,9 +150,9 @@ impl TrainForm {
     ) -> Result<TrainJob, FieldProblem> {
         for f in self.number_fields() {
             f.apply(&mut self.clone(), &(f.get)(self))
-                .map_err(|message| FieldProblem {
+                .map_err(|e| FieldProblem {
                     field: f.id,
-                    message,
+                    message: e.to_string(),
                 })?;
         }
         let weeks = parse_weeks(&self.weeks).map_err(|e| FieldProblem {
@@ -207,14 +208,15 @@ pub struct NumberField {
     pub id: &'static str,
     pub label: &'static str,
     pub get: fn(&TrainForm) -> String,
-    pub set: fn(&mut TrainForm, &str) -> Result<(), String>,
+    pub set: fn(&mut TrainForm, &str) -> Result<(), AppError>,
 }
 
 impl NumberField {
     /// Sets the field from its text, or says why not in the field's own words
     /// (`Epochs: a whole number of at least 1, not `-1`.`); the form is unchanged on error.
-    pub fn apply(&self, form: &mut TrainForm, text: &str) -> Result<(), String> {
-        (self.set)(form, text).map_err(|reason| format!("{}: {reason}", self.label))
+    pub fn apply(&self, form: &mut TrainForm, text: &str) -> Result<(), AppError> {
+        (self.set)(form, text)
+            .map_err(|reason| AppError::Input(format!("{}: {reason}", self.label)))
     }
 }
 
@@ -433,7 +435,10 @@ mod tests {
         // `-1` typed for the epochs: refused, and the form keeps its value.
         let before = form.clone();
         let e = epochs.apply(&mut form, "-1").unwrap_err();
-        assert_eq!(e, "Epochs: a whole number of at least 1, not `-1`.");
+        assert_eq!(
+            e.to_string(),
+            "Epochs: a whole number of at least 1, not `-1`."
+        );
         assert_eq!(form, before);
         epochs.apply(&mut form, "12").unwrap();
         assert_eq!(form.epochs, 12);

@@ -55,7 +55,7 @@ fn num(
                     problems.update(|p| p.retain(|p| p.field != id));
                     match outcome {
                         Ok(()) => form.set(next),
-                        Err(message) => problems.update(|p| p.push(FieldProblem { field: id, message })),
+                        Err(e) => problems.update(|p| p.push(FieldProblem { field: id, message: e.to_string() })),
                     }
                 }/>
         </label>

@@ -8,6 +8,7 @@ use psc_core::learning::{EpochReport, ModelConfig, Regressor, TrainedModel};
 use psc_core::{BuildingParams, Method, ModelKind, simulate_explained};
 use serde::{Deserialize, Serialize};
 
+use crate::error::AppError;
 pub use crate::pages::train::form::TrainForm;
 use crate::platform::protocol::TrainJob;
 use crate::session::runs::{WeekRun, load_week, run_methods, run_title, week_start};
@@ -67,7 +68,7 @@ pub struct Trained {
 impl Trained {
     /// A model loaded from the file `name` (its JSON `text`), checked by loading it; the error
     /// says why it is none (the page shows it as an error, the success as [`Self::loaded_status`]).
-    pub fn loaded(name: String, text: String) -> Result<(Self, ModelKind), String> {
+    pub fn loaded(name: String, text: String) -> Result<(Self, ModelKind), AppError> {
         match TrainedModel::from_json(&text) {
             Ok(model) => Ok((
                 Self {
@@ -80,7 +81,9 @@ impl Trained {
                 },
                 model.kind(),
             )),
-            Err(e) => Err(format!("{name} is no model of this app: {e}")),
+            Err(e) => Err(AppError::ModelFile(format!(
+                "{name} is no model of this app: {e}"
+            ))),
         }
     }
 
@@ -149,8 +152,8 @@ pub fn apply_model(
     trained: &Trained,
     settings: &Settings,
     custom: Option<&BuildingParams>,
-) -> Result<WeekRun, String> {
-    let model = TrainedModel::from_json(&trained.model_json).map_err(|e| e.to_string())?;
+) -> Result<WeekRun, AppError> {
+    let model = TrainedModel::from_json(&trained.model_json)?;
     let week = load_week(settings)?;
     let params = settings.building_params(custom);
     let mut run = run_methods(run_title(settings, None), week, params);
@@ -194,7 +197,7 @@ mod tests {
     fn a_loaded_model_is_checked() {
         let err = Trained::loaded("junk.json".into(), "{}".into()).unwrap_err();
         assert!(
-            err.starts_with("junk.json is no model of this app: "),
+            matches!(&err, AppError::ModelFile(m) if m.starts_with("junk.json is no model of this app: ")),
             "{err}"
         );
         // Every number is checked: a scaler dividing by 0 is refused by its field, as an error.
@@ -203,7 +206,7 @@ mod tests {
         assert_ne!(zero, shipped);
         let err = Trained::loaded("zero.json".into(), zero).unwrap_err();
         assert_eq!(
-            err,
+            err.to_string(),
             "zero.json is no model of this app: model file: scaler.inputs[0].std = 0: a standard \
              deviation must be a finite number > 0"
         );

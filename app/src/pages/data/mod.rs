@@ -4,6 +4,7 @@
 //! Components only: what they show and check is plain Rust in [`crate::pages::data::state`] (the year,
 //! imports) and [`crate::widgets::params_form`] (the parameter form).
 
+pub mod prices;
 pub mod state;
 
 use std::sync::Arc;
@@ -13,10 +14,10 @@ use psc_core::import::{ImportError, ImportedWeek};
 use psc_core::{BuildingParams, Cluster};
 
 use crate::error::AppError;
+use crate::pages::data::prices::{describe_prices, imported_price_panel, week_note};
 use crate::pages::data::state::{
-    ImportKind, Imported, describe_prices, error_context, import_text, imported_price_panel,
-    imported_week_start, imported_week_warnings, loaded_week_text, other_input_hint,
-    run_imported_week, stats, week_note, year_panels,
+    ImportKind, Imported, error_context, import_text, imported_week_start, imported_week_warnings,
+    loaded_week_text, other_input_hint, run_imported_week, stats, year_panels,
 };
 use crate::pages::shipped_note::ImportedModelNote;
 use crate::platform::files::read_chosen_file;

@@ -69,14 +69,6 @@ impl From<psc_core::import::ImportError> for AppError {
     }
 }
 
-/// While the pages move to [`AppError`], a function that still returns `Result<_, String>` can
-/// use `?` on one.
-impl From<AppError> for String {
-    fn from(e: AppError) -> Self {
-        e.to_string()
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -33,6 +33,10 @@ pub enum AppError {
          Reload the page to try again."
     )]
     Fetch { url: String, why: String },
+    /// The precomputed results the app embeds (`paper_comparison.json`, `price_years.json`) do not
+    /// fit this version's schema: they were written by another version of the writer.
+    #[error("the precomputed results in {file} do not fit this version of the app ({why})")]
+    Precomputed { file: &'static str, why: String },
     /// The browser refused to draw a chart or to save a download.
     #[error("{0}")]
     Browser(String),

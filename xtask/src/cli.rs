@@ -122,7 +122,8 @@ pub struct DataArgs {
     #[arg(long, conflicts_with = "experiments")]
     pub models: bool,
     /// Instead of the assets, join the table2 and figure1 runs in DIR (DIR/table2, DIR/figure1 from
-    /// `psclab experiment`) with the paper's numbers into app/paper_comparison.json
+    /// `psclab experiment`) with the paper's numbers into app/paper_comparison.json, and the
+    /// figure1-YYYY runs (DIR/figure1-2015, …) into app/price_years.json
     #[arg(long, value_name = "DIR")]
     pub experiments: Option<PathBuf>,
 }

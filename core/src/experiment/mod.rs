@@ -8,6 +8,7 @@
 mod columns;
 pub(crate) mod config;
 pub(crate) mod fidelity;
+pub(crate) mod precomputed;
 pub(crate) mod presets;
 pub(crate) mod runner;
 pub(crate) mod summary;
@@ -19,6 +20,10 @@ pub use fidelity::{
     Fidelity, FidelityError, MethodFidelity, PAPER_TABLE2, PAPER_TABLE2_AVERAGE, PaperWeek,
     TABLE2_CLUSTER, TABLE2_METHODS, fidelity, is_table2_config, mape, paper_average, paper_cost,
     pearson_r,
+};
+pub use precomputed::{
+    ClusterSaving, PaperComparison, PaperFigure1, PaperNumbers, PaperTable2, PaperTable2Row,
+    PrecomputedRun, PriceYearResults, PriceYearRow, PriceYearStudy, TABLE2_PRESET,
 };
 pub use presets::{PRESETS, preset, preset_names};
 pub use runner::{

@@ -59,9 +59,10 @@ fn data_cli(args: &DataArgs) -> Result<()> {
     }
     let shared = args.shared.clone().unwrap_or_else(data::default_shared_dir);
     if let Some(runs) = &args.experiments {
-        let out =
-            paper_results::write_comparison(&shared, runs, &paper_results::default_out_file())?;
-        println!("wrote {}", out.display());
+        let app_dir = paper_results::default_app_dir();
+        for path in paper_results::write_precomputed(&shared, runs, &app_dir)? {
+            println!("wrote {}", path.display());
+        }
         return Ok(());
     }
     for path in data::convert(&shared, &data::default_out_dir())? {

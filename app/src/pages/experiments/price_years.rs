@@ -1,6 +1,7 @@
 //! The price-year study on the Experiments page: the Figure 1 preset at full scale (free end of
-//! week) for six price years, precomputed with `psclab experiment --preset figure1-YYYY` and
-//! embedded as `price_years.json`. A grouped bar chart of PSC-ANN's saving over PSC on the total
+//! week) for six price years, precomputed with `psclab experiment --preset figure1-YYYY`, joined
+//! by `cargo xtask data --experiments DIR` into `price_years.json` (the core's
+//! [`PriceYearStudy`]) and embedded. A grouped bar chart of PSC-ANN's saving over PSC on the total
 //! cost per year and cluster, its description in words, and a table with the heat pump's savings
 //! and optimal control's saving over conventional control.
 
@@ -10,73 +11,31 @@ use leptos::html;
 use leptos::prelude::*;
 use plotters::prelude::*;
 
-use psc_core::Method;
-use serde::Deserialize;
+use psc_core::experiment::PriceYearStudy;
+use psc_core::scenario::PriceYear;
+use psc_core::{Cluster, Method};
 
+use crate::error::AppError;
 use crate::widgets::chart::{BarAxes, ChartFooter, grouped_bars, method_color, shade};
 
-/// The embedded results (`psc_core::experiment::MethodSummary` does not fit: the rows carry only
-/// the costs and savings, without variant, weeks, comfort …).
+/// The embedded results, in the core's schema (written by `cargo xtask data --experiments DIR`).
 const JSON: &str = include_str!("../../../price_years.json");
 
 /// The clusters of the study, in the order of the bars.
-pub const CLUSTERS: [&str; 3] = ["25", "50", "80"];
-
-/// One method of one cluster in one price year (savings as fractions, positive: cheaper).
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct StudyRow {
-    pub cluster: String,
-    pub method: Method,
-    #[serde(default)]
-    pub mean_cost_eur: f64,
-    #[serde(default)]
-    pub mean_hp_cost_eur: f64,
-    #[serde(default)]
-    pub improvement_vs_conventional: Option<f64>,
-    #[serde(default)]
-    pub hp_improvement_vs_conventional: Option<f64>,
-    #[serde(default)]
-    pub improvement_vs_psc: Option<f64>,
-    #[serde(default)]
-    pub hp_improvement_vs_psc: Option<f64>,
-}
-
-/// The results of one price year.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct StudyYear {
-    pub price_year: u16,
-    pub methods: Vec<StudyRow>,
-}
-
-/// The whole study.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct Study {
-    #[serde(default)]
-    pub source: String,
-    pub years: Vec<StudyYear>,
-}
-
-impl StudyYear {
-    /// The row of `method` in `cluster`.
-    pub fn row(&self, cluster: &str, method: Method) -> Option<&StudyRow> {
-        self.methods
-            .iter()
-            .find(|r| r.cluster == cluster && r.method == method)
-    }
-}
+pub const CLUSTERS: [Cluster; 3] = Cluster::ALL;
 
 /// Parses a study.
-pub fn parse(text: &str) -> Result<Study, String> {
-    serde_json::from_str(text).map_err(|e| e.to_string())
+pub fn parse(text: &str) -> Result<PriceYearStudy, AppError> {
+    serde_json::from_str(text).map_err(|e| AppError::Precomputed {
+        file: "price_years.json",
+        why: e.to_string(),
+    })
 }
 
 /// The embedded study, parsed once.
-pub fn study() -> Result<&'static Study, &'static str> {
-    static STUDY: OnceLock<Result<Study, String>> = OnceLock::new();
-    STUDY
-        .get_or_init(|| parse(JSON))
-        .as_ref()
-        .map_err(|e| e.as_str())
+pub fn study() -> Result<&'static PriceYearStudy, &'static AppError> {
+    static STUDY: OnceLock<Result<PriceYearStudy, AppError>> = OnceLock::new();
+    STUDY.get_or_init(|| parse(JSON)).as_ref()
 }
 
 /// The colour of a cluster's bars: the bars are PSC-ANN's savings, so shades of PSC-ANN's colour.
@@ -95,7 +54,7 @@ fn with_hp(total: Option<f64>, hp: Option<f64>) -> String {
 }
 
 /// PSC-ANN's saving over PSC on the total cost, per year (rows) and cluster (columns), in %.
-pub fn psc_ann_bars(study: &Study) -> Vec<(u16, [Option<f64>; 3])> {
+pub fn psc_ann_bars(study: &PriceYearStudy) -> Vec<(PriceYear, [Option<f64>; 3])> {
     study
         .years
         .iter()
@@ -111,7 +70,7 @@ pub fn psc_ann_bars(study: &Study) -> Vec<(u16, [Option<f64>; 3])> {
 }
 
 /// The chart in words, for screen readers.
-pub fn describe(study: &Study) -> String {
+pub fn describe(study: &PriceYearStudy) -> String {
     let years: Vec<String> = study
         .years
         .iter()
@@ -119,7 +78,7 @@ pub fn describe(study: &Study) -> String {
             let cells: Vec<String> = CLUSTERS
                 .iter()
                 .map(|c| {
-                    let r = y.row(c, Method::PSC_ANN);
+                    let r = y.row(*c, Method::PSC_ANN);
                     format!("cluster {c} {}", pct(r.and_then(|r| r.improvement_vs_psc)))
                 })
                 .collect();
@@ -143,20 +102,20 @@ pub fn table_headers() -> Vec<String> {
 
 /// The table's rows: the year, then PSC-ANN's saving over PSC per cluster, then optimal control's
 /// over conventional control, each with the heat pump's saving in parentheses.
-pub fn table_rows(study: &Study) -> Vec<(u16, Vec<String>)> {
+pub fn table_rows(study: &PriceYearStudy) -> Vec<(PriceYear, Vec<String>)> {
     study
         .years
         .iter()
         .map(|y| {
             let ann = CLUSTERS.iter().map(|c| {
-                let r = y.row(c, Method::PSC_ANN);
+                let r = y.row(*c, Method::PSC_ANN);
                 with_hp(
                     r.and_then(|r| r.improvement_vs_psc),
                     r.and_then(|r| r.hp_improvement_vs_psc),
                 )
             });
             let opt = CLUSTERS.iter().map(|c| {
-                let r = y.row(c, Method::Optimal);
+                let r = y.row(*c, Method::Optimal);
                 with_hp(
                     r.and_then(|r| r.improvement_vs_conventional),
                     r.and_then(|r| r.hp_improvement_vs_conventional),
@@ -168,8 +127,8 @@ pub fn table_rows(study: &Study) -> Vec<(u16, Vec<String>)> {
 }
 
 /// Draws the grouped bar chart: per year three bars, one per cluster.
-fn draw(canvas: web_sys::HtmlCanvasElement, study: &Study) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Debug| format!("price-year chart: {e:?}");
+fn draw(canvas: web_sys::HtmlCanvasElement, study: &PriceYearStudy) -> Result<(), AppError> {
+    let err = |e: &dyn std::fmt::Debug| AppError::Browser(format!("price-year chart: {e:?}"));
     let bars = psc_ann_bars(study);
     let labels: Vec<String> = bars.iter().map(|(y, _)| y.to_string()).collect();
     let axes = BarAxes {
@@ -215,13 +174,13 @@ pub fn PriceYearsSection() -> impl IntoView {
     let body = match study() {
         Err(e) => view! {
             <p class="error" id="price-years-error" role="alert">
-                {format!("The precomputed price-year results could not be read: {e}")}
+                {format!("Not shown: {e}.")}
             </p>
         }
         .into_any(),
         Ok(study) => {
             let canvas = NodeRef::<html::Canvas>::new();
-            let (error, set_error) = signal(None::<String>);
+            let (error, set_error) = signal(None::<AppError>);
             Effect::new(move |_| {
                 if let Some(c) = canvas.get() {
                     set_error.set(draw(c, study).err());
@@ -282,8 +241,8 @@ mod tests {
     #[test]
     fn the_embedded_study_parses_with_six_years_of_twelve_rows() {
         let s = study().expect("price_years.json parses");
-        let years: Vec<u16> = s.years.iter().map(|y| y.price_year).collect();
-        assert_eq!(years, [2015, 2018, 2021, 2022, 2023, 2024]);
+        let years: Vec<PriceYear> = s.years.iter().map(|y| y.price_year).collect();
+        assert_eq!(years, PriceYear::ALL);
         for y in &s.years {
             assert_eq!(y.methods.len(), 12, "{}", y.price_year);
             for c in CLUSTERS {
@@ -309,8 +268,8 @@ mod tests {
     fn the_description_and_the_table_give_the_2015_values() {
         let s = study().unwrap();
         let y = &s.years[0];
-        let ann = y.row("25", Method::PSC_ANN).unwrap();
-        let opt = y.row("25", Method::Optimal).unwrap();
+        let ann = y.row(Cluster::C25, Method::PSC_ANN).unwrap();
+        let opt = y.row(Cluster::C25, Method::Optimal).unwrap();
         let expected = format!("{:+.1} %", 100.0 * ann.improvement_vs_psc.unwrap());
         assert_eq!(expected, "+2.9 %");
         let desc = describe(s);
@@ -321,7 +280,7 @@ mod tests {
         let rows = table_rows(s);
         assert_eq!(rows.len(), 6);
         let (year, cells) = &rows[0];
-        assert_eq!(*year, 2015);
+        assert_eq!(*year, PriceYear::Y2015);
         assert_eq!(cells.len(), table_headers().len() - 1);
         assert_eq!(cells[0], "+2.9 % (HP +16.3 %)");
         assert_eq!(
@@ -338,7 +297,8 @@ mod tests {
     fn a_bad_file_is_an_error_and_missing_savings_read_as_a_dash() {
         assert!(parse("{").is_err());
         let s = parse(
-            r#"{"years":[{"price_year":2015,"methods":[{"cluster":"25","method":"psc-ann"}]}]}"#,
+            r#"{"source":"test","years":[{"price_year":2015,"methods":[
+                {"cluster":"25","method":"psc-ann","mean_cost_eur":1,"mean_hp_cost_eur":1}]}]}"#,
         )
         .unwrap();
         assert!(describe(&s).contains("2015: cluster 25 –, cluster 50 –"));

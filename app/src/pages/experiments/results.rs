@@ -34,7 +34,7 @@ const LEGEND_INK: RGBColor = RGBColor(60, 60, 60);
 
 /// Draws the bar chart of [`bars`] on `canvas`.
 pub fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(), AppError> {
-    let err = |e: &dyn std::fmt::Debug| format!("bar chart: {e:?}");
+    let err = |e: &dyn std::fmt::Debug| AppError::Browser(format!("bar chart: {e:?}"));
     let labels: Vec<String> = bars.iter().map(|b| b.name.clone()).collect();
     let axes = BarAxes {
         caption: "Cost improvement over conventional control (%, positive: cheaper)",
@@ -79,7 +79,6 @@ pub fn draw_bars(canvas: web_sys::HtmlCanvasElement, bars: &[Bar]) -> Result<(),
             .map_err(|e| err(&e))?;
         Ok(())
     })
-    .map_err(|e| AppError::Browser(e.to_string()))
 }
 
 /// The name of a method (variant) in the tables and the chart, as people read it (the codes stay

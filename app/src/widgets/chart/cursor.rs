@@ -5,6 +5,8 @@
 use leptos::html;
 use leptos::prelude::*;
 
+use crate::error::AppError;
+
 use super::describe::describe_with;
 use super::draw::draw_with;
 use super::layout::PlotArea;
@@ -94,7 +96,7 @@ fn redraw_on_change(
     panel: Signal<Option<Panel>>,
     extras: Signal<Extras>,
     area: RwSignal<Option<PlotArea>>,
-    set_error: WriteSignal<Option<String>>,
+    set_error: WriteSignal<Option<AppError>>,
 ) {
     let width = page_width();
     Effect::new(move |_| {
@@ -107,7 +109,7 @@ fn redraw_on_change(
                 area.set(Some(a));
                 set_error.set(None);
             }
-            Err(e) => set_error.set(Some(e.to_string())),
+            Err(e) => set_error.set(Some(e)),
         }
     });
 }
@@ -129,7 +131,7 @@ pub fn PanelCanvas(
 ) -> impl IntoView {
     let extras = extras.unwrap_or_else(|| Signal::stored(Extras::default()));
     let canvas_ref = NodeRef::<html::Canvas>::new();
-    let (error, set_error) = signal(None::<String>);
+    let (error, set_error) = signal(None::<AppError>);
     let area = RwSignal::new(None::<PlotArea>);
     redraw_on_change(canvas_ref, panel, extras, area, set_error);
     let desc_id = format!("{id}-desc");
@@ -274,17 +276,17 @@ pub fn ChartFooter(
     canvas_id: String,
     file: String,
     label: String,
-    error: ReadSignal<Option<String>>,
-    set_error: WriteSignal<Option<String>>,
+    error: ReadSignal<Option<AppError>>,
+    set_error: WriteSignal<Option<AppError>>,
 ) -> impl IntoView {
     let button_id = format!("{canvas_id}-png");
     view! {
         <button type="button" class="png" id=button_id aria-label=label
-            on:click=move |_| set_error.set(crate::platform::files::download_canvas(&canvas_id, &file).err().map(|e| e.to_string()))>
+            on:click=move |_| set_error.set(crate::platform::files::download_canvas(&canvas_id, &file).err())>
             "PNG"
         </button>
         <Show when=move || error.get().is_some()>
-            <p class="error" role="alert">{move || error.get()}</p>
+            <p class="error" role="alert">{move || error.get().map(|e| e.to_string())}</p>
         </Show>
     }
 }

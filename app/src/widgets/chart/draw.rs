@@ -429,7 +429,7 @@ pub type PercentChart<'a> = ChartContext<
 >;
 
 /// The series legend of every chart: upper right, on a light box.
-fn draw_legend(chart: &mut PercentChart<'_>) -> Result<(), String> {
+fn draw_legend(chart: &mut PercentChart<'_>) -> Result<(), AppError> {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
@@ -438,7 +438,7 @@ fn draw_legend(chart: &mut PercentChart<'_>) -> Result<(), String> {
         .label_font(("sans-serif", 13))
         .draw()
         .map(|_| ())
-        .map_err(|e| format!("{e:?}"))
+        .map_err(|e| AppError::Browser(format!("the legend: {e:?}")))
 }
 
 /// What a grouped bar chart shows: groups 0..n labelled in their middle on the x axis, a
@@ -459,10 +459,11 @@ pub struct BarAxes<'a> {
 pub fn grouped_bars(
     canvas: web_sys::HtmlCanvasElement,
     axes: &BarAxes<'_>,
-    bars: impl FnOnce(&mut PercentChart<'_>) -> Result<(), String>,
-) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Debug| format!("{}: {e:?}", axes.caption);
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or("a chart: no 2D context")?;
+    bars: impl FnOnce(&mut PercentChart<'_>) -> Result<(), AppError>,
+) -> Result<(), AppError> {
+    let err = |e: &dyn std::fmt::Debug| AppError::Browser(format!("{}: {e:?}", axes.caption));
+    let backend = CanvasBackend::with_canvas_object(canvas)
+        .ok_or_else(|| AppError::Browser(format!("{}: no 2D context", axes.caption)))?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let lo = axes.values.iter().copied().fold(0.0f64, f64::min);

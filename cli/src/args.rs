@@ -6,7 +6,7 @@
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use psc_core::scenario::{PriceYear, ScenarioConfig, ScenarioSet};
-use psc_core::{BuildingParams, Cluster, EndOfWeek};
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Profile};
 use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
@@ -28,6 +28,11 @@ pub struct DataArgs {
     /// Overrides `end_of_week` of --params.
     #[arg(long)]
     pub end_of_week: Option<EndOfWeek>,
+    /// Where the paper's text and the authors' code differ, follow the text (paper) or the code
+    /// (authors-code: 225 W losses, band 20.9–23.6 °C, PSC's price window per calendar day,
+    /// conventional control as coded; docs/fidelity.md). Sets the defaults --params overrides.
+    #[arg(long, default_value = "paper")]
+    pub profile: Profile,
 }
 
 /// One method's trajectory on a week, with the wall time it took (the core reads no clock).
@@ -48,7 +53,9 @@ pub fn scenarios(data: &DataArgs) -> Result<ScenarioSet> {
 }
 
 pub fn building_params(data: &DataArgs, cluster: Option<Cluster>) -> Result<BuildingParams> {
-    let defaults = BuildingParams::for_cluster(cluster.unwrap_or(Cluster::C50));
+    let defaults = data
+        .profile
+        .building(BuildingParams::for_cluster(cluster.unwrap_or(Cluster::C50)));
     let mut params: BuildingParams = match &data.params {
         Some(path) => {
             // Fields not in the file keep the cluster's defaults.

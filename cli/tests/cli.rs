@@ -922,3 +922,67 @@ fn run_csv_warns_about_demand_in_kilowatts_and_still_runs() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_authors_code_profile_runs_in_its_band_and_an_unknown_profile_lists_the_known() {
+    let run = |profile: &str| {
+        let out = psclab(&[
+            "run",
+            "--method",
+            "conventional,optimal",
+            "--cluster",
+            "50",
+            "--building",
+            "1",
+            "--week",
+            "2",
+            "--profile",
+            profile,
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let lowest = |json: &serde_json::Value, m: Method| {
+        json[m.name()]["trajectory"]["temperature_c"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t.as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (paper, code) = (run("paper"), run("authors-code"));
+    // Optimal control uses its band to the edge: 20.5 °C in the paper, 20.9 °C in the code.
+    assert!((lowest(&paper, Method::Optimal) - 20.5).abs() < 1e-6);
+    assert!((lowest(&code, Method::Optimal) - 20.9).abs() < 1e-6);
+    let cost = |json: &serde_json::Value| json[Method::Conventional.name()]["cost_eur"].as_f64();
+    assert_ne!(
+        cost(&paper),
+        cost(&code),
+        "conventional control follows the code's rule"
+    );
+
+    let out = psclab(&[
+        "run",
+        "--method",
+        "psc",
+        "--cluster",
+        "50",
+        "--building",
+        "1",
+        "--week",
+        "2",
+        "--profile",
+        "code",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("unknown profile \"code\"; known profiles: paper, authors-code"),
+        "{err}"
+    );
+}

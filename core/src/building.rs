@@ -1,6 +1,7 @@
 //! The building's thermal storage and the heat pump: the one place where the temperature update, the
 //! COP, the modulation rule, start counting and the cost are defined (docs/model.md §2–5).
 
+use crate::week::PriceWindow;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -281,6 +282,11 @@ pub struct BuildingParams {
     pub slot_seconds: f64,
     /// How the storage's heat at the end of the week counts (the paper: free).
     pub end_of_week: EndOfWeek,
+    /// Which prices the price factor of PSC and PSC-ML compares the current one with (the
+    /// paper: the next 24 hours). With the band and the losses, what a [`crate::profile::Profile`]
+    /// sets; it is here because every controller and the training rows read it through the same
+    /// parameters as the band.
+    pub price_window: PriceWindow,
 }
 
 impl Default for BuildingParams {
@@ -304,6 +310,7 @@ impl BuildingParams {
             cop: CopLine::default(),
             slot_seconds: 1800.0,
             end_of_week: EndOfWeek::Free,
+            price_window: PriceWindow::Next24Hours,
         }
     }
 

@@ -231,7 +231,7 @@ mod tests {
             assert_eq!(rows[t][0], week.t_out_c[t]);
             assert_eq!(rows[t][1], starts);
             assert_eq!(rows[t][2], if running { 1.0 } else { 0.0 });
-            assert_eq!(rows[t][3], price_factor(&week, t));
+            assert_eq!(rows[t][3], price_factor(&week, t, p.price_window));
             assert_eq!(rows[t][4], storage_factor(&p, t_prev));
             if !running && traj.modulation[t] > 0.0 {
                 starts += 1.0;

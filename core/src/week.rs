@@ -118,9 +118,44 @@ impl Week {
         self.t_out_c.len()
     }
 
-    /// The prices PSC sees at `slot`: the next 24 h from `slot` on, cut at the end of the data.
-    pub fn price_window(&self, slot: usize) -> &[f64] {
-        let end = (slot + SLOTS_PER_DAY).min(self.price_ct_kwh.len());
-        &self.price_ct_kwh[slot..end]
+    /// The prices PSC's price factor compares the price of `slot` with (see [`PriceWindow`]),
+    /// cut at the end of the data.
+    pub fn price_window(&self, slot: usize, window: PriceWindow) -> &[f64] {
+        let (start, end) = match window {
+            PriceWindow::Next24Hours => (slot, slot + SLOTS_PER_DAY),
+            PriceWindow::CalendarDay => {
+                let day_start = slot - slot % SLOTS_PER_DAY;
+                let start = day_start.saturating_sub(1);
+                (start, day_start + SLOTS_PER_DAY - 1)
+            }
+        };
+        let end = end.min(self.price_ct_kwh.len());
+        &self.price_ct_kwh[start.min(end)..end]
+    }
+}
+
+/// Which prices PSC's price factor (and PSC-ML's feature of it) compares the current price with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PriceWindow {
+    /// The next 24 hours from the current slot on, as the paper's text has it (Sec. 3.2).
+    #[default]
+    Next24Hours,
+    /// A window fixed for each calendar day, as the authors' code builds it: the previous day's
+    /// last slot and the day's first 47 slots (day 1: its first 47), so it never looks past the
+    /// day and leaves out the day's last slot (ICSimulation.py:4540–4548; ML.py:1934–1945).
+    CalendarDay,
+}
+
+impl PriceWindow {
+    /// Both windows, the paper's first.
+    pub const ALL: [PriceWindow; 2] = [PriceWindow::Next24Hours, PriceWindow::CalendarDay];
+
+    /// The name in configurations and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            PriceWindow::Next24Hours => "next-24-hours",
+            PriceWindow::CalendarDay => "calendar-day",
+        }
     }
 }

@@ -5,12 +5,12 @@
 use crate::pool::{Slice, run_tasks};
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use psc_core::EndOfWeek;
 use psc_core::experiment::{
     Experiment, ExperimentConfig, PRESETS, TaskOutput, TaskTimes, WeekSource, fidelity,
     is_table2_config, preset_or_error,
 };
 use psc_core::scenario::{PriceYear, ScenarioSet};
+use psc_core::{EndOfWeek, Profile};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::PathBuf;
@@ -42,6 +42,10 @@ pub struct ExperimentArgs {
     /// Override the price year of the scenario (2015, 2018, 2021–2024).
     #[arg(long)]
     pub price_year: Option<PriceYear>,
+    /// Override the profile: paper (the paper's text) or authors-code (the authors' code where it
+    /// differs; see `psclab run --help` and docs/fidelity.md).
+    #[arg(long)]
+    pub profile: Option<Profile>,
     /// No progress lines on standard error.
     #[arg(long, short)]
     pub quiet: bool,
@@ -75,6 +79,9 @@ fn resolve(args: &ExperimentArgs) -> Result<ExperimentConfig> {
     }
     if let Some(year) = args.price_year {
         config.scenario.price_year = year;
+    }
+    if let Some(profile) = args.profile {
+        config.profile = profile;
     }
     config.validate()?;
     Ok(config)

@@ -9,7 +9,7 @@ use clap::Args;
 use psc_core::controller::{Forecast, Horizon, Replan};
 use psc_core::controller::{MpcSettings, PscMl, model_free_controller};
 use psc_core::simulation::SimError;
-use psc_core::{BuildingParams, Cluster, Method, Week, simulate_explained};
+use psc_core::{BuildingParams, Cluster, Method, Profile, Week, simulate_explained};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -119,7 +119,8 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     let mut results = Vec::new();
     for method in methods.iter().filter(|m| !m.is_learned()) {
-        results.push(run_method(*method, &week, &params, &mpc.settings()?)?);
+        let settings = (mpc.settings()?, data.profile);
+        results.push(run_method(*method, &week, &params, &settings)?);
     }
     if let Some(path) = &model {
         let run = run_model(path, &week, &params)?;
@@ -154,9 +155,9 @@ fn run_method(
     method: Method,
     week: &Week,
     params: &BuildingParams,
-    mpc: &MpcSettings,
+    (mpc, profile): &(MpcSettings, Profile),
 ) -> Result<MethodRun> {
-    let Some(mut controller) = model_free_controller(method, mpc) else {
+    let Some(mut controller) = model_free_controller(method, mpc, *profile) else {
         bail!("{method} needs a trained model: give it with --model FILE (see `psclab train`)");
     };
     let started = Instant::now();

@@ -1,5 +1,6 @@
 //! Conventional control: holds 22 °C like an ordinary heating controller and ignores prices
-//! (docs/model.md §7; the intended proportional form, not the reference code's units slip).
+//! (docs/model.md §7). By default the intended proportional form; [`ConventionalRule::AsCoded`]
+//! is the rule as the authors' code runs it, units slip included (docs/fidelity.md).
 
 use super::{Controller, Observation};
 use crate::building::BuildingParams;
@@ -16,7 +17,28 @@ pub struct ConventionalSettings {
     pub off_above_c: f64,
     /// Stay off until the temperature falls to this; below it heat at 100 %.
     pub on_below_c: f64,
+    /// How the modulation follows from the temperature.
+    pub rule: ConventionalRule,
 }
+
+/// How conventional control's modulation follows from the storage temperature.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConventionalRule {
+    /// The modulation that brings the storage to the target in one slot, clipped to the heat pump's
+    /// range; off above `off_above_c` until the storage has cooled to `on_below_c`.
+    #[default]
+    Proportional,
+    /// The authors' code (ICSimulation.py:4466–4517): its proportional term is 3,600 times too
+    /// large, so below the target it heats at 100 %, within [`AS_CODED_HOLD_K`] above it covers
+    /// the demand and the losses, higher up it runs at the minimum. Once off (the last modulation
+    /// 0) it stays off until the storage has cooled to `on_below_c`; a slot that would end below
+    /// `on_below_c` heats at 100 %, one that would end above `off_above_c` switches off.
+    AsCoded,
+}
+
+/// How far above the target [`ConventionalRule::AsCoded`] holds the temperature, K.
+pub const AS_CODED_HOLD_K: f64 = 0.2;
 
 impl Default for ConventionalSettings {
     fn default() -> Self {
@@ -24,6 +46,7 @@ impl Default for ConventionalSettings {
             target_c: 22.0,
             off_above_c: 22.8,
             on_below_c: 21.2,
+            rule: ConventionalRule::Proportional,
         }
     }
 }
@@ -63,6 +86,9 @@ impl Controller for ConventionalControl {
     }
 
     fn decide(&mut self, obs: &Observation<'_>) -> f64 {
+        if self.settings.rule == ConventionalRule::AsCoded {
+            return as_coded(&self.settings, obs);
+        }
         let s = &self.settings;
         let p = obs.params;
         let t = obs.slot;
@@ -87,16 +113,51 @@ impl Controller for ConventionalControl {
     }
 }
 
+/// [`ConventionalRule::AsCoded`]'s modulation; it needs no state but whether the heat pump ran.
+fn as_coded(s: &ConventionalSettings, obs: &Observation<'_>) -> f64 {
+    let p = obs.params;
+    let (t_prev, t) = (obs.t_prev_c, obs.slot);
+    let (t_out, q) = (obs.week.t_out_c[t], obs.week.q_heat_w[t]);
+    if !obs.running_prev && t_prev > s.on_below_c {
+        return 0.0;
+    }
+    let x = if t_prev < s.target_c {
+        1.0
+    } else if t_prev <= s.target_c + AS_CODED_HOLD_K {
+        p.modulation_to_reach(t_prev, t_prev, t_out, q)
+    } else {
+        p.min_modulation
+    }
+    .clamp(p.min_modulation, 1.0);
+    let next = p.next_temperature(t_prev, x, t_out, q);
+    if next < s.on_below_c {
+        1.0
+    } else if next > s.off_above_c {
+        0.0
+    } else {
+        x
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::controller::Observation;
 
     fn obs<'a>(week: &'a Week, params: &'a BuildingParams, t_prev_c: f64) -> Observation<'a> {
+        running(week, params, t_prev_c, true)
+    }
+
+    fn running<'a>(
+        week: &'a Week,
+        params: &'a BuildingParams,
+        t_prev_c: f64,
+        running_prev: bool,
+    ) -> Observation<'a> {
         Observation {
             slot: 0,
             t_prev_c,
-            running_prev: true,
+            running_prev,
             starts_so_far: 0,
             week,
             params,
@@ -153,6 +214,46 @@ mod tests {
         // At 21.2 °C the latch releases, below it heating is at 100 %.
         assert_eq!(cc.decide(&obs(&week, &p, 21.19)), 1.0);
         assert_eq!(cc.decide(&obs(&week, &p, 22.0)), 0.2);
+    }
+
+    fn as_coded_control() -> ConventionalControl {
+        ConventionalControl::new(ConventionalSettings {
+            rule: ConventionalRule::AsCoded,
+            ..ConventionalSettings::default()
+        })
+    }
+
+    #[test]
+    fn as_coded_it_heats_at_full_power_below_22_where_the_proportional_rule_modulates() {
+        let p = BuildingParams::default();
+        let week = one_slot(20_000.0);
+        let x = ConventionalControl::default().decide(&obs(&week, &p, 21.8));
+        assert!(x > 0.2 && x < 1.0, "{x}");
+        assert_eq!(as_coded_control().decide(&obs(&week, &p, 21.8)), 1.0);
+    }
+
+    #[test]
+    fn as_coded_it_covers_demand_and_losses_just_above_22_and_runs_at_the_minimum_higher_up() {
+        let p = BuildingParams::default();
+        let week = one_slot(20_000.0);
+        let mut cc = as_coded_control();
+        let x = cc.decide(&obs(&week, &p, 22.1));
+        assert!(x > 0.2 && x < 1.0, "{x}");
+        assert!((p.next_temperature(22.1, x, 0.0, 20_000.0) - 22.1).abs() < 1e-9);
+        assert_eq!(cc.decide(&obs(&week, &p, 22.3)), 0.2);
+    }
+
+    #[test]
+    fn as_coded_once_off_it_waits_for_21_2_and_a_slot_ending_above_22_8_switches_off() {
+        let p = BuildingParams::default();
+        let week = one_slot(0.0);
+        let mut cc = as_coded_control();
+        assert_eq!(cc.decide(&running(&week, &p, 21.5, false)), 0.0);
+        assert_eq!(cc.decide(&running(&week, &p, 21.2, false)), 1.0);
+        // Running at 20 % from 22.75 °C with no demand would end above 22.8 °C: off.
+        assert_eq!(cc.decide(&running(&week, &p, 22.75, true)), 0.0);
+        // Full power from 21.0 °C with no demand stays under 22.8 °C.
+        assert_eq!(cc.decide(&running(&week, &p, 21.0, true)), 1.0);
     }
 
     #[test]

@@ -11,11 +11,14 @@ pub(crate) mod schedule;
 
 use crate::building::BuildingParams;
 use crate::method::Method;
+use crate::profile::Profile;
 use crate::week::Week;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-pub use conventional::ConventionalControl;
+pub use conventional::{
+    AS_CODED_HOLD_K, ConventionalControl, ConventionalRule, ConventionalSettings,
+};
 pub use mpc::{Forecast, Horizon, Mpc, MpcSettings, PlannerReport, Replan};
 pub use optimal::{OptimalControl, OptimalReport, OptimalSettings};
 pub use psc::{Psc, price_factor, psc_modulation, storage_factor};
@@ -239,14 +242,18 @@ pub trait Controller {
 /// A fresh controller for a method that needs no model, with the default settings; `None` for
 /// PSC-ML, which is built around a trained model ([`PscMl::new`]).
 pub fn reference_controller(method: Method) -> Option<Box<dyn Controller>> {
-    model_free_controller(method, &MpcSettings::default())
+    model_free_controller(method, &MpcSettings::default(), Profile::Paper)
 }
 
 /// [`reference_controller`] with model-predictive control's settings (an experiment's or the
-/// command line's): the one place that maps a method to its controller.
-pub fn model_free_controller(method: Method, mpc: &MpcSettings) -> Option<Box<dyn Controller>> {
+/// command line's) and a profile's rules: the one place that maps a method to its controller.
+pub fn model_free_controller(
+    method: Method,
+    mpc: &MpcSettings,
+    profile: Profile,
+) -> Option<Box<dyn Controller>> {
     match method {
-        Method::Conventional => Some(Box::new(ConventionalControl::default())),
+        Method::Conventional => Some(Box::new(ConventionalControl::new(profile.conventional()))),
         Method::Psc => Some(Box::new(Psc)),
         Method::Optimal => Some(Box::new(OptimalControl::default())),
         Method::Mpc => Some(Box::new(Mpc::new(mpc.clone()))),

@@ -5,14 +5,17 @@
 use super::{Controller, Explanation, Observation};
 use crate::building::BuildingParams;
 use crate::method::Method;
-use crate::week::Week;
+use crate::week::{PriceWindow, Week};
 
-/// Share of the prices in the next 24 h (from `slot` on, cut at the end of the data) that are at least
-/// the current price. Near 1: now is cheap.
-pub fn price_factor(week: &Week, slot: usize) -> f64 {
-    let window = week.price_window(slot);
+/// Share of the prices in the window (the next 24 h from `slot` on by default, cut at the end of the
+/// data; [`PriceWindow`]) that are at least the current price. Near 1: now is cheap.
+pub fn price_factor(week: &Week, slot: usize, window: PriceWindow) -> f64 {
+    let prices = week.price_window(slot, window);
     let now = week.price_ct_kwh[slot];
-    window.iter().filter(|&&p| p >= now).count() as f64 / window.len() as f64
+    if prices.is_empty() {
+        return 1.0;
+    }
+    prices.iter().filter(|&&p| p >= now).count() as f64 / prices.len() as f64
 }
 
 /// `1 − (T_{t−1} − T_min)/(T_max − T_min)`, not clipped. Near 1: storage empty.
@@ -58,14 +61,14 @@ impl Controller for Psc {
     fn decide(&mut self, obs: &Observation<'_>) -> f64 {
         psc_modulation(
             storage_factor(obs.params, obs.t_prev_c),
-            price_factor(obs.week, obs.slot),
+            price_factor(obs.week, obs.slot, obs.params.price_window),
             obs.params.min_modulation,
         )
     }
 
     fn explain(&self, obs: &Observation<'_>, _decided: f64) -> Explanation {
         Explanation {
-            price_factor: Some(price_factor(obs.week, obs.slot)),
+            price_factor: Some(price_factor(obs.week, obs.slot, obs.params.price_window)),
             storage_factor: Some(storage_factor(obs.params, obs.t_prev_c)),
             ..Explanation::default()
         }
@@ -92,24 +95,44 @@ mod tests {
         // 48-slot window: the current price is the cheapest → 1; the dearest → 1/48.
         let mut prices: Vec<f64> = (0..96).map(|i| i as f64).collect();
         let week = week_with_prices(prices.clone(), 96);
-        assert_eq!(price_factor(&week, 0), 1.0);
+        assert_eq!(price_factor(&week, 0, PriceWindow::Next24Hours), 1.0);
         prices[10] = 1000.0;
         let week = week_with_prices(prices, 96);
-        assert!((price_factor(&week, 10) - 1.0 / 48.0).abs() < 1e-12);
+        assert!((price_factor(&week, 10, PriceWindow::Next24Hours) - 1.0 / 48.0).abs() < 1e-12);
         // Ties count as "at least": a flat price gives 1.
         let flat = week_with_prices(vec![5.0; 60], 60);
-        assert_eq!(price_factor(&flat, 30), 1.0);
+        assert_eq!(price_factor(&flat, 30, PriceWindow::Next24Hours), 1.0);
     }
 
     #[test]
     fn price_window_is_cut_at_the_end_of_the_data() {
         let week = week_with_prices(vec![3.0, 1.0, 2.0, 4.0], 4);
         // At slot 2 the window is [2, 4]: both ≥ 2.
-        assert_eq!(price_factor(&week, 2), 1.0);
+        assert_eq!(price_factor(&week, 2, PriceWindow::Next24Hours), 1.0);
         // At slot 3 the window is [4].
-        assert_eq!(price_factor(&week, 3), 1.0);
+        assert_eq!(price_factor(&week, 3, PriceWindow::Next24Hours), 1.0);
         // At slot 0 the window is [3, 1, 2, 4]: 3 and 4 are ≥ 3.
-        assert_eq!(price_factor(&week, 0), 0.5);
+        assert_eq!(price_factor(&week, 0, PriceWindow::Next24Hours), 0.5);
+    }
+
+    #[test]
+    fn the_calendar_day_window_is_fixed_for_the_day_and_never_looks_past_it() {
+        // Two days of prices 0, 1, 2, …: the next-24-hours window of slot 40 reaches into day 2,
+        // the calendar day's holds slots 0–46 on day 1 and slots 47–94 on day 2.
+        let week = week_with_prices((0..96).map(f64::from).collect(), 96);
+        let day = PriceWindow::CalendarDay;
+        assert_eq!(week.price_window(40, day), &week.price_ct_kwh[0..47]);
+        assert_eq!(week.price_window(0, day), &week.price_ct_kwh[0..47]);
+        assert_eq!(week.price_window(48, day), &week.price_ct_kwh[47..95]);
+        assert_eq!(week.price_window(95, day), &week.price_ct_kwh[47..95]);
+        // Slot 40 (price 40): 7 of the day's 47 prices are at least 40; of the next 24 h, 48.
+        assert!((price_factor(&week, 40, day) - 7.0 / 47.0).abs() < 1e-12);
+        assert_eq!(price_factor(&week, 40, PriceWindow::Next24Hours), 1.0);
+        // The day's last slot is not in its own window: at the dearest price of the day it finds
+        // nothing at least as dear.
+        assert_eq!(price_factor(&week, 95, day), 0.0);
+        assert_eq!(price_factor(&week, 47, day), 0.0);
+        assert!((price_factor(&week, 48, day) - 47.0 / 48.0).abs() < 1e-12);
     }
 
     #[test]

@@ -50,7 +50,7 @@ pub fn features(obs: &Observation<'_>) -> Features {
         obs.week.t_out_c[obs.slot],
         f64::from(obs.starts_so_far),
         if obs.running_prev { 1.0 } else { 0.0 },
-        price_factor(obs.week, obs.slot),
+        price_factor(obs.week, obs.slot, obs.params.price_window),
         storage_factor(obs.params, obs.t_prev_c),
     ]
 }

@@ -5,6 +5,7 @@ use crate::building::{BuildingParams, Cluster, EndOfWeek};
 use crate::controller::MpcSettings;
 use crate::learning::{BoostingConfig, ForestConfig, MlpConfig, ModelConfig};
 use crate::method::{Method, ModelKind};
+use crate::profile::Profile;
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, ScenarioConfig};
 use serde::{Deserialize, Serialize};
 
@@ -68,6 +69,11 @@ pub struct ExperimentConfig {
     /// is [`Self::end_of_week`] either way. Left out of the JSON when `None`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub building_params: Option<BuildingParams>,
+    /// The paper's text or the authors' code where they differ ([`Profile`]): applied to each
+    /// building's default parameters (not to [`Self::building_params`], which are taken as given)
+    /// and to conventional control. Left out of the JSON when `paper`.
+    #[serde(skip_serializing_if = "Profile::is_paper")]
+    pub profile: Profile,
 }
 
 impl Default for ExperimentConfig {
@@ -99,6 +105,7 @@ impl Default for ExperimentConfig {
             mpc: MpcSettings::default(),
             dagger_rounds: DAGGER_ROUNDS,
             building_params: None,
+            profile: Profile::Paper,
         }
     }
 }

@@ -327,7 +327,7 @@ fn reference_controller(
     method: Method,
     config: &ExperimentConfig,
 ) -> Result<Box<dyn Controller>, ExperimentError> {
-    controller::model_free_controller(method, &config.mpc)
+    controller::model_free_controller(method, &config.mpc, config.profile)
         .ok_or_else(|| ExperimentError::Unavailable(method.to_string()))
 }
 
@@ -405,16 +405,16 @@ impl<'s> Experiment<'s> {
         self
     }
 
-    /// The building's parameters: the configuration's, else the source's, with the experiment's
-    /// end of the week.
+    /// The building's parameters: the configuration's, else the source's under the experiment's
+    /// profile, with the experiment's end of the week.
     fn params(&self, cluster: Cluster, building: usize) -> BuildingParams {
+        let params = self.config.building_params.clone().unwrap_or_else(|| {
+            let source = self.source.params(cluster, building);
+            self.config.profile.building(source)
+        });
         BuildingParams {
             end_of_week: self.config.end_of_week,
-            ..self
-                .config
-                .building_params
-                .clone()
-                .unwrap_or_else(|| self.source.params(cluster, building))
+            ..params
         }
     }
 

@@ -98,6 +98,13 @@ try {
     await page.selectOption('#end-of-week', 'valued');
     await page.waitForFunction(() => /end of week valued\)/.test(document.querySelector('#results caption')?.textContent ?? ''), null, { timeout: 10_000 });
     check(page.url().includes('end=valued'), `${at}: a second change re-runs too`);
+    // The profile: the authors' code re-runs the week, stays in the URL and says what it changes.
+    await page.selectOption('#profile', 'authors-code');
+    await page.waitForFunction(() => /profile authors-code\)/.test(document.querySelector('#results caption')?.textContent ?? ''), null, { timeout: 10_000 });
+    const profileHint = await page.$eval('#profile-hint', (e) => e.textContent);
+    check(page.url().includes('profile=authors-code') && /225 W/.test(profileHint), `${at}: the profile is in the URL and explained (${profileHint.slice(0, 60)}…)`);
+    await page.selectOption('#profile', 'paper');
+    await page.waitForFunction(() => /end of week valued\)/.test(document.querySelector('#results caption')?.textContent ?? ''), null, { timeout: 10_000 });
 
     // Nothing wider than the screen; axis text readable (the canvas keeps its pixels per CSS px).
     const overflow = await page.evaluate(() => [document.documentElement.scrollWidth, window.innerWidth]);

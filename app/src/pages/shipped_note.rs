@@ -222,6 +222,7 @@ mod tests {
             "imported week w.csv".into(),
             base.week.clone(),
             base.params.clone(),
+            Settings::default().profile,
         );
         assert_eq!(run.trajectories.len(), Method::MODEL_FREE.len());
         assert!(offers_model(&run));

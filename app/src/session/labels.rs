@@ -1,8 +1,8 @@
 //! What the week's choices are called: in links (the URL values) and in words (labels, option
 //! texts and notes), and the lists the forms offer. Every page names them through these.
 
-use psc_core::EndOfWeek;
 use psc_core::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, TariffKind, WeatherYear};
+use psc_core::{EndOfWeek, Profile};
 
 /// The paper's heating weeks, in calendar order.
 pub fn heating_weeks() -> &'static [u32] {
@@ -80,6 +80,27 @@ pub fn end_of_week_label(e: EndOfWeek) -> String {
         EndOfWeek::AsStarted => "optimal ends ≥ start temperature",
     };
     format!("{}: {what}", e.name())
+}
+
+/// The option text of a profile: its URL name and what it follows.
+pub fn profile_label(p: Profile) -> String {
+    let what = match p {
+        Profile::Paper => "the paper's text",
+        Profile::AuthorsCode => "the authors' published code",
+    };
+    format!("{}: {what}", p.name())
+}
+
+/// What a profile changes, in a sentence (under its select).
+pub fn profile_note(p: Profile) -> &'static str {
+    match p {
+        Profile::Paper => {
+            "Paper: the model and the controllers as the paper's text describes them."
+        }
+        Profile::AuthorsCode => {
+            "Authors' code: where the code the authors published differs from the text, the code:              225 W standing losses, the band 20.9–23.6 °C, PSC's price window fixed per calendar              day and conventional control's rule as coded (docs/fidelity.md)."
+        }
+    }
 }
 
 /// Every weather year, in the order of the form.

@@ -128,6 +128,7 @@ mod tests {
             price_year: PriceYear::Y2015,
             weather: WeatherYear::ExtremeWinter,
             end_of_week: EndOfWeek::AsStarted,
+            profile: psc_core::Profile::AuthorsCode,
         }
     }
 
@@ -141,7 +142,7 @@ mod tests {
         assert_eq!(
             encode_pin(other()),
             "cluster:25,building:3,week:40,tariff:surcharges,prices:2015,weather:extreme-winter,\
-             end:as-started"
+             end:as-started,profile:authors-code"
         );
         // Every choice of every setting survives.
         for end_of_week in EndOfWeek::ALL {

@@ -4,12 +4,12 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use psc_core::controller::reference_controller;
+use psc_core::controller::{MpcSettings, model_free_controller};
 use psc_core::import::{PriceSeries, PriceWeek};
 use psc_core::scenario::CalendarDate;
 use psc_core::scenario::imported_week_prices;
 use psc_core::scenario::{ScenarioConfig, TariffKind};
-use psc_core::{BuildingParams, Method, Trajectory, Week, simulate_explained};
+use psc_core::{BuildingParams, Method, Profile, Trajectory, Week, simulate_explained};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AppError;
@@ -286,7 +286,7 @@ pub fn run_week_with(
 ) -> Result<WeekRun, AppError> {
     let week = load_week_with(settings, prices)?;
     let params = settings.building_params(custom);
-    let mut run = run_methods(run_title(settings, prices), week, params);
+    let mut run = run_methods(run_title(settings, prices), week, params, settings.profile);
     // Dated once, by the prices' own calendar.
     run.start = Some(match prices {
         Some(p) => p.week(settings.week)?.first_date(),
@@ -307,13 +307,15 @@ pub fn run_week_with(
     Ok(run)
 }
 
-/// Runs every method without a model ([`Method::MODEL_FREE`]) on any week (embedded or imported).
-pub fn run_methods(title: String, week: Week, params: BuildingParams) -> WeekRun {
+/// Runs every method without a model ([`Method::MODEL_FREE`]) on any week (embedded or imported),
+/// with the profile's rules.
+pub fn run_methods(title: String, week: Week, params: BuildingParams, profile: Profile) -> WeekRun {
     let mut trajectories = Vec::new();
     let mut failures = Vec::new();
+    let mpc = MpcSettings::default();
     let controllers = Method::MODEL_FREE
         .into_iter()
-        .filter_map(|m| reference_controller(m).map(|c| (m, c)));
+        .filter_map(|m| model_free_controller(m, &mpc, profile).map(|c| (m, c)));
     for (method, mut controller) in controllers {
         // Explained: the week explorer's readout shows why each slot was decided.
         match simulate_explained(&week, &params, &mut *controller) {

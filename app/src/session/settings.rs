@@ -1,16 +1,18 @@
 //! What the week explorer shows: cluster, building, week, the scenario's tariff, price year and
-//! weather, and how the heat left in the storage at the end of the week counts. Kept in the URL hash
-//! (`#page=week&cluster=50&building=3&week=2&tariff=scaled&prices=2021&weather=average&end=free`)
+//! weather, how the heat left in the storage at the end of the week counts, and the profile (the
+//! paper's text or the authors' code). Kept in the URL hash
+//! (`#page=week&cluster=50&building=3&week=2&tariff=scaled&prices=2021&weather=average&end=free&profile=paper`)
 //! so that a link reproduces a run on any static host.
 
 use psc_core::scenario::{PriceYear, ScenarioConfig, TariffKind, WeatherYear};
-use psc_core::{BuildingParams, Cluster, EndOfWeek};
+use psc_core::{BuildingParams, Cluster, EndOfWeek, Profile};
 
 use crate::platform::route::{Page, hash_pairs};
 use crate::session::form::{NotUsed, Unused, one_of};
 pub use crate::session::labels::{
     TARIFFS, WEATHERS, building_label, end_of_week_label, end_of_week_note, evaluation_buildings,
-    heating_weeks, tariff_key, tariff_label, weather_key, weather_label, week_ranges,
+    heating_weeks, profile_label, profile_note, tariff_key, tariff_label, weather_key,
+    weather_label, week_ranges,
 };
 
 /// The URL key of the pinned run ([`crate::session::pin`]), which the week explorer's link carries
@@ -31,6 +33,9 @@ pub struct Settings {
     /// How the heat left in the storage at the end of the week counts (URL `end=`, the core's
     /// [`EndOfWeek::name`]); it goes into [`psc_core::BuildingParams::end_of_week`] of the runs.
     pub end_of_week: EndOfWeek,
+    /// The paper's text or the authors' code where they differ (URL `profile=`, the core's
+    /// [`Profile::name`]): it sets the buildings' defaults and conventional control's rule.
+    pub profile: Profile,
 }
 
 impl Default for Settings {
@@ -47,6 +52,7 @@ impl Default for Settings {
             price_year: c.price_year,
             weather: c.weather,
             end_of_week: EndOfWeek::default(),
+            profile: Profile::default(),
         }
     }
 }
@@ -83,11 +89,12 @@ pub enum SettingKey {
     Prices,
     Weather,
     End,
+    Profile,
 }
 
 impl SettingKey {
     /// Every setting, in the order of the form.
-    pub const ALL: [SettingKey; 7] = [
+    pub const ALL: [SettingKey; 8] = [
         SettingKey::Cluster,
         SettingKey::Building,
         SettingKey::Week,
@@ -95,6 +102,7 @@ impl SettingKey {
         SettingKey::Prices,
         SettingKey::Weather,
         SettingKey::End,
+        SettingKey::Profile,
     ];
 
     /// The key in the URL.
@@ -107,6 +115,7 @@ impl SettingKey {
             SettingKey::Prices => "prices",
             SettingKey::Weather => "weather",
             SettingKey::End => "end",
+            SettingKey::Profile => "profile",
         }
     }
 
@@ -141,6 +150,10 @@ impl SettingKey {
             SettingKey::End => (
                 "an end of the week",
                 strings(EndOfWeek::ALL.map(|e| e.name().to_string()).to_vec()),
+            ),
+            SettingKey::Profile => (
+                "a profile",
+                strings(Profile::ALL.map(|p| p.name().to_string()).to_vec()),
             ),
         }
     }
@@ -248,6 +261,7 @@ impl Settings {
                 .parse::<EndOfWeek>()
                 .map(|e| self.end_of_week = e)
                 .is_ok(),
+            SettingKey::Profile => value.parse::<Profile>().map(|p| self.profile = p).is_ok(),
         };
         if ok {
             Ok(())
@@ -259,7 +273,7 @@ impl Settings {
 
     /// Every setting as its URL key and value, in the order of the form ([`Self::set`] reads
     /// them back): the one spelling of the settings that the URL and a pinned run share.
-    pub fn pairs(self) -> [(&'static str, String); 7] {
+    pub fn pairs(self) -> [(&'static str, String); 8] {
         SettingKey::ALL.map(|k| {
             let value = match k {
                 SettingKey::Cluster => self.cluster.to_string(),
@@ -269,6 +283,7 @@ impl Settings {
                 SettingKey::Prices => self.price_year.year().to_string(),
                 SettingKey::Weather => weather_key(self.weather).to_string(),
                 SettingKey::End => self.end_of_week.name().to_string(),
+                SettingKey::Profile => self.profile.name().to_string(),
             };
             (k.key(), value)
         })
@@ -299,6 +314,9 @@ impl Settings {
         if self.end_of_week != other.end_of_week {
             out.push(format!("end of week {}", self.end_of_week.name()));
         }
+        if self.profile != other.profile {
+            out.push(format!("profile {}", self.profile.name()));
+        }
         out
     }
 
@@ -319,21 +337,27 @@ impl Settings {
             .join("&")
     }
 
-    /// The building parameters of a run: the user's `custom` ones or the cluster's defaults, with
-    /// the chosen end of the week.
+    /// The building parameters of a run: the user's `custom` ones as given, or the cluster's
+    /// defaults under the profile, with the chosen end of the week.
     pub fn building_params(self, custom: Option<&BuildingParams>) -> BuildingParams {
         BuildingParams {
             end_of_week: self.end_of_week,
-            ..custom
-                .cloned()
-                .unwrap_or_else(|| BuildingParams::for_cluster(self.cluster))
+            ..custom.cloned().unwrap_or_else(|| {
+                self.profile
+                    .building(BuildingParams::for_cluster(self.cluster))
+            })
         }
     }
 
     /// A one-line description for headings and the status line.
     pub fn describe(self) -> String {
+        let profile = if self.profile.is_paper() {
+            String::new()
+        } else {
+            format!(", profile {}", self.profile.name())
+        };
         format!(
-            "cluster {} kWh/(m²·a), {}, week {} ({} prices {}, {}, end of week {})",
+            "cluster {} kWh/(m²·a), {}, week {} ({} prices {}, {}, end of week {}{profile})",
             self.cluster,
             building_label(self.building),
             self.week,
@@ -359,6 +383,7 @@ mod tests {
             price_year: PriceYear::Y2015,
             weather: WeatherYear::ExtremeWinter,
             end_of_week: EndOfWeek::Valued,
+            profile: Profile::AuthorsCode,
         };
         assert_eq!(Settings::from_query(&format!("#{}", s.to_query())), s);
         assert_eq!(Settings::from_query(&s.to_query()), s);
@@ -373,17 +398,58 @@ mod tests {
             let s = Settings { end_of_week, ..s };
             assert!(
                 s.to_query()
-                    .ends_with(&format!("&end={}", end_of_week.name()))
+                    .contains(&format!("&end={}&", end_of_week.name()))
             );
             assert_eq!(Settings::from_query(&s.to_query()), s);
         }
     }
 
     #[test]
+    fn the_profile_survives_the_url_and_sets_the_defaults_but_not_custom_parameters() {
+        let d = Settings::default();
+        assert_eq!(d.profile, Profile::Paper);
+        assert_eq!(d.building_params(None), BuildingParams::default());
+        let s = Settings {
+            profile: Profile::AuthorsCode,
+            ..d
+        };
+        assert!(s.to_query().ends_with("&profile=authors-code"));
+        assert_eq!(Settings::from_query(&s.to_query()), s);
+        assert!(
+            s.describe().ends_with(", profile authors-code)"),
+            "{}",
+            s.describe()
+        );
+        assert_eq!(s.differences_from(d), ["profile authors-code"]);
+        let p = s.building_params(None);
+        assert_eq!(
+            (p.storage_loss_w, p.t_min_c, p.t_max_c),
+            (225.0, 20.9, 23.6)
+        );
+        let custom = BuildingParams::for_cluster(Cluster::C50);
+        assert_eq!(s.building_params(Some(&custom)), custom);
+        let mut bad = d;
+        let refused = bad.set("profile", "code").unwrap_err();
+        assert_eq!(
+            refused,
+            Refused::NotOne {
+                what: "a profile",
+                choices: "paper or authors-code".into()
+            }
+        );
+        assert!(profile_label(Profile::AuthorsCode).starts_with("authors-code"));
+        assert!(profile_note(Profile::AuthorsCode).contains("225 W"));
+    }
+
+    #[test]
     fn the_end_of_week_reaches_the_building_parameters() {
         let d = Settings::default();
         assert_eq!(d.end_of_week, EndOfWeek::Free, "the paper's setting");
-        assert!(d.to_query().ends_with("&end=free"), "{}", d.to_query());
+        assert!(
+            d.to_query().ends_with("&end=free&profile=paper"),
+            "{}",
+            d.to_query()
+        );
         assert!(
             d.describe().ends_with("end of week free)"),
             "{}",

@@ -1,14 +1,15 @@
-//! The form that chooses cluster, building, week, tariff, price year, weather and the end of the
-//! week (the week explorer re-runs on every change); and the options of the price-year and end-of-week selects, which the
+//! The form that chooses cluster, building, week, tariff, price year, weather, the end of the
+//! week and the profile (the week explorer re-runs on every change); and the options of the price-year and end-of-week selects, which the
 //! Train and Experiments pages use too.
 
 use leptos::prelude::*;
 use psc_core::scenario::PriceYear;
-use psc_core::{Cluster, EndOfWeek};
+use psc_core::{Cluster, EndOfWeek, Profile};
 
 use crate::session::settings::{
     Settings, TARIFFS, WEATHERS, building_label, end_of_week_label, end_of_week_note,
-    evaluation_buildings, heating_weeks, tariff_key, tariff_label, weather_key, weather_label,
+    evaluation_buildings, heating_weeks, profile_label, profile_note, tariff_key, tariff_label,
+    weather_key, weather_label,
 };
 
 /// The options of a price-year select: every one of [`PriceYear::ALL`], the `current` one selected.
@@ -46,6 +47,33 @@ pub fn end_of_week_hint(id: &'static str, current: Signal<EndOfWeek>) -> impl In
     view! {
         <span id=id class="hint end-of-week-hint" style="flex-basis: 100%">
             {move || end_of_week_note(current.get())}
+        </span>
+    }
+}
+
+/// The profile's select and what the chosen one changes.
+#[component]
+fn ProfileField(settings: RwSignal<Settings>) -> impl IntoView {
+    let options = Profile::ALL
+        .into_iter()
+        .map(|p| {
+            view! {
+                <option value=p.name() prop:selected=move || settings.get().profile == p>
+                    {profile_label(p)}
+                </option>
+            }
+        })
+        .collect_view();
+    view! {
+        <span class="field">
+        <label for="profile">"Profile"</label>
+        <select id="profile" name="profile" aria-describedby="profile-hint" on:change=move |ev| {
+            if let Ok(p) = event_target_value(&ev).parse::<Profile>() {
+                settings.update(|s| s.profile = p);
+            }
+        }>{options}</select></span>
+        <span id="profile-hint" class="hint" style="flex-basis: 100%">
+            {move || profile_note(settings.get().profile)}
         </span>
     }
 }
@@ -113,6 +141,7 @@ pub fn Controls(
         })
         .collect_view();
     let end_of_week = Signal::derive(move || settings.get().end_of_week);
+
     let weather_options = WEATHERS
         .into_iter()
         .map(|w| {
@@ -183,6 +212,7 @@ pub fn Controls(
                 }
             }>{end_of_week_options(end_of_week)}</select></span>
             {end_of_week_hint("end-of-week-hint", end_of_week)}
+            <ProfileField settings/>
         </form>
     }
 }

@@ -164,7 +164,7 @@ pub fn run_imported_week(
         start.map(|d| format!(" from {d}")).unwrap_or_default(),
         settings.end_of_week
     );
-    let mut run = run_methods(title, week.week.clone(), params);
+    let mut run = run_methods(title, week.week.clone(), params, settings.profile);
     run.start = start;
     run
 }

@@ -156,7 +156,7 @@ pub fn apply_model(
     let model = TrainedModel::from_json(&trained.model_json)?;
     let week = load_week(settings)?;
     let params = settings.building_params(custom);
-    let mut run = run_methods(run_title(settings, None), week, params);
+    let mut run = run_methods(run_title(settings, None), week, params, settings.profile);
     // A scenario week: its calendar is known, so the axes show dates as in the week explorer.
     run.start = Some(week_start(settings));
     let mut controller = PscMl::new(&model);

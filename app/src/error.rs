@@ -42,6 +42,17 @@ pub enum AppError {
     Browser(String),
 }
 
+/// One of the precomputed results the app embeds (`file`), read in the core's schema.
+pub fn parse_precomputed<T: serde::de::DeserializeOwned>(
+    file: &'static str,
+    text: &str,
+) -> Result<T, AppError> {
+    serde_json::from_str(text).map_err(|e| AppError::Precomputed {
+        file,
+        why: e.to_string(),
+    })
+}
+
 impl AppError {
     /// The core refused a run: any of its errors, in its words.
     pub fn run(e: impl std::fmt::Display) -> Self {

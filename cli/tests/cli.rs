@@ -925,8 +925,8 @@ fn run_csv_warns_about_demand_in_kilowatts_and_still_runs() {
 
 #[test]
 fn the_authors_code_profile_runs_in_its_band_and_an_unknown_profile_lists_the_known() {
-    let run = |profile: &str| {
-        let out = psclab(&[
+    let week2 = |profile: &str| {
+        psclab(&[
             "run",
             "--method",
             "conventional,optimal",
@@ -936,10 +936,13 @@ fn the_authors_code_profile_runs_in_its_band_and_an_unknown_profile_lists_the_kn
             "1",
             "--week",
             "2",
+            "--json",
             "--profile",
             profile,
-            "--json",
-        ]);
+        ])
+    };
+    let run = |profile: &str| {
+        let out = week2(profile);
         assert!(
             out.status.success(),
             "{}",
@@ -966,19 +969,7 @@ fn the_authors_code_profile_runs_in_its_band_and_an_unknown_profile_lists_the_kn
         "conventional control follows the code's rule"
     );
 
-    let out = psclab(&[
-        "run",
-        "--method",
-        "psc",
-        "--cluster",
-        "50",
-        "--building",
-        "1",
-        "--week",
-        "2",
-        "--profile",
-        "code",
-    ]);
+    let out = week2("code");
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

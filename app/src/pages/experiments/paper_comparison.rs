@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 use leptos::prelude::*;
 use psc_core::experiment::{Fidelity, PaperComparison, Summary};
 
-use crate::error::AppError;
+use crate::error::{AppError, parse_precomputed};
 
 mod lines;
 
@@ -31,10 +31,7 @@ pub use psc_core::experiment::TABLE2_METHODS;
 
 /// Parses a comparison.
 pub fn parse(text: &str) -> Result<PaperComparison, AppError> {
-    serde_json::from_str(text).map_err(|e| AppError::Precomputed {
-        file: "paper_comparison.json",
-        why: e.to_string(),
-    })
+    parse_precomputed("paper_comparison.json", text)
 }
 
 /// The embedded comparison, parsed once.

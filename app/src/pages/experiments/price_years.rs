@@ -15,7 +15,7 @@ use psc_core::experiment::PriceYearStudy;
 use psc_core::scenario::PriceYear;
 use psc_core::{Cluster, Method};
 
-use crate::error::AppError;
+use crate::error::{AppError, parse_precomputed};
 use crate::widgets::chart::{BarAxes, ChartFooter, grouped_bars, method_color, shade};
 
 /// The embedded results, in the core's schema (written by `cargo xtask data --experiments DIR`).
@@ -26,10 +26,7 @@ pub const CLUSTERS: [Cluster; 3] = Cluster::ALL;
 
 /// Parses a study.
 pub fn parse(text: &str) -> Result<PriceYearStudy, AppError> {
-    serde_json::from_str(text).map_err(|e| AppError::Precomputed {
-        file: "price_years.json",
-        why: e.to_string(),
-    })
+    parse_precomputed("price_years.json", text)
 }
 
 /// The embedded study, parsed once.

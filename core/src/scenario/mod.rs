@@ -27,7 +27,10 @@ pub(crate) mod weather;
 pub use assets::{AssetError, AssetFile, AssetTexts, TabulaVariant, tabula_variants};
 pub use calendar::CalendarDate;
 pub use demand::FiveR1C;
-pub use prices::{ImportedPricesError, TariffKind, imported_week_prices};
+pub use prices::{
+    ImportedPricesError, MIN_PERIOD_MEAN_CT_KWH, ScalingPeriod, TariffError, TariffKind,
+    imported_week_prices,
+};
 
 use crate::building::Cluster;
 pub use crate::week::LOOK_AHEAD_SLOTS;
@@ -189,7 +192,8 @@ pub struct ScenarioConfig {
     pub price_year: PriceYear,
     /// How day-ahead prices become the residential price (scaled to a mean by default).
     pub tariff: TariffKind,
-    /// Target annual mean of [`TariffKind::ScaledDayAhead`] in ct/kWh.
+    /// Target annual mean of [`TariffKind::ScaledDayAhead`] in ct/kWh (of every week or month with
+    /// [`TariffKind::WeekScaledDayAhead`] and [`TariffKind::MonthScaledDayAhead`]).
     pub mean_price_ct_kwh: f64,
     /// Fixed net surcharges of [`TariffKind::DayAheadPlusSurcharges`] in ct/kWh (grid fees,
     /// levies, electricity tax, margin). The default 22.44 ct/kWh with 19 % VAT was chosen on the
@@ -362,6 +366,9 @@ pub enum ScenarioError {
     /// The prices cannot be made a tariff (no values, or a non-positive mean to scale).
     #[error("price data: {0}")]
     Prices(&'static str),
+    /// A week or month of the price year is too cheap for a period-scaled tariff.
+    #[error("price data: {0}")]
+    Tariff(TariffError),
     /// No factor on the heat-transfer coefficients gives the cluster's annual demand (e.g. a set
     /// point so low that the building hardly needs heat).
     #[error("calibration to {target} kWh/(m²·a) failed: no heat-transfer factor reaches it")]
@@ -438,13 +445,17 @@ impl ScenarioSet {
         let hourly_price = prices::tariff_ct_kwh(
             &day_ahead,
             config.tariff,
+            Some(year),
             config.mean_price_ct_kwh,
             config.surcharges_ct_kwh,
             config.vat,
         )
-        .ok_or(ScenarioError::Prices(
-            "the day-ahead mean is not positive, it cannot be scaled",
-        ))?;
+        .map_err(|e| match e {
+            TariffError::NotScalable { .. } => {
+                ScenarioError::Prices("the day-ahead mean is not positive, it cannot be scaled")
+            }
+            period => ScenarioError::Tariff(period),
+        })?;
         let price_ct_kwh = weather::repeat_half_hourly(&hourly_price);
 
         let w = assets::parse_weather(assets::asset(match config.weather {
@@ -731,6 +742,23 @@ mod tests {
             "day-ahead means (EUR/MWh) of {:?}: {means:.2?}",
             PriceYear::ALL
         );
+    }
+
+    /// Every week and month of every embedded year is dear enough to scale on its own.
+    #[test]
+    fn every_week_and_month_of_every_price_year_can_be_scaled() {
+        for y in PriceYear::ALL {
+            let da = prices::fill_missing(&y.day_ahead_eur_mwh().unwrap()).unwrap();
+            for kind in [
+                TariffKind::WeekScaledDayAhead,
+                TariffKind::MonthScaledDayAhead,
+            ] {
+                let p = prices::tariff_ct_kwh(&da, kind, Some(y.year()), 32.0, 0.0, 0.0);
+                let p = p.unwrap_or_else(|e| panic!("{y} {kind:?}: {e}"));
+                let mean = p.iter().sum::<f64>() / p.len() as f64;
+                assert!((mean - 32.0).abs() < 1.0, "{y} {kind:?}: {mean}");
+            }
+        }
     }
 
     #[test]

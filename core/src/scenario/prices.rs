@@ -3,7 +3,9 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use super::{LOOK_AHEAD_SLOTS, ScenarioConfig, ScenarioError};
+use std::ops::Range;
+
+use super::{LOOK_AHEAD_SLOTS, ScenarioConfig, ScenarioError, calendar};
 use crate::import::PriceSeries;
 use crate::week::SLOTS_PER_WEEK;
 
@@ -17,6 +19,80 @@ pub enum TariffKind {
     /// A dynamic tariff: day-ahead price plus fixed surcharges (grid fees, levies, taxes, margin:
     /// `surcharges_ct_kwh`, net), then VAT (`vat`). Much smaller relative spread than scaling.
     DayAheadPlusSurcharges,
+    /// Like [`Self::ScaledDayAhead`], but each scenario week (week w: hours (w−1)·168 .. w·168,
+    /// the 365th day joins week 52) is scaled on its own to `mean_price_ct_kwh`: the shape within
+    /// the week stays, the market's level from week to week is taken out.
+    WeekScaledDayAhead,
+    /// Like [`Self::WeekScaledDayAhead`] per calendar month of the price year: the seasonal level
+    /// of the market is taken out, the weeks within a month keep their relative level.
+    MonthScaledDayAhead,
+}
+
+impl TariffKind {
+    /// Every tariff, the paper's first.
+    pub const ALL: [TariffKind; 4] = [
+        TariffKind::ScaledDayAhead,
+        TariffKind::DayAheadPlusSurcharges,
+        TariffKind::WeekScaledDayAhead,
+        TariffKind::MonthScaledDayAhead,
+    ];
+
+    /// The stretch of the year that a scaled tariff scales on its own, `None`: the whole series
+    /// (or no scaling).
+    fn scaling_period(self) -> Option<ScalingPeriod> {
+        match self {
+            TariffKind::ScaledDayAhead | TariffKind::DayAheadPlusSurcharges => None,
+            TariffKind::WeekScaledDayAhead => Some(ScalingPeriod::Week),
+            TariffKind::MonthScaledDayAhead => Some(ScalingPeriod::Month),
+        }
+    }
+}
+
+/// The stretch of the year a period-scaled tariff brings to the target mean.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScalingPeriod {
+    /// A scenario week (paper numbering 1–52).
+    Week,
+    /// A calendar month (1–12).
+    Month,
+}
+
+impl std::fmt::Display for ScalingPeriod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ScalingPeriod::Week => "week",
+            ScalingPeriod::Month => "month",
+        })
+    }
+}
+
+/// A week's or month's day-ahead mean below this (10 €/MWh) is not scaled: the factor to a
+/// residential mean of ~30 ct/kWh would exceed 30 and blow every negative hour up with it.
+pub const MIN_PERIOD_MEAN_CT_KWH: f64 = 1.0;
+
+/// Why day-ahead prices cannot be made a scaled tariff.
+#[derive(Clone, Copy, Debug, Error, PartialEq)]
+pub enum TariffError {
+    /// The series' mean (the one period of [`TariffKind::ScaledDayAhead`]) is not positive.
+    #[error("the day-ahead mean is {mean_eur_mwh:.2} €/MWh, not positive: it cannot be scaled")]
+    NotScalable {
+        /// The series' mean, €/MWh.
+        mean_eur_mwh: f64,
+    },
+    /// A week or month has a mean too low to scale ([`MIN_PERIOD_MEAN_CT_KWH`]).
+    #[error(
+        "the day-ahead mean of {period} {number} is {mean_eur_mwh:.2} €/MWh, below \
+         {min:.0} €/MWh: it cannot be scaled to the residential mean",
+        min = MIN_PERIOD_MEAN_CT_KWH * 10.0
+    )]
+    PeriodNotScalable {
+        /// Week or month.
+        period: ScalingPeriod,
+        /// The week (1–52) or month (1–12).
+        number: u32,
+        /// Its day-ahead mean, €/MWh.
+        mean_eur_mwh: f64,
+    },
 }
 
 /// Fills the hours the source lacks with the same hour one week later (or earlier, when later is
@@ -36,30 +112,82 @@ pub(crate) fn fill_missing(values: &[Option<f64>]) -> Option<Vec<f64>> {
         .collect()
 }
 
+/// Hour ranges of the periods of a scenario year of `hours` hours that starts on 1 January of
+/// `year`, numbered from 1: the 52 weeks (the hours after week 52 belong to it) or the 12 months.
+fn period_ranges(period: ScalingPeriod, year: i32, hours: usize) -> Vec<(u32, Range<usize>)> {
+    let mut starts: Vec<usize> = match period {
+        ScalingPeriod::Week => (0..52).map(|w| w * 7 * 24).collect(),
+        ScalingPeriod::Month => (1..=12)
+            .map(|m| calendar::day_of_year(year, m, 1) as usize * 24)
+            .collect(),
+    };
+    starts.retain(|&s| s < hours);
+    let ends = starts.iter().skip(1).copied().chain([hours]);
+    starts
+        .iter()
+        .zip(ends)
+        .enumerate()
+        .map(|(i, (&s, e))| (i as u32 + 1, s..e))
+        .collect()
+}
+
+/// Multiplies each period's values by the factor that makes its mean `target`. A period whose mean
+/// is not above `min_mean` (or not a number) is returned as `(number, mean)` instead: scaling it
+/// would divide by (almost) zero. Values outside every range are left as they are.
+fn scale_each_period_to_mean(
+    values: &[f64],
+    periods: &[(u32, Range<usize>)],
+    target: f64,
+    min_mean: f64,
+) -> Result<Vec<f64>, (u32, f64)> {
+    let mut out = values.to_vec();
+    for (number, range) in periods {
+        let part = &values[range.clone()];
+        let mean = part.iter().sum::<f64>() / part.len() as f64;
+        if mean.is_nan() || mean <= min_mean {
+            return Err((*number, mean));
+        }
+        let factor = target / mean;
+        for (o, v) in out[range.clone()].iter_mut().zip(part) {
+            *o = v * factor;
+        }
+    }
+    Ok(out)
+}
+
 /// Hourly tariff in ct/kWh from hourly day-ahead prices in EUR/MWh (1 EUR/MWh = 0.1 ct/kWh).
-/// `None` if scaling is asked for but the day-ahead mean is not positive.
+/// `calendar_year`: the year whose 1 January 00:00 CET the series starts on, for the weeks and
+/// months of the period-scaled tariffs; `None` (an imported series) scales those over the whole
+/// series, like [`TariffKind::ScaledDayAhead`].
 pub(crate) fn tariff_ct_kwh(
     day_ahead_eur_mwh: &[f64],
     kind: TariffKind,
+    calendar_year: Option<i32>,
     mean_price_ct_kwh: f64,
     surcharges_ct_kwh: f64,
     vat: f64,
-) -> Option<Vec<f64>> {
+) -> Result<Vec<f64>, TariffError> {
     let ct: Vec<f64> = day_ahead_eur_mwh.iter().map(|p| p / 10.0).collect();
-    match kind {
-        TariffKind::ScaledDayAhead => {
-            let mean = ct.iter().sum::<f64>() / ct.len() as f64;
-            if mean.is_nan() || mean <= 0.0 {
-                return None;
-            }
-            let factor = mean_price_ct_kwh / mean;
-            Some(ct.iter().map(|p| p * factor).collect())
+    if kind == TariffKind::DayAheadPlusSurcharges {
+        return Ok(ct
+            .iter()
+            .map(|p| (p + surcharges_ct_kwh) * (1.0 + vat))
+            .collect());
+    }
+    match kind.scaling_period().zip(calendar_year) {
+        Some((period, year)) => {
+            let periods = period_ranges(period, year, ct.len());
+            scale_each_period_to_mean(&ct, &periods, mean_price_ct_kwh, MIN_PERIOD_MEAN_CT_KWH)
+                .map_err(|(number, mean)| TariffError::PeriodNotScalable {
+                    period,
+                    number,
+                    mean_eur_mwh: mean * 10.0,
+                })
         }
-        TariffKind::DayAheadPlusSurcharges => Some(
-            ct.iter()
-                .map(|p| (p + surcharges_ct_kwh) * (1.0 + vat))
-                .collect(),
-        ),
+        None => scale_each_period_to_mean(&ct, &[(1, 0..ct.len())], mean_price_ct_kwh, 0.0)
+            .map_err(|(_, mean)| TariffError::NotScalable {
+                mean_eur_mwh: mean * 10.0,
+            }),
     }
 }
 
@@ -105,6 +233,7 @@ pub enum ImportedPricesError {
 /// series is not used. [`TariffKind::ScaledDayAhead`] scales so that the mean over the
 /// *whole imported series* is `mean_price_ct_kwh` (the embedded prices are scaled over their year):
 /// a longer import gives a week's prices relative to its own level, not to a calendar year's.
+/// The week- and month-scaled tariffs do the same: an import is its own period.
 /// Errors: a malformed series, fewer than 336 slots, a non-positive mean to scale, or a config out
 /// of range.
 pub fn imported_week_prices(
@@ -138,11 +267,12 @@ pub fn imported_week_prices(
     let mut prices = tariff_ct_kwh(
         &slots,
         config.tariff,
+        None,
         config.mean_price_ct_kwh,
         config.surcharges_ct_kwh,
         config.vat,
     )
-    .ok_or_else(|| ImportedPricesError::NotScalable {
+    .map_err(|_| ImportedPricesError::NotScalable {
         mean_eur_mwh: slots.iter().sum::<f64>() / slots.len() as f64,
     })?;
     prices.drain(..first_slot);
@@ -272,10 +402,126 @@ mod tests {
     #[test]
     fn tariffs() {
         let da = [10.0, 30.0, -20.0, 60.0]; // mean 20 EUR/MWh = 2 ct/kWh
-        let s = tariff_ct_kwh(&da, TariffKind::ScaledDayAhead, 32.0, 0.0, 0.0).unwrap();
+        let s = tariff_ct_kwh(&da, TariffKind::ScaledDayAhead, None, 32.0, 0.0, 0.0).unwrap();
         assert_eq!(s, vec![16.0, 48.0, -32.0, 96.0]);
-        let d = tariff_ct_kwh(&da, TariffKind::DayAheadPlusSurcharges, 0.0, 20.0, 0.2).unwrap();
+        let d = tariff_ct_kwh(
+            &da,
+            TariffKind::DayAheadPlusSurcharges,
+            None,
+            0.0,
+            20.0,
+            0.2,
+        )
+        .unwrap();
         assert!((d[0] - 25.2).abs() < 1e-12);
-        assert!(tariff_ct_kwh(&[-1.0], TariffKind::ScaledDayAhead, 32.0, 0.0, 0.0).is_none());
+        assert_eq!(
+            tariff_ct_kwh(&[-1.0], TariffKind::ScaledDayAhead, None, 32.0, 0.0, 0.0),
+            Err(TariffError::NotScalable { mean_eur_mwh: -1.0 })
+        );
+        // Without a calendar (an import) the period-scaled tariffs scale the whole series.
+        for kind in [
+            TariffKind::WeekScaledDayAhead,
+            TariffKind::MonthScaledDayAhead,
+        ] {
+            assert_eq!(
+                tariff_ct_kwh(&da, kind, None, 32.0, 0.0, 0.0),
+                Ok(s.clone())
+            );
+        }
+    }
+
+    #[test]
+    fn each_period_is_scaled_to_the_target_mean_on_its_own() {
+        // Two periods: mean 2 (→ factor 5) and mean 10 (→ factor 1); the last value is in none.
+        let values = [1.0, 3.0, -2.0, 22.0, 7.0];
+        let periods = [(1, 0..2), (2, 2..4)];
+        let scaled = scale_each_period_to_mean(&values, &periods, 10.0, 0.5).unwrap();
+        assert_eq!(scaled, vec![5.0, 15.0, -2.0, 22.0, 7.0]);
+        // A period's mean at or below the minimum (or NaN) is refused with its number and mean.
+        let low = [1.0, 3.0, 0.2, 0.6];
+        assert_eq!(
+            scale_each_period_to_mean(&low, &periods, 10.0, 0.5),
+            Err((2, 0.4))
+        );
+        let nan = [1.0, 3.0, f64::NAN, 1.0];
+        let err = scale_each_period_to_mean(&nan, &periods, 10.0, 0.5).unwrap_err();
+        assert!(err.0 == 2 && err.1.is_nan());
+    }
+
+    #[test]
+    fn weeks_and_months_of_the_scenario_year() {
+        let weeks = period_ranges(ScalingPeriod::Week, 2021, 8760);
+        assert_eq!(weeks.len(), 52);
+        assert_eq!(weeks[0], (1, 0..168));
+        assert_eq!(
+            weeks[51],
+            (52, 51 * 168..8760),
+            "the 365th day joins week 52"
+        );
+        let months = period_ranges(ScalingPeriod::Month, 2021, 8760);
+        assert_eq!(months.len(), 12);
+        assert_eq!(months[0], (1, 0..31 * 24));
+        assert_eq!(months[1], (2, 31 * 24..59 * 24));
+        assert_eq!(months[11], (12, 334 * 24..8760));
+        // 2024: 29 February is in; December ends on the 30th with the scenario year.
+        let leap = period_ranges(ScalingPeriod::Month, 2024, 8760);
+        assert_eq!(leap[1], (2, 31 * 24..60 * 24));
+        assert_eq!(leap[11], (12, 335 * 24..8760));
+    }
+
+    /// A week's or month's mean at the target, on hand-made prices with a calendar.
+    #[test]
+    fn period_scaled_tariffs_on_a_hand_made_year() {
+        // Week w costs 10·w €/MWh flat, except for one dear and one negative hour per day.
+        let da: Vec<f64> = (0..8760)
+            .map(|h| {
+                let w = (h / 168).min(51) as f64 + 1.0;
+                match h % 24 {
+                    18 => 30.0 * w,
+                    3 => -5.0,
+                    _ => 10.0 * w,
+                }
+            })
+            .collect();
+        for (kind, period) in [
+            (TariffKind::WeekScaledDayAhead, ScalingPeriod::Week),
+            (TariffKind::MonthScaledDayAhead, ScalingPeriod::Month),
+        ] {
+            let p = tariff_ct_kwh(&da, kind, Some(2021), 32.0, 0.0, 0.0).unwrap();
+            for (number, range) in period_ranges(period, 2021, 8760) {
+                let mean = p[range.clone()].iter().sum::<f64>() / range.len() as f64;
+                assert!((mean - 32.0).abs() < 1e-9, "{period} {number}: {mean}");
+                // One factor per period: the ratios within it stay.
+                let factor = p[range.start] / (da[range.start] / 10.0);
+                for h in range {
+                    assert!((p[h] - factor * da[h] / 10.0).abs() < 1e-9);
+                }
+            }
+        }
+        // A week at zero is refused, naming the week and its mean.
+        let mut flat_week = da.clone();
+        flat_week[168 * 4..168 * 5].fill(0.0);
+        let err = tariff_ct_kwh(
+            &flat_week,
+            TariffKind::WeekScaledDayAhead,
+            Some(2021),
+            32.0,
+            0.0,
+            0.0,
+        )
+        .unwrap_err();
+        assert_eq!(
+            err,
+            TariffError::PeriodNotScalable {
+                period: ScalingPeriod::Week,
+                number: 5,
+                mean_eur_mwh: 0.0
+            }
+        );
+        assert!(
+            err.to_string()
+                .contains("week 5 is 0.00 €/MWh, below 10 €/MWh"),
+            "{err}"
+        );
     }
 }

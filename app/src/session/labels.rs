@@ -38,6 +38,8 @@ pub fn tariff_key(t: TariffKind) -> &'static str {
     match t {
         TariffKind::ScaledDayAhead => "scaled",
         TariffKind::DayAheadPlusSurcharges => "surcharges",
+        TariffKind::WeekScaledDayAhead => "week-scaled",
+        TariffKind::MonthScaledDayAhead => "month-scaled",
     }
 }
 
@@ -46,14 +48,13 @@ pub fn tariff_label(t: TariffKind) -> &'static str {
     match t {
         TariffKind::ScaledDayAhead => "day-ahead scaled to 32 ct/kWh mean",
         TariffKind::DayAheadPlusSurcharges => "day-ahead plus surcharges and VAT",
+        TariffKind::WeekScaledDayAhead => "day-ahead scaled to 32 ct/kWh mean in each week",
+        TariffKind::MonthScaledDayAhead => "day-ahead scaled to 32 ct/kWh mean in each month",
     }
 }
 
-/// Every tariff, in the order of the form.
-pub const TARIFFS: [TariffKind; 2] = [
-    TariffKind::ScaledDayAhead,
-    TariffKind::DayAheadPlusSurcharges,
-];
+/// Every tariff, in the order of the form (core's list).
+pub const TARIFFS: [TariffKind; TariffKind::ALL.len()] = TariffKind::ALL;
 
 /// What an end-of-week mode means, in one line (shown under its select).
 pub fn end_of_week_note(e: EndOfWeek) -> &'static str {

@@ -368,6 +368,21 @@ mod tests {
             assert!(s.to_query().contains(&format!("prices={price_year}")));
             assert_eq!(Settings::from_query(&s.to_query()), s);
         }
+        // Every tariff of the form survives the URL, under its own key and label.
+        for tariff in TARIFFS {
+            let s = Settings { tariff, ..s };
+            assert!(
+                s.to_query()
+                    .contains(&format!("tariff={}", tariff_key(tariff)))
+            );
+            assert_eq!(Settings::from_query(&s.to_query()), s);
+        }
+        let keys: std::collections::BTreeSet<_> = TARIFFS.map(tariff_key).into_iter().collect();
+        let labels: std::collections::BTreeSet<_> = TARIFFS.map(tariff_label).into_iter().collect();
+        assert_eq!(
+            (keys.len(), labels.len()),
+            (TariffKind::ALL.len(), TariffKind::ALL.len())
+        );
         // Every end-of-week mode survives the URL, under the core's name.
         for end_of_week in EndOfWeek::ALL {
             let s = Settings { end_of_week, ..s };
@@ -477,8 +492,8 @@ mod tests {
                 "The link's page=weeks is not a page (week, train, experiments, data or about): \
                  showing the week explorer.",
                 "The link's building=99 is not a building (0–20): showing building 1.",
-                "The link's tariff=flat is not a tariff (scaled or surcharges): showing tariff \
-                 scaled.",
+                "The link's tariff=flat is not a tariff (scaled, surcharges, week-scaled or \
+                 month-scaled): showing tariff scaled.",
                 "The link's prices=2016 is not a price year (2015, 2018, 2021, 2022, 2023 or \
                  2024): showing prices 2021.",
                 "The link's weather=sunny is not a weather year (average or extreme-winter): \

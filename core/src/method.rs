@@ -218,7 +218,11 @@ pub struct UnknownName {
 }
 
 impl UnknownName {
-    fn new<const N: usize>(what: &'static str, given: &str, expected: [&'static str; N]) -> Self {
+    pub(crate) fn new<const N: usize>(
+        what: &'static str,
+        given: &str,
+        expected: [&'static str; N],
+    ) -> Self {
         let mut given = given.trim().to_string();
         if given.chars().count() > 40 {
             given = given.chars().take(40).collect::<String>() + "…";

@@ -11,6 +11,7 @@ pub(crate) mod fidelity;
 pub(crate) mod presets;
 pub(crate) mod runner;
 pub(crate) mod summary;
+pub(crate) mod variants;
 
 use thiserror::Error;
 
@@ -26,6 +27,7 @@ pub use runner::{
     Task, TaskOutput, TaskTimes, WeekSource, WorkTime,
 };
 pub use summary::{MethodSummary, Summary, WeekRow, saving, summarise};
+pub use variants::{CALIBRATED, ScenarioVariant};
 
 /// Why an experiment could not be configured, run or written.
 #[derive(Debug, Error, PartialEq)]

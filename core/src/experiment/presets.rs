@@ -2,13 +2,14 @@
 //! that finish in seconds (`smoke` shows the whole pipeline in under a minute natively).
 
 use super::config::{ExperimentConfig, MlpVariant};
+use super::variants::CALIBRATED;
 use crate::building::Cluster;
 use crate::learning::{BoostingConfig, ForestConfig, MlpConfig};
 use crate::method::Method;
 use crate::scenario::{EVALUATION_BUILDINGS, HEATING_WEEKS, PriceYear};
 
 /// `(name, what it reproduces)` for every preset.
-pub const PRESETS: [(&str, &str); 23] = [
+pub const PRESETS: [(&str, &str); 25] = [
     (
         "smoke",
         "every method on 2 buildings × 1 week of the 25 kWh cluster, tiny models",
@@ -30,12 +31,20 @@ pub const PRESETS: [(&str, &str); 23] = [
         "conventional control and PSC on every evaluation building × heating week of all clusters",
     ),
     (
+        "table2-calibrated",
+        "Table 2 under the calibrated scenario: each week's prices scaled to 32 ct/kWh, 1,500 kWh household electricity per flat (docs/fidelity.md)",
+    ),
+    (
         "table2-small",
         "Table 2 in small: 3 buildings × 3 weeks, 1 run",
     ),
     (
         "figure1",
         "Figure 1: 3 clusters × 20 buildings × 20 weeks × 3 runs",
+    ),
+    (
+        "figure1-calibrated",
+        "Figure 1 under the calibrated scenario of table2-calibrated",
     ),
     (
         "figure1-small",
@@ -204,6 +213,11 @@ pub fn preset(name: &str) -> Option<ExperimentConfig> {
             c
         }
         "table2" => base,
+        "table2-calibrated" | "figure1-calibrated" => {
+            let mut c = preset(name.trim_end_matches("-calibrated"))?.renamed(name);
+            CALIBRATED.apply(&mut c.scenario);
+            c
+        }
         "figure1-mpc" => ExperimentConfig {
             clusters: Cluster::ALL.to_vec(),
             methods: vec![

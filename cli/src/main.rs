@@ -11,7 +11,7 @@ mod pool;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use commands::{experiment, fidelity, merge, milp, run, scenario, sweep, train};
+use commands::{experiment, fidelity, merge, milp, run, scenario, study, sweep, train};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -46,6 +46,9 @@ enum Command {
     /// How closely an experiment's run follows the paper's Table 2 week by week: r and MAPE of
     /// the weekly costs, r of the weekly savings, both averages (reads DIR/summary.json).
     Fidelity(fidelity::FidelityArgs),
+    /// The `table2` preset (optimal, conventional, PSC; PSC-ANN with --psc-ann) once per named
+    /// scenario variant, and one table of each variant's fidelity to the paper's Table 2.
+    FidelityStudy(study::FidelityStudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +72,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Merge(args) => merge::run(args),
         Command::Train(args) => train::run(args),
         Command::Fidelity(args) => fidelity::run(args),
+        Command::FidelityStudy(args) => study::run(args),
     }
 }
 

@@ -886,6 +886,127 @@ fn fidelity_compares_a_table2_run_with_the_papers_weeks() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `psclab fidelity-study` at tiny scale: one row per variant whose cells are numbers, the same
+/// figures as `psclab fidelity` on the variant's own directory, study.csv and study.md beside them,
+/// and an unknown variant refused with the known names.
+#[test]
+fn fidelity_study_prints_one_row_of_numbers_per_variant() {
+    let dir = scratch("fidelity-study");
+    let out = dir.join("study");
+    let run = psclab(&[
+        "fidelity-study",
+        "--variants",
+        "paper,surcharges",
+        "--buildings",
+        "1",
+        "--weeks",
+        "2,6,42",
+        "--runs",
+        "1",
+        "--threads",
+        "2",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = String::from_utf8(run.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        lines[0]
+            .starts_with("fidelity study: conventional, optimal, psc on 1 building(s) × 3 week(s)"),
+        "{text}"
+    );
+    let header: Vec<&str> = lines[1]
+        .split("  ")
+        .map(str::trim)
+        .filter(|c| !c.is_empty())
+        .collect();
+    assert_eq!(
+        header,
+        [
+            "variant",
+            "conventional r",
+            "conventional MAPE %",
+            "conventional €",
+            "optimal r",
+            "optimal MAPE %",
+            "optimal €",
+            "optimal saving r",
+            "optimal saving %",
+            "psc r",
+            "psc MAPE %",
+            "psc €",
+            "psc saving r",
+            "psc saving %",
+            "s"
+        ],
+        "{text}"
+    );
+    let mut rows = Vec::new();
+    for (line, variant) in lines[2..4].iter().zip(["paper", "surcharges"]) {
+        let cells: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(cells.len(), header.len(), "{line}");
+        assert_eq!(cells[0], variant, "{text}");
+        let numbers: Vec<f64> = cells[1..]
+            .iter()
+            .map(|c| c.parse().unwrap_or_else(|_| panic!("{c} in {line}")))
+            .collect();
+        for r in [numbers[0], numbers[3], numbers[6], numbers[8], numbers[11]] {
+            assert!((-1.0..=1.0).contains(&r), "{line}");
+        }
+        assert!(
+            numbers[2] > 0.0 && numbers[5] > 0.0 && numbers[10] > 0.0,
+            "{line}"
+        );
+        rows.push(numbers);
+    }
+    assert_ne!(rows[0], rows[1], "the tariff changes the costs");
+    assert!(
+        lines[4].starts_with("the paper's Table 2 over the same weeks: conventional 255.96 €"),
+        "{text}"
+    );
+    // The paper variant's row is `psclab fidelity` on its own directory.
+    let json = psclab(&["fidelity", out.join("paper").to_str().unwrap(), "--json"]);
+    assert!(json.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let cc = &json["methods"][1];
+    assert_eq!(cc["method"], "conventional");
+    assert_eq!(
+        format!("{:+.2}", cc["cost_r"].as_f64().unwrap()),
+        format!("{:+.2}", rows[0][0])
+    );
+    assert!((cc["our_average_eur"].as_f64().unwrap() - rows[0][2]).abs() < 0.006);
+    let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
+    let csv: Vec<&str> = csv.lines().collect();
+    assert_eq!(csv.len(), 3, "{csv:?}");
+    assert!(csv[0].starts_with("variant,conventional_cost_r,conventional_cost_mape_pct,"));
+    assert!(csv[1].starts_with("paper,") && csv[2].starts_with("surcharges,"));
+    let md = std::fs::read_to_string(out.join("study.md")).unwrap();
+    assert!(md.starts_with("| variant | conventional r |"), "{md}");
+    assert!(md.contains("\n| surcharges | "), "{md}");
+    let bad = psclab(&[
+        "fidelity-study",
+        "--variants",
+        "paper,winter",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!bad.status.success());
+    let message = String::from_utf8(bad.stderr).unwrap();
+    assert!(
+        message.contains(
+            "unknown scenario variant `winter`: expected one of paper, surcharges, week-scaled"
+        ),
+        "{message}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn run_csv_warns_about_demand_in_kilowatts_and_still_runs() {
     let dir = scratch("kw");

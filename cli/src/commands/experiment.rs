@@ -18,7 +18,8 @@ use std::time::Instant;
 
 #[derive(Args, Debug, Clone)]
 pub struct ExperimentArgs {
-    /// A named preset (`--list` shows them): smoke, table2, figure1, … and their `-small` versions.
+    /// A named preset (`--list` shows them): smoke, table2, figure1, … and their `-small` versions;
+    /// table2-calibrated and figure1-calibrated run under the scenario closest to the paper's weeks.
     #[arg(long, conflicts_with = "config")]
     pub preset: Option<String>,
     /// An experiment configuration in JSON (fields not given take the paper's defaults).
@@ -175,20 +176,29 @@ pub struct Shard {
 pub const SHARD_FILE: &str = "shard.json";
 
 /// All cores by default (the tasks are independent; the records do not depend on the count).
-fn default_threads() -> usize {
+pub(crate) fn default_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// Absorbs the task outputs in task order and writes the files and the summary table.
-pub fn write_results(
+/// A whole experiment's outputs, absorbed in task order and written ([`write_files`]).
+pub struct Written<'a> {
+    pub experiment: Experiment<'a>,
+    pub summary: psc_core::experiment::Summary,
+    /// Expert weeks solved over all tasks.
+    pub solved: usize,
+    /// Time summed over the tasks.
+    pub times: TaskTimes,
+}
+
+/// Absorbs the task outputs in task order and writes records.csv, table2.csv, summary.json,
+/// config.json and loss_curves.json into `out`.
+pub fn write_files<'a>(
     config: &ExperimentConfig,
-    scenarios: &dyn WeekSource,
+    scenarios: &'a dyn WeekSource,
     outputs: BTreeMap<usize, TaskOutput>,
     out: &std::path::Path,
-    started: Instant,
-) -> Result<()> {
+) -> Result<Written<'a>> {
     let mut experiment = Experiment::new(config.clone(), scenarios)?;
-    let tasks = experiment.tasks().len();
     let solved: usize = outputs.values().map(|o| o.solved.len()).sum();
     let mut times = TaskTimes::default();
     for o in outputs.values() {
@@ -203,6 +213,29 @@ pub fn write_results(
     write_json(&out.join("summary.json"), &summary)?;
     write_json(&out.join("config.json"), &config)?;
     write_json(&out.join("loss_curves.json"), &summary.loss_curves)?;
+    Ok(Written {
+        experiment,
+        summary,
+        solved,
+        times,
+    })
+}
+
+/// Absorbs the task outputs in task order and writes the files and the summary table.
+pub fn write_results(
+    config: &ExperimentConfig,
+    scenarios: &dyn WeekSource,
+    outputs: BTreeMap<usize, TaskOutput>,
+    out: &std::path::Path,
+    started: Instant,
+) -> Result<()> {
+    let Written {
+        experiment,
+        summary,
+        solved,
+        times,
+    } = write_files(config, scenarios, outputs, out)?;
+    let tasks = experiment.tasks().len();
 
     let mut stdout = std::io::stdout().lock();
     writeln!(

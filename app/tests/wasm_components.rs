@@ -339,7 +339,7 @@ async fn the_app_shows_the_navigation_and_the_first_run() {
         format!("#page=week&{}", Settings::default().to_query())
     );
     assert!(
-        href.ends_with("&end=free"),
+        href.ends_with("&end=free&profile=paper"),
         "the paper's end of the week: {href}"
     );
     drop(handle);
@@ -574,7 +574,7 @@ async fn the_controls_label_their_selects_and_update_the_settings() {
         settings
             .get_untracked()
             .to_query()
-            .ends_with("&end=as-started")
+            .ends_with("&end=as-started&profile=paper")
     );
     // Settings changed elsewhere (a link) show in the form.
     settings.update(|s| s.week = 3);
@@ -706,7 +706,7 @@ async fn a_link_sets_the_end_of_the_week_and_the_run_keeps_it_in_the_url() {
     })
     .await;
     assert!(
-        current_hash().ends_with("&end=valued"),
+        current_hash().ends_with("&end=valued&profile=paper"),
         "{}",
         current_hash()
     );

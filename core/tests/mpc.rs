@@ -1,8 +1,9 @@
 //! Model-predictive control on the 78 default weeks (26 heating weeks × 3 clusters, the training
 //! building, 2021 prices): it never beats optimal control, and with perfect forecasts it keeps
-//! the comfort band and the start budget in the closed loop. With persistence forecasts comfort
-//! still holds (the safety rules heat where a forecast was too warm); a start beyond the budget is
-//! then only ever one that comfort demanded, and the diagnostics count it.
+//! the comfort band and the start budget in the closed loop. With persistence or day-ahead
+//! forecasts (every third week each) comfort still holds (the safety rules heat where a forecast
+//! was too warm); a start beyond the budget is then only ever one that comfort demanded, and the
+//! diagnostics count it.
 
 use psc_core::controller::{Forecast, Horizon, Replan};
 use psc_core::controller::{Mpc, MpcSettings, OptimalControl};
@@ -23,6 +24,9 @@ fn mpc_never_beats_optimal_and_keeps_comfort_and_the_budget() {
             let mut runs = vec![(Forecast::Perfect, Replan::NewPrices)];
             if i % 3 == 0 {
                 runs.push((Forecast::Persistence, Replan::EverySlot));
+            }
+            if i % 3 == 1 {
+                runs.push((Forecast::DayAhead, Replan::OnNewInformation));
             }
             for (forecast, replan) in runs {
                 let mut mpc = Mpc::new(MpcSettings {
@@ -47,12 +51,12 @@ fn mpc_never_beats_optimal_and_keeps_comfort_and_the_budget() {
                 let overrules = t.diagnostics.overrules.expect("mpc reports its overrules");
                 let allowed = match forecast {
                     Forecast::Perfect => params.max_starts,
-                    Forecast::Persistence => params.max_starts + overrules.start_budget_overridden,
+                    _ => params.max_starts + overrules.start_budget_overridden,
                 };
                 assert!(t.starts <= allowed, "{label}: {} starts", t.starts);
                 checked += 1;
             }
         }
     }
-    assert_eq!(checked, 78 + 27);
+    assert_eq!(checked, 78 + 27 + 27);
 }

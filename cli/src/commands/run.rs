@@ -6,7 +6,7 @@ use crate::args::{DataArgs, MethodRun, building_params, scenarios};
 use crate::output;
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use psc_core::controller::{Forecast, Horizon, Replan};
+use psc_core::controller::{EndValue, Forecast, Horizon, Replan, StartShare};
 use psc_core::controller::{MpcSettings, PscMl, model_free_controller};
 use psc_core::simulation::SimError;
 use psc_core::{BuildingParams, Cluster, Method, Week, simulate_explained};
@@ -41,10 +41,26 @@ pub struct RunArgs {
 /// Model-predictive control (`--method mpc`, docs/model.md §9.5).
 #[derive(Args, Clone, Debug)]
 pub struct MpcArgs {
-    /// mpc: forecast of outside temperature and demand, persistence (the same slot yesterday) or
-    /// perfect (the actual values, an upper bound).
-    #[arg(long, default_value = "persistence", value_parser = kebab::<Forecast>)]
+    /// mpc: forecast of outside temperature and demand (docs/model.md §9.5): persistence (the same
+    /// slot yesterday), regression (demand regressed on temperature and time of day), day-ahead
+    /// (a weather forecast with realistic errors, and the regression) or perfect (the actual
+    /// values, an upper bound).
+    #[arg(long, default_value_t = Forecast::default(), value_parser = names_parser::<Forecast, 4>(Forecast::ALL.map(Forecast::name)))]
     mpc_forecast: Forecast,
+    /// mpc: RMSE of the day-ahead temperature forecast 24 h ahead, K.
+    #[arg(long, default_value_t = MpcSettings::default().t_out_rmse_k)]
+    mpc_t_out_rmse: f64,
+    /// mpc: the seed of the day-ahead forecast's errors.
+    #[arg(long, default_value_t = MpcSettings::default().forecast_seed)]
+    mpc_forecast_seed: u64,
+    /// mpc: the value of the heat left at a horizon's end: mean-price (the horizon's mean price ÷
+    /// mean COP) or outlook (its marginal value in a plan over the rest of the week).
+    #[arg(long, default_value_t = EndValue::default(), value_parser = names_parser::<EndValue, 2>(EndValue::ALL.map(EndValue::name)))]
+    mpc_end_value: EndValue,
+    /// mpc: how the weekly start budget is shared out to the horizons: pro-rata (of the time left)
+    /// or outlook (as a plan over the rest of the week places them).
+    #[arg(long, default_value_t = StartShare::default(), value_parser = names_parser::<StartShare, 2>(StartShare::ALL.map(StartShare::name)))]
+    mpc_start_share: StartShare,
     /// mpc: plan to the last published day-ahead price (day-ahead; tomorrow's from 13:00) or to
     /// the end of the week with all prices known (week).
     #[arg(long, default_value = "day-ahead", value_parser = kebab::<Horizon>)]
@@ -52,7 +68,7 @@ pub struct MpcArgs {
     /// mpc: when to solve the horizon again (docs/model.md §9.5). The default acts on the plan's
     /// value functions until new prices and forecasts arrive: the decisions of every-slot at a few
     /// solves a week.
-    #[arg(long, default_value_t = Replan::default(), value_parser = replan_parser())]
+    #[arg(long, default_value_t = Replan::default(), value_parser = names_parser::<Replan, 4>(Replan::ALL.map(Replan::name)))]
     mpc_replan: Replan,
 }
 
@@ -62,6 +78,10 @@ impl MpcArgs {
             forecast: self.mpc_forecast,
             horizon: self.mpc_horizon,
             replan: self.mpc_replan,
+            t_out_rmse_k: self.mpc_t_out_rmse,
+            forecast_seed: self.mpc_forecast_seed,
+            end_value: self.mpc_end_value,
+            start_share: self.mpc_start_share,
             ..MpcSettings::default()
         };
         settings.validate()?;
@@ -69,11 +89,15 @@ impl MpcArgs {
     }
 }
 
-/// The re-planning policies by name, listed in the help from [`Replan::ALL`].
-fn replan_parser() -> impl clap::builder::TypedValueParser<Value = Replan> {
+/// The values of one of the core's kebab-case enums by name, listed in the help from its `ALL`.
+fn names_parser<T, const N: usize>(
+    names: [&'static str; N],
+) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: serde::de::DeserializeOwned + Clone + Send + Sync + 'static,
+{
     use clap::builder::TypedValueParser;
-    clap::builder::PossibleValuesParser::new(Replan::ALL.map(Replan::name))
-        .try_map(|name| kebab::<Replan>(&name))
+    clap::builder::PossibleValuesParser::new(names).try_map(|name| kebab::<T>(&name))
 }
 
 /// A value of one of the core's kebab-case serde enums, from the command line.

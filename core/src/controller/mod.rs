@@ -3,6 +3,7 @@
 //! ([`crate::simulation::simulate`]).
 
 pub(crate) mod conventional;
+pub(crate) mod forecast;
 pub(crate) mod mpc;
 pub(crate) mod optimal;
 pub(crate) mod psc;
@@ -16,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub use conventional::ConventionalControl;
-pub use mpc::{Forecast, Horizon, Mpc, MpcSettings, PlannerReport, Replan};
+pub use mpc::{EndValue, Forecast, Horizon, Mpc, MpcSettings, PlannerReport, Replan, StartShare};
 pub use optimal::{OptimalControl, OptimalReport, OptimalSettings};
 pub use psc::{Psc, price_factor, psc_modulation, storage_factor};
 pub use psc_ml::{OverruleCounts, PscMl, overrule, overrule_explained};

@@ -13,11 +13,13 @@
 //! solves.
 //!
 //! The end of each horizon is valued like the `valued` end of the week: the heat left in the
-//! storage is worth the horizon's mean price divided by its mean COP, or the plan would empty the
-//! storage every evening. The horizon that reaches the end of the week ends as the week does
+//! storage is worth the horizon's mean price divided by its mean COP (or, with
+//! [`EndValue::Outlook`], its marginal value in a plan over the rest of the week), or the plan
+//! would empty the storage every evening. The forecasts are in [`super::forecast`]. The horizon that reaches the end of the week ends as the week does
 //! (free, valued or as started). Forecasts can be wrong, so every decision passes PSC-ML's safety
 //! rules ([`super::psc_ml::overrule`]): comfort first, then the start budget.
 
+use super::forecast;
 use super::psc_ml::{OverruleCounts, overrule, overrule_explained};
 use super::{Controller, Diagnostics, Explanation, Observation, Rule};
 use crate::building::{BuildingParams, EndOfWeek};
@@ -30,20 +32,121 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use thiserror::Error;
 
+/// Half the span of storage temperature over which the outlook's marginal value of heat is taken, K.
+const OUTLOOK_SPAN_K: f64 = 0.5;
+
 /// How far a planned temperature may lie outside the band by the solver's rounding, K.
 const BAND_TOL_K: f64 = 1e-6;
 
-/// What the controller assumes about the outside temperature and the heat demand ahead.
+/// What the controller assumes about the outside temperature and the heat demand ahead, issued at
+/// each information update (slot `τ`); every forecast gives slot `τ` itself its measured values.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Forecast {
     /// The actual values: an upper bound on what forecasting can give.
     Perfect,
-    /// Issued at each information update (slot `τ`): a slot `u` gets the value of the same slot
-    /// of the previous day (of two days before for slots more than a day after `τ`); the value at
-    /// `τ` where the week has no earlier day. Needs no model, and is what a forecast has to beat.
-    #[default]
+    /// A slot `u` gets the value of the same slot of the previous day (of two days before for
+    /// slots more than a day after `τ`); the value at `τ` where the week has no earlier day.
+    /// Needs no model, and is what a forecast has to beat.
     Persistence,
+    /// Outside temperature by persistence; demand from a least-squares regression on the outside
+    /// temperature and the time of day fitted to the week's slots seen so far (persistence until
+    /// a day has been seen).
+    Regression,
+    /// Outside temperature from a day-ahead weather forecast (the actual weather with seeded
+    /// errors of `t_out_rmse_k` 24 h ahead, growing with the lead time); demand from the
+    /// regression on that forecast. The default: the closest to perfect forecasts on
+    /// `figure1-mpc` (docs/results.md).
+    #[default]
+    DayAhead,
+}
+
+impl Forecast {
+    /// Every forecast, in the order of help texts and tables.
+    pub const ALL: [Forecast; 4] = [
+        Forecast::Persistence,
+        Forecast::Regression,
+        Forecast::DayAhead,
+        Forecast::Perfect,
+    ];
+
+    /// The name in configs and on the command line (the serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Forecast::Perfect => "perfect",
+            Forecast::Persistence => "persistence",
+            Forecast::Regression => "regression",
+            Forecast::DayAhead => "day-ahead",
+        }
+    }
+}
+
+impl fmt::Display for Forecast {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+/// What the heat left in the storage at the end of a horizon (before the end of the week) is worth.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EndValue {
+    /// The horizon's mean price ÷ its mean COP (times the storage's capacity).
+    #[default]
+    MeanPrice,
+    /// The marginal value of stored heat at the horizon's end in the dynamic program's outlook
+    /// over the rest of the week (the horizon, then the last published day's prices repeated).
+    Outlook,
+}
+
+impl EndValue {
+    /// Every end value, in the order of help texts and tables.
+    pub const ALL: [EndValue; 2] = [EndValue::MeanPrice, EndValue::Outlook];
+
+    /// The name in configs and on the command line (the serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            EndValue::MeanPrice => "mean-price",
+            EndValue::Outlook => "outlook",
+        }
+    }
+}
+
+impl fmt::Display for EndValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+/// How the starts left in the week are shared out to a horizon (before the end of the week).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartShare {
+    /// Pro rata of the time left, rounded up.
+    #[default]
+    ProRata,
+    /// The starts that the dynamic program's outlook over the rest of the week (see
+    /// [`EndValue::Outlook`]) places in the horizon, with all the starts left.
+    Outlook,
+}
+
+impl StartShare {
+    /// Every start share, in the order of help texts and tables.
+    pub const ALL: [StartShare; 2] = [StartShare::ProRata, StartShare::Outlook];
+
+    /// The name in configs and on the command line (the serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            StartShare::ProRata => "pro-rata",
+            StartShare::Outlook => "outlook",
+        }
+    }
+}
+
+impl fmt::Display for StartShare {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
 }
 
 /// How far the controller plans.
@@ -108,7 +211,7 @@ impl fmt::Display for Replan {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MpcSettings {
-    /// How the outside temperature and the demand ahead are forecast (persistence).
+    /// How the outside temperature and the demand ahead are forecast (day-ahead).
     pub forecast: Forecast,
     /// How far each plan reaches (to the last published day-ahead price).
     pub horizon: Horizon,
@@ -118,6 +221,16 @@ pub struct MpcSettings {
     pub prices_known_from_slot: usize,
     /// Penalty of the soft-comfort re-solve when a horizon has no plan within the band, € per K·h.
     pub soft_comfort_eur_per_kh: f64,
+    /// `day-ahead` forecast: RMSE of the outside temperature forecast 24 h ahead, K (1.2; half of
+    /// it for the next slot, growing linearly with the lead time).
+    pub t_out_rmse_k: f64,
+    /// `day-ahead` forecast: the seed of its errors, mixed with the week's own weather and the slot
+    /// of issue (0).
+    pub forecast_seed: u64,
+    /// The value of the heat left at a horizon's end (mean price ÷ mean COP).
+    pub end_value: EndValue,
+    /// How the start budget is shared out to the horizons (pro rata).
+    pub start_share: StartShare,
 }
 
 impl Default for MpcSettings {
@@ -128,6 +241,10 @@ impl Default for MpcSettings {
             replan: Replan::default(),
             prices_known_from_slot: 26,
             soft_comfort_eur_per_kh: 100.0,
+            t_out_rmse_k: 1.2,
+            forecast_seed: 0,
+            end_value: EndValue::default(),
+            start_share: StartShare::default(),
         }
     }
 }
@@ -144,6 +261,9 @@ pub enum MpcSettingsError {
     /// A negative or non-finite penalty would reward leaving the band or break the solver.
     #[error("mpc setting soft_comfort_eur_per_kh = {0}: expected a finite penalty ≥ 0 € per K·h")]
     SoftComfort(f64),
+    /// A negative or non-finite forecast error has no meaning.
+    #[error("mpc setting t_out_rmse_k = {0}: expected a finite RMSE ≥ 0 K")]
+    TOutRmse(f64),
 }
 
 impl MpcSettings {
@@ -158,6 +278,10 @@ impl MpcSettings {
         let k = self.soft_comfort_eur_per_kh;
         if !k.is_finite() || k < 0.0 {
             return Err(MpcSettingsError::SoftComfort(k));
+        }
+        let rmse = self.t_out_rmse_k;
+        if !rmse.is_finite() || rmse < 0.0 {
+            return Err(MpcSettingsError::TOutRmse(rmse));
         }
         Ok(())
     }
@@ -190,6 +314,15 @@ struct Information {
     end_charge_eur_per_k: f64,
     /// The horizon ends the week `as-started`: the lowest end temperature.
     end_min_c: Option<f64>,
+}
+
+/// What the outlook over the rest of the week gives the horizon.
+#[derive(Clone, Copy, Debug)]
+struct Outlook {
+    /// Starts it places in the horizon.
+    starts: u32,
+    /// Marginal value of stored heat at the horizon's end, € per K.
+    end_charge_eur_per_k: f64,
 }
 
 impl Information {
@@ -243,16 +376,127 @@ impl Mpc {
         }
     }
 
-    /// The forecast of slot `u` issued at slot `t` (`u ≥ t`) from a series of the week.
-    fn forecast(&self, series: &[f64], t: usize, u: usize) -> f64 {
+    /// The forecasts of the outside temperature and the demand issued at slot `t` for the slots
+    /// `t..` to the end of the week.
+    fn forecasts(&self, week: &Week, t: usize) -> (Vec<f64>, Vec<f64>) {
+        let n = week.slots();
+        let persist = |series: &[f64]| -> Vec<f64> {
+            (t..n)
+                .map(|u| forecast::persistence(series, t, u))
+                .collect()
+        };
+        // The demand regressed on a temperature forecast, by persistence without a model yet.
+        let regressed = |t_out: &[f64]| -> Vec<f64> {
+            let seen = t + 1;
+            match forecast::DemandModel::fit(&week.t_out_c[..seen], &week.q_heat_w[..seen]) {
+                Some(model) => (t..n)
+                    .zip(t_out)
+                    .map(|(u, &temp)| {
+                        if u == t {
+                            week.q_heat_w[t]
+                        } else {
+                            model.predict(temp, u)
+                        }
+                    })
+                    .collect(),
+                None => persist(&week.q_heat_w),
+            }
+        };
         match self.settings.forecast {
-            Forecast::Perfect => series[u],
-            Forecast::Persistence => {
-                let days_back = (u - t).div_ceil(SLOTS_PER_DAY);
-                u.checked_sub(days_back * SLOTS_PER_DAY)
-                    .map_or(series[t], |source| series[source])
+            Forecast::Perfect => (week.t_out_c[t..].to_vec(), week.q_heat_w[t..].to_vec()),
+            Forecast::Persistence => (persist(&week.t_out_c), persist(&week.q_heat_w)),
+            Forecast::Regression => {
+                let t_out = persist(&week.t_out_c);
+                let q = regressed(&t_out);
+                (t_out, q)
+            }
+            Forecast::DayAhead => {
+                let weather = week.t_out_c.iter().map(|v| v.to_bits());
+                let seed = forecast::mix(
+                    [self.settings.forecast_seed, t as u64]
+                        .into_iter()
+                        .chain(weather),
+                );
+                let errors = forecast::day_ahead_errors(seed, n - t, self.settings.t_out_rmse_k);
+                let t_out: Vec<f64> = week.t_out_c[t..]
+                    .iter()
+                    .zip(&errors)
+                    .map(|(v, e)| v + e)
+                    .collect();
+                let q = regressed(&t_out);
+                (t_out, q)
             }
         }
+    }
+
+    /// The outlook at slot `t` over the rest of the week: the horizon `t..end` with its known
+    /// prices, then the last published day's prices repeated, with the forecasts `t_out`, `q`
+    /// (slots `t..`), solved from the observed state with all the starts left and the week's own
+    /// end. `None` when it has no plan within the band.
+    fn outlook(
+        &self,
+        obs: &Observation<'_>,
+        end: usize,
+        t_out: &[f64],
+        q: &[f64],
+    ) -> Option<Outlook> {
+        let (week, params, t) = (obs.week, obs.params, obs.slot);
+        let n = week.slots();
+        let price = (t..n)
+            .map(|u| {
+                let source = if u < end {
+                    u
+                } else {
+                    u - SLOTS_PER_DAY * ((u - end) / SLOTS_PER_DAY + 1)
+                };
+                week.price_ct_kwh[source]
+            })
+            .collect();
+        let rest = Week {
+            price_ct_kwh: price,
+            t_out_c: t_out.to_vec(),
+            q_heat_w: q.to_vec(),
+            p_el_w: vec![0.0; n - t],
+        };
+        let left = params.max_starts.saturating_sub(obs.starts_so_far);
+        let local = BuildingParams {
+            t_start_c: obs.t_prev_c,
+            max_starts: left,
+            ..params.clone()
+        };
+        let mut coef = WeekCoefficients::new(&rest, &local);
+        coef.running_at_start = obs.running_prev;
+        coef.end_min_c = (params.end_of_week == EndOfWeek::AsStarted).then_some(params.t_start_c);
+        coef.end_charge_eur_per_k = params.end_charge_eur_per_k(&week.price_ct_kwh, &week.t_out_c);
+        let (result, values) = week_dp::solve_with_values(&coef, &WeekOptions::default());
+        if result.status != Status::Optimal {
+            return None;
+        }
+        let values = values?;
+        let h = end - t;
+        let (mut temp, mut running, mut starts) = (obs.t_prev_c, obs.running_prev, 0u32);
+        for (i, &x) in result.schedule[..h].iter().enumerate() {
+            starts += u32::from(x > 0.0 && !running);
+            running = x > 0.0;
+            temp += coef.gain_k[i] * x - coef.drop_k[i];
+        }
+        // The heat's value: the drop of the cost-to-go per K over ±OUTLOOK_SPAN_K around the
+        // planned end temperature (one-sided at the band's edges); the slope at that state itself
+        // would be the one from below or above a kink where the plan typically ends.
+        let r = left.saturating_sub(starts);
+        let cost = |x: f64| {
+            values
+                .cost_to_go(h - 1, x, r, running)
+                .filter(|v| v.is_finite())
+        };
+        let d = OUTLOOK_SPAN_K;
+        let value = [(temp - d, temp + d), (temp, temp + d), (temp - d, temp)]
+            .into_iter()
+            .find_map(|(a, b)| Some((cost(a)? - cost(b)?) / (b - a)))?;
+        Some(Outlook {
+            starts,
+            end_charge_eur_per_k: value.max(0.0),
+        })
     }
 
     /// The information update at slot `t`: prices to `end`, the forecasts, the horizon's share of
@@ -260,14 +504,11 @@ impl Mpc {
     fn inform(&mut self, obs: &Observation<'_>, end: usize) {
         let (week, params, t) = (obs.week, obs.params, obs.slot);
         let n = week.slots();
+        let (t_out, q) = self.forecasts(week, t);
         let horizon = Week {
             price_ct_kwh: week.price_ct_kwh[t..end].to_vec(),
-            t_out_c: (t..end)
-                .map(|u| self.forecast(&week.t_out_c, t, u))
-                .collect(),
-            q_heat_w: (t..end)
-                .map(|u| self.forecast(&week.q_heat_w, t, u))
-                .collect(),
+            t_out_c: t_out[..end - t].to_vec(),
+            q_heat_w: q[..end - t].to_vec(),
             // The household's electricity does not depend on the decisions.
             p_el_w: vec![0.0; end - t],
         };
@@ -284,11 +525,22 @@ impl Mpc {
                 end_of_week: EndOfWeek::Valued,
                 ..params.clone()
             };
-            (
-                // Pro rata of what is left of the week, rounded up (the last horizon gets the rest).
-                (u64::from(left) * (end - t) as u64).div_ceil((n - t) as u64) as u32,
-                valued.end_charge_eur_per_k(&horizon.price_ct_kwh, &horizon.t_out_c),
-            )
+            let uses_outlook = self.settings.end_value == EndValue::Outlook
+                || self.settings.start_share == StartShare::Outlook;
+            let outlook = uses_outlook
+                .then(|| self.outlook(obs, end, &t_out, &q))
+                .flatten();
+            // Pro rata of what is left of the week, rounded up (the last horizon gets the rest).
+            let pro_rata = (u64::from(left) * (end - t) as u64).div_ceil((n - t) as u64) as u32;
+            let budget = match (self.settings.start_share, &outlook) {
+                (StartShare::Outlook, Some(o)) => o.starts,
+                _ => pro_rata,
+            };
+            let charge = match (self.settings.end_value, &outlook) {
+                (EndValue::Outlook, Some(o)) => o.end_charge_eur_per_k,
+                _ => valued.end_charge_eur_per_k(&horizon.price_ct_kwh, &horizon.t_out_c),
+            };
+            (budget, charge)
         };
         let as_started = reaches_end && params.end_of_week == EndOfWeek::AsStarted;
         self.info = Some(Information {
@@ -534,17 +786,6 @@ mod tests {
     }
 
     #[test]
-    fn persistence_repeats_yesterday_and_falls_back_to_now() {
-        let mpc = Mpc::default();
-        let series: Vec<f64> = (0..200).map(f64::from).collect();
-        assert_eq!(mpc.forecast(&series, 60, 60), 60.0);
-        assert_eq!(mpc.forecast(&series, 60, 61), 13.0);
-        assert_eq!(mpc.forecast(&series, 60, 108), 60.0);
-        assert_eq!(mpc.forecast(&series, 60, 109), 13.0); // two days back
-        assert_eq!(mpc.forecast(&series, 10, 20), 10.0); // no earlier day: now
-    }
-
-    #[test]
     fn with_perfect_forecasts_over_the_whole_week_it_is_optimal_control() {
         let week = week();
         for end_of_week in EndOfWeek::ALL {
@@ -583,7 +824,7 @@ mod tests {
             ..BuildingParams::default()
         };
         let optimal = simulate(&week, &params, &mut OptimalControl::default()).unwrap();
-        for forecast in [Forecast::Perfect, Forecast::Persistence] {
+        for forecast in Forecast::ALL {
             let mut mpc = Mpc::new(MpcSettings {
                 forecast,
                 replan: Replan::EverySlot,
@@ -664,7 +905,10 @@ mod tests {
 
     #[test]
     fn a_persistence_forecast_is_fixed_until_the_next_update() {
-        let mut mpc = Mpc::default();
+        let mut mpc = Mpc::new(MpcSettings {
+            forecast: Forecast::Persistence,
+            ..MpcSettings::default()
+        });
         let week = week();
         let params = BuildingParams::default();
         let obs = |slot| Observation {
@@ -719,6 +963,61 @@ mod tests {
             assert_eq!(replan.to_string(), replan.name());
         }
         assert_eq!(Replan::default(), Replan::OnNewInformation);
+        for forecast in Forecast::ALL {
+            let json = serde_json::to_value(forecast).unwrap();
+            assert_eq!(json, serde_json::Value::from(forecast.name()));
+        }
+        for value in EndValue::ALL {
+            let json = serde_json::to_value(value).unwrap();
+            assert_eq!(json, serde_json::Value::from(value.name()));
+        }
+        for share in StartShare::ALL {
+            let json = serde_json::to_value(share).unwrap();
+            assert_eq!(json, serde_json::Value::from(share.name()));
+        }
+    }
+
+    #[test]
+    fn the_new_forecasts_are_reproducible_and_keep_the_measured_slot() {
+        let week = week();
+        let at = |settings: MpcSettings, t: usize| Mpc::new(settings).forecasts(&week, t);
+        let day_ahead = MpcSettings {
+            forecast: Forecast::DayAhead,
+            ..MpcSettings::default()
+        };
+        let (t_out, q) = at(day_ahead.clone(), 80);
+        assert_eq!((t_out.clone(), q.clone()), at(day_ahead.clone(), 80));
+        assert_eq!(t_out.len(), week.slots() - 80);
+        assert_eq!((t_out[0], q[0]), (week.t_out_c[80], week.q_heat_w[80]));
+        let other_seed = MpcSettings {
+            forecast_seed: 1,
+            ..day_ahead.clone()
+        };
+        assert_ne!(at(other_seed, 80).0, t_out);
+        // The errors have the stated size (4 days, so only roughly).
+        let rms = (t_out.iter().zip(&week.t_out_c[80..]))
+            .map(|(f, v)| (f - v).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / (t_out.len() as f64).sqrt();
+        assert!(rms > 0.2 && rms < 5.0, "{rms}");
+        let exact = MpcSettings {
+            t_out_rmse_k: 0.0,
+            ..day_ahead
+        };
+        assert_eq!(at(exact, 80).0, week.t_out_c[80..].to_vec());
+        // The test week's demand is linear in the outside temperature: the regression finds it
+        // once a day has been seen, and persistence stands in before.
+        let regression = MpcSettings {
+            forecast: Forecast::Regression,
+            ..MpcSettings::default()
+        };
+        let (t_out, q) = at(regression.clone(), 80);
+        for (f, temp) in q.iter().zip(&t_out) {
+            assert!((f - 700.0 * (20.0 - temp)).abs() < 1e-6, "{f} vs {temp}");
+        }
+        let early = at(regression, 20).1;
+        assert!(early.iter().all(|&v| v == week.q_heat_w[20]));
     }
 
     #[test]
@@ -744,6 +1043,14 @@ mod tests {
             ..MpcSettings::default()
         };
         assert_eq!(zero.validate(), Ok(()));
+        for k in [-0.1, f64::NAN, f64::INFINITY] {
+            let bad = MpcSettings {
+                t_out_rmse_k: k,
+                ..MpcSettings::default()
+            };
+            let e = bad.validate().unwrap_err();
+            assert!(e.to_string().contains("t_out_rmse_k"), "{e}");
+        }
         // The controller refuses them at the start of a week.
         let err = simulate(&week(), &BuildingParams::default(), &mut Mpc::new(bad_slot))
             .unwrap_err()

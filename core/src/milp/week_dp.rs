@@ -545,6 +545,22 @@ impl ValueFunctions {
         }
     }
 
+    /// The optimal cost of slots `slot + 1 ..` from storage temperature `temp_c` at the end of
+    /// slot `slot`, with `starts_left` starts left and the heat pump `running` in slot `slot`, €
+    /// (infinite where no schedule is feasible; `None` for a slot out of range). With a price per
+    /// start ([`solve_with_values`]) the priced starts are included.
+    pub fn cost_to_go(
+        &self,
+        slot: usize,
+        temp_c: f64,
+        starts_left: u32,
+        running: bool,
+    ) -> Option<f64> {
+        let after = self.rec.after.get(slot)?;
+        let pair = after.get((starts_left as usize).min(after.len().checked_sub(1)?))?;
+        Some(pair[usize::from(running)].eval(temp_c))
+    }
+
     /// The marginal value of stored heat at the end of slot `slot`: minus the slope of the
     /// optimal cost of slots `slot + 1 ..` in the storage temperature `temp_c` at the end of slot
     /// `slot`, with `starts_left` starts left and the heat pump `running` in slot `slot`. `None`

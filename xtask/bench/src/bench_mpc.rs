@@ -4,7 +4,7 @@
 //! each method's weekly cost (the wasm cost must equal the native one).
 
 use anyhow::{Result, bail};
-use psc_core::controller::{Controller, Mpc, MpcSettings, OptimalControl, Replan};
+use psc_core::controller::{Controller, Forecast, Mpc, MpcSettings, OptimalControl, Replan};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
 use psc_core::{BuildingParams, Cluster, simulate};
 use std::time::Instant;
@@ -18,6 +18,7 @@ fn methods() -> Vec<(String, Box<dyn Controller>)> {
     for replan in Replan::ALL {
         let settings = MpcSettings {
             replan,
+            forecast: Forecast::Persistence,
             ..MpcSettings::default()
         };
         out.push((format!("mpc-{replan}"), Box::new(Mpc::new(settings))));

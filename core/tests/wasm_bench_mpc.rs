@@ -5,7 +5,7 @@
 //! The weeks come at compile time in `PSC_BENCH_MPC` (`clusters=25,50,80 weeks=2,6`), as for
 //! `wasm_bench_milp.rs`.
 
-use psc_core::controller::{Controller, Mpc, MpcSettings, OptimalControl, Replan};
+use psc_core::controller::{Controller, Forecast, Mpc, MpcSettings, OptimalControl, Replan};
 use psc_core::scenario::{ScenarioConfig, ScenarioSet};
 use psc_core::{BuildingParams, Cluster, simulate};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test};
@@ -45,6 +45,7 @@ fn bench_mpc_weeks() {
             for replan in Replan::ALL {
                 let settings = MpcSettings {
                     replan,
+                    forecast: Forecast::Persistence,
                     ..MpcSettings::default()
                 };
                 methods.push((format!("mpc-{replan}"), Box::new(Mpc::new(settings))));

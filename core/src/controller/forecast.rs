@@ -217,15 +217,16 @@ mod tests {
                 ms.sqrt()
             );
         }
-        // Errors of neighbouring slots are correlated as stated.
-        let corr: f64 = (0..issues)
-            .map(|s| {
-                let e = day_ahead_errors(s, 72, 1.2);
-                e[40] * e[41] / (error_sd_k(1.2, 40) * error_sd_k(1.2, 41))
-            })
-            .sum::<f64>()
-            / issues as f64;
-        assert!((corr - ERROR_CORRELATION_PER_SLOT).abs() < 0.03, "{corr}");
+        // Errors of neighbouring slots are correlated as stated (the sample correlation).
+        let (mut xy, mut xx, mut yy) = (0.0, 0.0, 0.0);
+        for s in 0..issues {
+            let e = day_ahead_errors(s, 72, 1.2);
+            xy += e[40] * e[41];
+            xx += e[40] * e[40];
+            yy += e[41] * e[41];
+        }
+        let corr = xy / (xx * yy).sqrt();
+        assert!((corr - ERROR_CORRELATION_PER_SLOT).abs() < 0.02, "{corr}");
         // No error for a zero RMSE.
         assert!(day_ahead_errors(3, 72, 0.0).iter().all(|e| *e == 0.0));
     }

@@ -1017,7 +1017,14 @@ mod tests {
             assert!((f - 700.0 * (20.0 - temp)).abs() < 1e-6, "{f} vs {temp}");
         }
         let early = at(regression, 20).1;
-        assert!(early.iter().all(|&v| v == week.q_heat_w[20]));
+        for (i, &v) in early.iter().enumerate() {
+            assert_eq!(
+                v,
+                forecast::persistence(&week.q_heat_w, 20, 20 + i),
+                "slot {}",
+                20 + i
+            );
+        }
     }
 
     #[test]

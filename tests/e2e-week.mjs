@@ -101,7 +101,7 @@ try {
     // The profile: the authors' code re-runs the week, stays in the URL and says what it changes.
     await page.selectOption('#profile', 'authors-code');
     await page.waitForFunction(() => /profile authors-code\)/.test(document.querySelector('#results caption')?.textContent ?? ''), null, { timeout: 10_000 });
-    const profileHint = await page.$eval('#profile-hint', (e) => e.textContent);
+    const profileHint = await page.$eval('#profile', (e) => e.title);
     check(page.url().includes('profile=authors-code') && /225 W/.test(profileHint), `${at}: the profile is in the URL and explained (${profileHint.slice(0, 60)}…)`);
     await page.selectOption('#profile', 'paper');
     await page.waitForFunction(() => /end of week valued\)/.test(document.querySelector('#results caption')?.textContent ?? ''), null, { timeout: 10_000 });

@@ -83,13 +83,13 @@ pub fn end_of_week_label(e: EndOfWeek) -> String {
     format!("{}: {what}", e.name())
 }
 
-/// The option text of a profile: its URL name and what it follows.
-pub fn profile_label(p: Profile) -> String {
-    let what = match p {
-        Profile::Paper => "the paper's text",
-        Profile::AuthorsCode => "the authors' published code",
-    };
-    format!("{}: {what}", p.name())
+/// The option text of a profile: short, so that the select shares a line on a phone; what it
+/// follows is its [`profile_note`].
+pub fn profile_label(p: Profile) -> &'static str {
+    match p {
+        Profile::Paper => "paper's text",
+        Profile::AuthorsCode => "authors' code",
+    }
 }
 
 /// What a profile changes, in a sentence (under its select).

@@ -452,7 +452,7 @@ mod tests {
                 choices: "paper or authors-code".into()
             }
         );
-        assert!(profile_label(Profile::AuthorsCode).starts_with("authors-code"));
+        assert_eq!(profile_label(Profile::AuthorsCode), "authors' code");
         assert!(profile_note(Profile::AuthorsCode).contains("225 W"));
     }
 

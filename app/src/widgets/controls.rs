@@ -51,14 +51,16 @@ pub fn end_of_week_hint(id: &'static str, current: Signal<EndOfWeek>) -> impl In
     }
 }
 
-/// The profile's select and what the chosen one changes.
+/// The profile's select; what the chosen profile changes is its title (a tooltip, and what a
+/// screen reader says of it), so the week's results stay on the first screen.
 #[component]
 fn ProfileField(settings: RwSignal<Settings>) -> impl IntoView {
     let options = Profile::ALL
         .into_iter()
         .map(|p| {
             view! {
-                <option value=p.name() prop:selected=move || settings.get().profile == p>
+                <option value=p.name() title=profile_note(p)
+                    prop:selected=move || settings.get().profile == p>
                     {profile_label(p)}
                 </option>
             }
@@ -67,14 +69,12 @@ fn ProfileField(settings: RwSignal<Settings>) -> impl IntoView {
     view! {
         <span class="field">
         <label for="profile">"Profile"</label>
-        <select id="profile" name="profile" aria-describedby="profile-hint" on:change=move |ev| {
-            if let Ok(p) = event_target_value(&ev).parse::<Profile>() {
-                settings.update(|s| s.profile = p);
-            }
-        }>{options}</select></span>
-        <span id="profile-hint" class="hint" style="flex-basis: 100%">
-            {move || profile_note(settings.get().profile)}
-        </span>
+        <select id="profile" name="profile" title=move || profile_note(settings.get().profile)
+            on:change=move |ev| {
+                if let Ok(p) = event_target_value(&ev).parse::<Profile>() {
+                    settings.update(|s| s.profile = p);
+                }
+            }>{options}</select></span>
     }
 }
 
@@ -204,6 +204,7 @@ pub fn Controls(
                     settings.update(|s| s.weather = w);
                 }
             }>{weather_options}</select></span>
+            <ProfileField settings/>
             <span class="field">
             <label for="end-of-week">"End of week"</label>
             <select id="end-of-week" name="end" aria-describedby="end-of-week-hint" on:change=move |ev| {
@@ -212,7 +213,6 @@ pub fn Controls(
                 }
             }>{end_of_week_options(end_of_week)}</select></span>
             {end_of_week_hint("end-of-week-hint", end_of_week)}
-            <ProfileField settings/>
         </form>
     }
 }

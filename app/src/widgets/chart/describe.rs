@@ -217,13 +217,7 @@ mod tests {
 
     #[test]
     fn descriptions_name_the_pinned_lines() {
-        use psc_core::Cluster;
-        let current = run_week(&Settings::default(), None).unwrap();
-        let pinned_settings = Settings {
-            cluster: Cluster::C25,
-            ..Settings::default()
-        };
-        let pinned = run_week(&pinned_settings, None).unwrap();
+        let (current, pinned) = crate::widgets::chart::panels::current_and_pinned();
         let (theirs, ours) = (panels(&pinned), panels(&current));
         for i in [2, 3] {
             let extras = week_extras_with(&current, i, &ours[i], Some(&theirs[i]));

@@ -206,29 +206,31 @@ pub fn panels(run: &WeekRun) -> Vec<Panel> {
             ..s
         })
         .collect();
+    // An input of the week (the same for every method): one line, no band.
+    let input_panel = |id, title: &str, unit, series| Panel {
+        id,
+        title: title.into(),
+        unit,
+        series: vec![series],
+        band: None,
+        y_range: None,
+        start_level: None,
+        x_step_days: SLOT_DAYS,
+        x_label: "day of the week",
+    };
     vec![
-        Panel {
-            id: "chart-price",
-            title: "Electricity price".into(),
-            unit: "ct/kWh",
-            series: vec![input("price", &run.week.price_ct_kwh, true)],
-            band: None,
-            y_range: None,
-            start_level: None,
-            x_step_days: SLOT_DAYS,
-            x_label: "day of the week",
-        },
-        Panel {
-            id: "chart-outside",
-            title: "Outside temperature".into(),
-            unit: "°C",
-            series: vec![input("outside", &run.week.t_out_c, false)],
-            band: None,
-            y_range: None,
-            start_level: None,
-            x_step_days: SLOT_DAYS,
-            x_label: "day of the week",
-        },
+        input_panel(
+            "chart-price",
+            "Electricity price",
+            "ct/kWh",
+            input("price", &run.week.price_ct_kwh, true),
+        ),
+        input_panel(
+            "chart-outside",
+            "Outside temperature",
+            "°C",
+            input("outside", &run.week.t_out_c, false),
+        ),
         Panel {
             id: "chart-storage",
             title: format!(
@@ -290,6 +292,19 @@ pub(super) fn points(values: &[f64], steps: bool, x_step_days: f64) -> Vec<(f64,
             .map(|(t, &v)| (x(t + 1), v))
             .collect()
     }
+}
+
+/// The default week and the same week of the 25 kWh cluster, as a current and a pinned run.
+#[cfg(test)]
+pub(super) fn current_and_pinned() -> (WeekRun, WeekRun) {
+    use crate::session::runs::run_week;
+    use crate::session::settings::Settings;
+    let current = run_week(&Settings::default(), None).unwrap();
+    let pinned_settings = Settings {
+        cluster: psc_core::Cluster::C25,
+        ..Settings::default()
+    };
+    (current, run_week(&pinned_settings, None).unwrap())
 }
 
 #[cfg(test)]
@@ -376,13 +391,7 @@ mod tests {
 
     #[test]
     fn the_pinned_run_is_drawn_dashed_where_it_differs() {
-        use psc_core::Cluster;
-        let current = run_week(&Settings::default(), None).unwrap();
-        let pinned_settings = Settings {
-            cluster: Cluster::C25,
-            ..Settings::default()
-        };
-        let pinned = run_week(&pinned_settings, None).unwrap();
+        let (current, pinned) = current_and_pinned();
         let (theirs, ours) = (panels(&pinned), panels(&current));
         // Every method's storage and modulation, named as pinned, in the method's colour.
         for i in [2, 3] {
